@@ -1,0 +1,23 @@
+# The one executable; each subcommand is a thin file that parses flags and calls a module.
+set(version_header "${CMAKE_CURRENT_BINARY_DIR}/generated/frameplan_version.h")
+add_custom_target(frameplan_version
+  COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${version_header} -P "${CMAKE_SOURCE_DIR}/cmake/WriteVersion.cmake"
+  BYPRODUCTS "${version_header}"
+  COMMENT "Recording the git revision for frameplan --version")
+
+add_executable(frameplan
+  main.cpp
+  scene_command.cpp)
+add_dependencies(frameplan frameplan_version)
+target_include_directories(frameplan PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
+                                             "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_link_libraries(frameplan PRIVATE
+  frameplan_scene CLI11::CLI11 nlohmann_json::nlohmann_json frameplan_options)
+
+# Interim while the fuzzy module is being written alongside (removed once it lands).
+if(TARGET frameplan_fuzzy AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy_command.cpp")
+  target_sources(frameplan PRIVATE fuzzy_command.cpp)
+  target_link_libraries(frameplan PRIVATE frameplan_fuzzy)
+  target_compile_definitions(frameplan PRIVATE FRAMEPLAN_INTERIM_WITH_FUZZY=1)
+endif()

@@ -1,0 +1,44 @@
+// frameplan: the command-line entry point. Subcommands register themselves (command.h);
+// this file parses, runs the chosen one and maps errors to exit statuses.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+
+#include "command.h"
+#include "frameplan_version.h"
+
+int main(int argc, char** argv) {
+  using namespace frameplan::cli;
+  CLI::App app{
+      "frameplan: model and validate how a real-time renderer trades quality for speed.\n"
+      "Subcommands each have --help. Exit status: 0 ok, 1 the work failed, 2 bad input."};
+  app.set_version_flag("--version", std::string("frameplan ") + FRAMEPLAN_VERSION + " (git " +
+                                        FRAMEPLAN_GIT_REVISION + ")");
+  app.require_subcommand(1);
+
+  Action action;
+  add_scene_command(app, action);
+#ifdef FRAMEPLAN_INTERIM_WITH_FUZZY
+  add_fuzzy_command(app, action);
+#endif
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version arrive here as "errors" with exit code 0.
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (!action) return kExitOk;
+  try {
+    return action();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "frameplan: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "frameplan: error: " << e.what() << "\n";
+    return kExitFailed;
+  }
+}

@@ -1,0 +1,97 @@
+// frameplan scene check FILE...: validates scene specs and prints the features they imply.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "frameplan/scene/features.h"
+#include "frameplan/scene/scene_json.h"
+
+namespace frameplan::cli {
+namespace {
+
+nlohmann::json features_json(const scene::Features& f) {
+  nlohmann::json active = nlohmann::json::object();
+  for (const scene::ActiveSubsystem& a : f.active) {
+    active[std::string(scene::subsystem_name(a.subsystem))] =
+        a.choice.automatic ? "auto" : a.choice.variant;
+  }
+  return {{"static_lights", f.static_lights},
+          {"dynamic_lights", f.dynamic_lights},
+          {"lights", f.lights},
+          {"polygons_per_object", f.polygons_per_object},
+          {"objects", f.objects},
+          {"polygons", f.polygons},
+          {"particles", f.particles},
+          {"pixels", f.pixels},
+          {"caster_distance", f.caster_distance},
+          {"budget_fps", f.budget_fps},
+          {"budget_ms", f.budget_ms},
+          {"subsystems", active}};
+}
+
+void print_text(const std::string& file, const scene::Features& f) {
+  std::cout << file << ": ok\n"
+            << "  lights           " << f.lights << " (" << f.static_lights << " static, "
+            << f.dynamic_lights << " dynamic)\n"
+            << "  polygons         " << f.polygons << " (" << f.objects << " objects x "
+            << f.polygons_per_object << ")\n"
+            << "  particles        " << f.particles << "\n"
+            << "  pixels           " << f.pixels << "\n"
+            << "  caster_distance  " << f.caster_distance << "\n"
+            << "  budget           " << f.budget_fps << " FPS (" << f.budget_ms << " ms)\n"
+            << "  subsystems      ";
+  if (f.active.empty()) std::cout << " (none)";
+  for (const scene::ActiveSubsystem& a : f.active) {
+    std::cout << " " << scene::subsystem_name(a.subsystem) << "="
+              << (a.choice.automatic ? "auto" : a.choice.variant);
+  }
+  std::cout << "\n";
+}
+
+struct SceneCheckOptions {
+  std::vector<std::string> files;
+  bool json = false;
+};
+
+int run_scene_check(const SceneCheckOptions& opt) {
+  nlohmann::json out = nlohmann::json::array();
+  int status = kExitOk;
+  for (const std::string& file : opt.files) {
+    try {
+      const scene::Features f = scene::features(scene::load_scene_file(file));
+      if (opt.json) {
+        out.push_back({{"file", file}, {"ok", true}, {"features", features_json(f)}});
+      } else {
+        print_text(file, f);
+      }
+    } catch (const scene::SpecError& e) {
+      std::cerr << "frameplan: " << e.what() << "\n";
+      if (opt.json) {
+        out.push_back({{"file", file},
+                       {"ok", false},
+                       {"error", {{"path", e.json_path()}, {"expected", e.expected()}}}});
+      }
+      status = kExitBadInput;
+    }
+  }
+  if (opt.json) std::cout << out.dump(2) << "\n";
+  return status;
+}
+
+}  // namespace
+
+void add_scene_command(CLI::App& app, Action& action) {
+  CLI::App* scene = app.add_subcommand("scene", "Scene specs: check them, see their features");
+  scene->require_subcommand(1);
+  auto opt = std::make_shared<SceneCheckOptions>();
+  CLI::App* check =
+      scene->add_subcommand("check",
+                            "Validate scene spec files and print the features each implies "
+                            "(exit 2 if any is invalid)");
+  check->add_option("files", opt->files, "Scene spec JSON files")->required();
+  check->add_flag("--json", opt->json, "Print one JSON document on stdout");
+  check->callback([opt, &action] { action = [opt] { return run_scene_check(*opt); }; });
+}
+
+}  // namespace frameplan::cli

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Configures and builds one CMake preset (default: release). Used by test.sh and run.sh.
+# In CI (CI=true) warnings are errors.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset=${1:-release}
+shift || true
+werror=OFF
+[[ "${CI:-}" == "true" ]] && werror=ON
+cmake --preset "$preset" -DFRAMEPLAN_WERROR="$werror" >/dev/null
+cmake --build --preset "$preset" -j "$(nproc)" "$@"

@@ -1,0 +1,119 @@
+// Runs the real frameplan executable and pins what a user sees: exit statuses (0 ok,
+// 1 failed, 2 bad input), messages naming file and JSON path, --json documents.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+Result run(const std::string& args) {
+  const std::string err_file =
+      (std::filesystem::temp_directory_path() / ("frameplan_cli_err_" + std::to_string(::getpid())))
+          .string();
+  const std::string command =
+      std::string(FRAMEPLAN_BIN) + " " + args + " 2>" + err_file + " </dev/null";
+  Result r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer;
+  std::size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    r.out.append(buffer.data(), n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream err(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(err), {});
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+const std::string kData = std::string(FRAMEPLAN_SOURCE_DIR) + "/data";
+
+TEST(Cli, VersionNamesTheGitRevision) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("frameplan "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(git "), std::string::npos) << r.out;
+}
+
+TEST(Cli, HelpListsWorkingSubcommands) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("scene"), std::string::npos) << r.out;
+}
+
+TEST(Cli, NoSubcommandIsAUsageError) { EXPECT_EQ(run("").status, 2); }
+
+TEST(Cli, UnknownFlagIsAUsageError) { EXPECT_EQ(run("scene check --frobnicate").status, 2); }
+
+TEST(Cli, SceneCheckAcceptsShippedScenes) {
+  const Result r = run("scene check " + kData + "/scenes/*.json");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("reference_room.json: ok"), std::string::npos) << r.out;
+}
+
+TEST(Cli, SceneCheckJsonIsOneDocument) {
+  const Result r = run("scene check --json " + kData + "/scenes/reference_room.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(doc.is_array());
+  ASSERT_EQ(doc.size(), 1u);
+  EXPECT_EQ(doc[0]["features"]["pixels"], 1920 * 1080);
+  EXPECT_EQ(doc[0]["features"]["polygons"], 9664);
+  EXPECT_EQ(doc[0]["features"]["subsystems"]["shadows"], "auto");
+}
+
+class BadSpec : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = (std::filesystem::temp_directory_path() /
+             ("frameplan_bad_" + std::to_string(::getpid()) + ".json"))
+                .string();
+    std::ofstream(path_) << R"({"lights": {"static": 0, "dynamic": -3}})";
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+  std::string path_;
+};
+
+TEST_F(BadSpec, ExitsTwoNamingFileAndJsonPath) {
+  const Result r = run("scene check " + path_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(path_), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lights.dynamic"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST_F(BadSpec, OneBadFileAmongGoodOnesStillExitsTwo) {
+  const Result r = run("scene check " + kData + "/scenes/reference_room.json " + path_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("reference_room.json: ok"), std::string::npos);
+  EXPECT_NE(r.err.find("lights.dynamic"), std::string::npos);
+}
+
+TEST_F(BadSpec, JsonReportsTheErrorPath) {
+  const Result r = run("scene check --json " + path_);
+  EXPECT_EQ(r.status, 2);
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc[0]["ok"], false);
+  EXPECT_EQ(doc[0]["error"]["path"], "lights.dynamic");
+}
+
+TEST(Cli, MissingSceneFileExitsTwo) {
+  const Result r = run("scene check /nonexistent/x.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("/nonexistent/x.json"), std::string::npos) << r.err;
+}
+
+}  // namespace
