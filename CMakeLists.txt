@@ -39,6 +39,9 @@ add_subdirectory(model/scene)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy/CMakeLists.txt")  # interim, see cli/
   add_subdirectory(fuzzy)
 endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt")  # interim, see cli/
+  add_subdirectory(render)
+endif()
 add_subdirectory(cli)
 
 if(FRAMEPLAN_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/measure/CMakeLists.txt")

@@ -4,3 +4,6 @@ add_subdirectory(cli)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy/CMakeLists.txt")  # interim, see cli/
   add_subdirectory(fuzzy)
 endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt")  # interim, see cli/
+  add_subdirectory(render)
+endif()
