@@ -42,6 +42,9 @@ endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt")  # interim, see cli/
   add_subdirectory(render)
 endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt")  # interim, see cli/
+  add_subdirectory(sim)
+endif()
 add_subdirectory(cli)
 
 if(FRAMEPLAN_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/measure/CMakeLists.txt")

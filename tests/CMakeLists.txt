@@ -7,3 +7,6 @@ endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt")  # interim, see cli/
   add_subdirectory(render)
 endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt")  # interim, see cli/
+  add_subdirectory(sim)
+endif()
