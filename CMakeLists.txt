@@ -36,13 +36,14 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(FrameplanDeps)
 
 add_subdirectory(model/scene)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy/CMakeLists.txt")  # interim, see cli/
+include(measure/frameplan_measure.cmake)
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy/CMakeLists.txt" AND NOT "fuzzy" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
   add_subdirectory(fuzzy)
 endif()
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt")  # interim, see cli/
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt" AND NOT "render" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
   add_subdirectory(render)
 endif()
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt")  # interim, see cli/
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt" AND NOT "sim" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
   add_subdirectory(sim)
 endif()
 add_subdirectory(cli)

@@ -1,0 +1,15 @@
+# frameplan_measure: the performance database (SQLite), robust statistics; the frame
+# harness and sweeps join it. Included from the top-level CMakeLists.txt.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SQLITE3 QUIET IMPORTED_TARGET sqlite3)
+if(NOT SQLITE3_FOUND)
+  frameplan_missing("SQLite 3" "libsqlite3-dev")
+endif()
+add_library(frameplan_measure
+  ${CMAKE_CURRENT_LIST_DIR}/src/stats.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/perf_db.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/perf_csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/benchmark_import.cpp)
+target_include_directories(frameplan_measure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
+target_link_libraries(frameplan_measure
+  PRIVATE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json frameplan_options)
