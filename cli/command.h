@@ -26,5 +26,6 @@ constexpr int kExitBadInput = 2;
 
 void add_scene_command(CLI::App& app, Action& action);
 void add_fuzzy_command(CLI::App& app, Action& action);
+void add_db_command(CLI::App& app, Action& action);
 
 }  // namespace frameplan::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
 
   Action action;
   add_scene_command(app, action);
+  add_db_command(app, action);
 #ifdef FRAMEPLAN_INTERIM_WITH_FUZZY
   add_fuzzy_command(app, action);
 #endif

@@ -117,3 +117,57 @@ TEST(Cli, MissingSceneFileExitsTwo) {
 }
 
 }  // namespace
+
+class DbCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("frameplan_dbcli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    std::ofstream(p("bm.json")) << R"({"context": {"num_cpus": 2}, "benchmarks": [
+      {"name": "BM_A/1", "run_type": "iteration", "iterations": 5, "real_time": 3,
+       "cpu_time": 3, "time_unit": "us"},
+      {"name": "BM_A/1", "run_type": "iteration", "iterations": 5, "real_time": 4,
+       "cpu_time": 4, "time_unit": "us"}]})";
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string p(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+};
+
+TEST_F(DbCli, ImportExportMergeInfo) {
+  ASSERT_EQ(run("db import " + p("a.sqlite") + " --benchmark-json " + p("bm.json")).status, 0);
+  ASSERT_EQ(run("db export " + p("a.sqlite") + " --csv " + p("a.csv")).status, 0);
+  ASSERT_EQ(run("db import " + p("b.sqlite") + " --csv " + p("a.csv")).status, 0);
+  const Result merged = run("db merge " + p("a.sqlite") + " " + p("b.sqlite") + " --out " +
+                            p("c.sqlite") + " --json");
+  ASSERT_EQ(merged.status, 0) << merged.err;
+  // b holds a's run (same run key) without samples: its configuration is a duplicate.
+  EXPECT_EQ(nlohmann::json::parse(merged.out)["configurations_added"], 1);
+  const Result info = run("db info --json " + p("c.sqlite"));
+  ASSERT_EQ(info.status, 0) << info.err;
+  const auto doc = nlohmann::json::parse(info.out);
+  EXPECT_EQ(doc["configurations"], 1);
+  EXPECT_EQ(doc["samples"], 2);
+}
+
+TEST_F(DbCli, BadCsvExitsTwoAndNamesTheLine) {
+  std::ofstream(p("bad.csv")) << "machine_key,cpu_model\n";
+  const Result r = run("db import " + p("a.sqlite") + " --csv " + p("bad.csv"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(p("bad.csv") + ":1:"), std::string::npos) << r.err;
+}
+
+TEST_F(DbCli, MergeIntoExistingFileExitsTwo) {
+  ASSERT_EQ(run("db import " + p("a.sqlite") + " --benchmark-json " + p("bm.json")).status, 0);
+  const Result r = run("db merge " + p("a.sqlite") + " --out " + p("a.sqlite"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("already exists"), std::string::npos) << r.err;
+}
+
+TEST_F(DbCli, ImportNeedsASource) {
+  EXPECT_EQ(run("db import " + p("a.sqlite")).status, 2);
+  EXPECT_FALSE(std::filesystem::exists(p("a.sqlite")));
+}

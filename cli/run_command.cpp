@@ -1,0 +1,156 @@
+// frameplan run --scene S [--frames N] [--warmup N] [--platform osmesa|egl] [--png F]
+//               [--no-pass-times] [--check-gl] [--json]
+// Renders a scene spec headless (render/run.h) and prints the median and MAD frame time,
+// FPS, per-pass times and work counters; --png writes the last frame.
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "command.h"
+#include "frameplan/render/image.h"
+#include "frameplan/render/platform.h"
+#include "frameplan/render/run.h"
+#include "frameplan/scene/scene_json.h"
+
+namespace frameplan::cli {
+namespace {
+
+struct RunCommandOptions {
+  std::string scene;
+  int frames = 60;
+  int warmup = 5;
+  std::string platform = "osmesa";
+  std::string png;
+  bool json = false;
+  bool no_pass_times = false;
+  bool check_gl = false;
+};
+
+nlohmann::json statistic_json(const render::Statistic& s) {
+  return {{"median", s.median}, {"mad", s.mad}};
+}
+
+nlohmann::json counters_json(const render::FrameCounters& c) {
+  return {{"draw_calls", c.draw_calls},
+          {"triangles", c.triangles},
+          {"fragments", c.fragments},
+          {"fragments_ambient", c.fragments_ambient},
+          {"fragments_lighting", c.fragments_lighting},
+          {"silhouette_edges", c.silhouette_edges},
+          {"shadow_volume_triangles", c.shadow_volume_triangles},
+          {"shadow_draw_calls", c.shadow_draw_calls}};
+}
+
+// Writes beside the target and renames, so a failed write leaves nothing half-written.
+void write_png_atomically(const render::Image& image, const std::string& path) {
+  const std::string partial = path + ".partial";
+  try {
+    render::write_png(image, partial);
+    std::filesystem::rename(partial, path);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
+  }
+}
+
+std::string ms(double value) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3) << value << " ms";
+  return out.str();
+}
+
+int run_render(const RunCommandOptions& opt) {
+  const scene::SceneSpec spec = scene::load_scene_file(opt.scene);
+  render::RunOptions options;
+  options.platform = *render::parse_platform(opt.platform);  // CLI11 checked the name
+  options.frames = opt.frames;
+  options.warmup = opt.warmup;
+  options.time_passes = !opt.no_pass_times;
+  options.check_errors = opt.check_gl;
+  options.keep_image = !opt.png.empty();
+  const render::RunSummary s = render::run_scene(spec, options);
+  if (!opt.png.empty()) write_png_atomically(s.image, opt.png);
+  const char* threads = std::getenv("LP_NUM_THREADS");
+
+  if (opt.json) {
+    nlohmann::json out = {
+        {"scene", opt.scene},
+        {"platform", s.platform},
+        {"gl_renderer", s.gl_renderer},
+        {"gl_version", s.gl_version},
+        {"lp_num_threads", threads != nullptr ? nlohmann::json(threads) : nlohmann::json(nullptr)},
+        {"resolution", {s.width, s.height}},
+        {"mesh", s.mesh},
+        {"mesh_triangles", s.mesh_triangles},
+        {"objects", s.objects},
+        {"lights", s.lights},
+        {"shadow_technique", "none"},
+        {"frames", s.frames},
+        {"warmup", s.warmup},
+        {"pass_timing", s.time_passes},
+        {"frame_ms", statistic_json(s.frame_ms)},
+        {"fps", s.fps},
+        {"passes",
+         {{"ambient_ms", statistic_json(s.ambient_ms)},
+          {"shadow_ms", statistic_json(s.shadow_ms)},
+          {"lighting_ms", statistic_json(s.lighting_ms)}}},
+        {"counters", counters_json(s.counters)},
+        {"frame_times_ms", s.frame_times_ms},
+        {"png", opt.png.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt.png)}};
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << opt.scene << ": " << s.width << "x" << s.height << ", " << s.mesh << " ("
+            << s.mesh_triangles << " triangles) x " << s.objects << ", " << s.lights
+            << " light(s), no shadow technique\n"
+            << "  platform   " << s.platform << " (" << s.gl_renderer << ", " << s.gl_version
+            << ", LP_NUM_THREADS=" << (threads != nullptr ? threads : "unset") << ")\n"
+            << "  frames     " << s.frames << " timed after " << s.warmup << " warm-up\n"
+            << "  frame      median " << ms(s.frame_ms.median) << ", MAD " << ms(s.frame_ms.mad)
+            << ", " << std::fixed << std::setprecision(1) << s.fps << " FPS\n";
+  if (s.time_passes) {
+    std::cout << "  ambient    median " << ms(s.ambient_ms.median) << ", MAD "
+              << ms(s.ambient_ms.mad) << "\n"
+              << "  shadow     median " << ms(s.shadow_ms.median) << ", MAD "
+              << ms(s.shadow_ms.mad) << "\n"
+              << "  lighting   median " << ms(s.lighting_ms.median) << ", MAD "
+              << ms(s.lighting_ms.mad) << "\n";
+  }
+  const render::FrameCounters& c = s.counters;
+  std::cout << "  counters   " << c.draw_calls << " draw calls, " << c.triangles
+            << " triangles, " << c.fragments << " fragments (" << c.fragments_ambient
+            << " ambient, " << c.fragments_lighting << " lighting)\n";
+  if (!opt.png.empty()) std::cout << "  png        " << opt.png << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Action& action) {
+  auto opt = std::make_shared<RunCommandOptions>();
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Render a scene headless (OpenGL 4.5 via OSMesa or EGL) and print its frame time, "
+      "per-pass times and work counters");
+  run->add_option("--scene", opt->scene, "Scene spec JSON file")->required();
+  run->add_option("--frames", opt->frames, "Timed frames (default 60)")
+      ->check(CLI::Range(1, 1000000));
+  run->add_option("--warmup", opt->warmup, "Warm-up frames, rendered and dropped (default 5)")
+      ->check(CLI::Range(0, 1000000));
+  run->add_option("--platform", opt->platform, "GL platform: osmesa (default) or egl")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
+  run->add_option("--png", opt->png, "Write the last frame as a PNG file");
+  run->add_flag("--no-pass-times", opt->no_pass_times,
+                "Time whole frames only (no glFinish between passes)");
+  run->add_flag("--check-gl", opt->check_gl, "Check for GL errors after every pass");
+  run->add_flag("--json", opt->json, "Print one JSON document on stdout");
+  run->callback([opt, &action] { action = [opt] { return run_render(*opt); }; });
+}
+
+}  // namespace frameplan::cli
