@@ -37,6 +37,7 @@ include(FrameplanDeps)
 
 add_subdirectory(model/scene)
 include(measure/frameplan_measure.cmake)
+add_subdirectory(model)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy/CMakeLists.txt" AND NOT "fuzzy" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
   add_subdirectory(fuzzy)
 endif()

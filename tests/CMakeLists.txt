@@ -2,6 +2,7 @@
 add_subdirectory(scene)
 add_subdirectory(cli)
 add_subdirectory(measure)
+add_subdirectory(model)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy/CMakeLists.txt" AND NOT "fuzzy" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
   add_subdirectory(fuzzy)
 endif()

@@ -50,7 +50,8 @@ TEST(Features, FactsUseKnowledgeBaseNames) {
   EXPECT_EQ(facts.at("caster_distance"), 12.5);
   EXPECT_EQ(facts.at("objects"), 4);
   EXPECT_EQ(facts.at("polygons"), 4 * 599);
-  EXPECT_EQ(facts.at("particles"), 1500);
+  EXPECT_EQ(facts.at("particle_count"), 1500);
+  EXPECT_EQ(facts.count("particles"), 0u);
   EXPECT_EQ(facts.at("pixels"), 640 * 480);
 }
 

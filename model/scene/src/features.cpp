@@ -42,7 +42,7 @@ std::map<std::string, double> Features::facts() const {
       {"light_nature", dynamic_lights > 0 ? 1.0 : 0.0},
       {"caster_distance", caster_distance},
       {"objects", objects},
-      {"particles", particles},
+      {"particle_count", particles},
       {"polygons", static_cast<double>(polygons)},
       {"pixels", static_cast<double>(pixels)},
   };

@@ -36,7 +36,8 @@ struct Features {
   std::vector<ActiveSubsystem> active;  // in catalog order; subsystems not called for are absent
 
   // Scene facts by name: lights, static_lights, dynamic_lights, light_nature (1 when any
-  // light is dynamic), caster_distance, objects, particles, polygons, pixels.
+  // light is dynamic), caster_distance, objects, particle_count (not `particles`: a knowledge
+  // base's output for the particle subsystem already has that name), polygons, pixels.
   std::map<std::string, double> facts() const;
 };
 

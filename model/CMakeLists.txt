@@ -1,0 +1,18 @@
+# frameplan_model: cost-model forms, fitting (Ceres), cross-validation, prediction with
+# intervals, capacity planning. Ceres stays inside src/ (DESIGN.md, module table).
+find_package(Ceres QUIET)
+if(NOT Ceres_FOUND)
+  frameplan_missing("Ceres Solver" "libceres-dev")
+endif()
+find_package(Eigen3 QUIET NO_MODULE)
+if(NOT Eigen3_FOUND)
+  frameplan_missing("Eigen" "libeigen3-dev")
+endif()
+add_library(frameplan_model
+  src/basis.cpp
+  src/fit.cpp
+  src/student_t.cpp)
+target_include_directories(frameplan_model PUBLIC include)
+target_link_libraries(frameplan_model
+  PUBLIC frameplan_scene
+  PRIVATE Ceres::ceres Eigen3::Eigen frameplan_options)

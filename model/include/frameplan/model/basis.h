@@ -1,0 +1,64 @@
+// The inputs of a cost model and the basis terms its frame time is built from.
+//
+// A cost model predicts a variant's frame-time cost in milliseconds as a non-negative
+// combination of basis terms, sum_j theta_j * b_j(x), theta_j >= 0 (DESIGN.md decision
+// 6). Each basis term is a product of powers of scene features ("lights*pixels",
+// "objects^2", "1"), chosen from first principles per algorithm (model_forms.h says which
+// and why). Because every feature is non-negative and every theta is, a prediction can
+// never be negative.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace frameplan::model {
+
+enum class Feature : std::uint8_t {
+  kLights,
+  kStaticLights,
+  kDynamicLights,
+  kPolygons,
+  kObjects,
+  kParticles,
+  kPixels,
+};
+inline constexpr int kFeatureCount = 7;
+
+const char* feature_name(Feature f);
+
+// One measured (or queried) point: the features and, for measurements, the frame time.
+struct Observation {
+  std::array<double, kFeatureCount> features{};
+  double frame_ms = 0;  // the measured median
+  double sigma_ms = 0;  // its standard error (0: unknown)
+  std::string group;    // for grouped cross-validation, e.g. "lights=8" or "mesh=car"
+
+  double& operator[](Feature f) { return features[static_cast<int>(f)]; }
+  double operator[](Feature f) const { return features[static_cast<int>(f)]; }
+};
+
+struct Factor {
+  Feature feature;
+  int exponent = 1;
+};
+
+struct BasisTerm {
+  std::string name;  // "1", "lights*pixels", "objects^2": derived from the factors
+  std::vector<Factor> factors;
+  double evaluate(const Observation& x) const;
+};
+
+// Parses "1", "lights", "lights*pixels", "objects^2", "dynamic_lights*polygons". Throws
+// std::invalid_argument naming the text and what was expected.
+BasisTerm parse_basis_term(const std::string& text);
+
+// A candidate model: the basis terms of one variant's cost.
+struct ModelForm {
+  std::string name;  // e.g. "volumes: silhouettes + fill"
+  std::vector<BasisTerm> terms;
+  std::string rationale;  // why these terms, from the algorithm
+};
+
+}  // namespace frameplan::model

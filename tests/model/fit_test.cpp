@@ -1,0 +1,260 @@
+#include "frameplan/model/fit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace frameplan::model {
+namespace {
+
+ModelForm form_of(std::initializer_list<const char*> terms) {
+  ModelForm f;
+  f.name = "test";
+  for (const char* t : terms) f.terms.push_back(parse_basis_term(t));
+  return f;
+}
+
+Observation obs(double lights, double pixels, double ms, double polygons = 0) {
+  Observation o;
+  o[Feature::kLights] = lights;
+  o[Feature::kDynamicLights] = lights;
+  o[Feature::kPixels] = pixels;
+  o[Feature::kPolygons] = polygons;
+  o.frame_ms = ms;
+  return o;
+}
+
+double theta_of(const FitResult& r, const std::string& name) {
+  for (std::size_t k = 0; k < r.terms.size(); ++k) {
+    if (r.terms[k].name == name) return r.theta[k];
+  }
+  return -1;
+}
+
+bool has_note(const FitResult& r, const std::string& fragment) {
+  for (const auto& n : r.notes) {
+    if (n.find(fragment) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// Stencil-volume-like truth: 0.8 ms base + 0.05 ms per light + 4e-8 ms per light-pixel.
+std::vector<Observation> volumes_truth() {
+  std::vector<Observation> rows;
+  for (int l = 1; l <= 16; ++l) {
+    for (double px : {640.0 * 360, 1280.0 * 720, 1920.0 * 1080}) {
+      rows.push_back(obs(l, px, 0.8 + 0.05 * l + 4e-8 * l * px));
+    }
+  }
+  return rows;
+}
+
+TEST(BasisTerm, ParsesProductsAndPowers) {
+  const BasisTerm t = parse_basis_term("lights*pixels");
+  ASSERT_EQ(t.factors.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.evaluate(obs(3, 10, 0)), 30);
+  EXPECT_DOUBLE_EQ(parse_basis_term("lights^2").evaluate(obs(3, 0, 0)), 9);
+  EXPECT_DOUBLE_EQ(parse_basis_term("1").evaluate(obs(3, 0, 0)), 1);
+  EXPECT_THROW(parse_basis_term("lamps"), std::invalid_argument);
+  EXPECT_THROW(parse_basis_term("lights^0"), std::invalid_argument);
+}
+
+TEST(Fit, RecoversExactCoefficients) {
+  const auto rows = volumes_truth();
+  const FitResult r = fit(form_of({"1", "lights", "lights*pixels"}), rows);
+  ASSERT_EQ(r.status, FitResult::Status::kOk) << r.brief();
+  EXPECT_NEAR(theta_of(r, "1"), 0.8, 0.8 * 1e-6);
+  EXPECT_NEAR(theta_of(r, "lights"), 0.05, 0.05 * 1e-6);
+  EXPECT_NEAR(theta_of(r, "lights*pixels"), 4e-8, 4e-8 * 1e-6);
+  const Prediction p = predict(r, obs(10, 1000.0 * 1000, 0));
+  EXPECT_NEAR(p.frame_ms, 0.8 + 0.5 + 0.4, 1e-6);
+  EXPECT_LE(p.low_ms, p.frame_ms);
+  EXPECT_GE(p.high_ms, p.frame_ms);
+}
+
+TEST(Fit, CoefficientsStayNonNegative) {
+  // Truth has a negative slope; the fit must not go below zero and must not predict < 0.
+  std::vector<Observation> rows;
+  for (int l = 1; l <= 10; ++l) rows.push_back(obs(l, 1, 5.0 - 0.3 * l));
+  const FitResult r = fit(form_of({"1", "lights"}), rows);
+  ASSERT_TRUE(r.usable());
+  for (double t : r.theta) EXPECT_GE(t, 0);
+  EXPECT_GE(predict(r, obs(100, 1, 0)).frame_ms, 0);
+}
+
+TEST(FitHardCases, CollinearTermsAreDroppedAndNamed) {
+  // lights and dynamic_lights are the same column here.
+  const auto rows = volumes_truth();
+  const FitResult r = fit(form_of({"1", "lights", "dynamic_lights", "lights*pixels"}), rows);
+  ASSERT_EQ(r.status, FitResult::Status::kReduced) << r.brief();
+  EXPECT_EQ(r.terms.size(), 3u);
+  EXPECT_TRUE(has_note(r, "linearly dependent")) << r.brief();
+  EXPECT_NEAR(predict(r, obs(10, 1e6, 0)).frame_ms, 1.7, 1e-6);
+}
+
+TEST(FitHardCases, OnePointOnly) {
+  const std::vector<Observation> rows = {obs(4, 1e6, 2.5)};
+  const FitResult r = fit(form_of({"1", "lights", "lights*pixels"}), rows);
+  ASSERT_TRUE(r.usable()) << r.brief();
+  EXPECT_EQ(r.terms.size(), 1u);
+  EXPECT_TRUE(has_note(r, "fewer rows")) << r.brief();
+  EXPECT_TRUE(has_note(r, "no degrees of freedom")) << r.brief();
+  const Prediction p = predict(r, rows[0]);
+  EXPECT_NEAR(p.frame_ms, 2.5, 2.5 * 1e-9);
+  EXPECT_TRUE(std::isfinite(p.low_ms) && std::isfinite(p.high_ms));
+  EXPECT_LT(p.low_ms, 2.5);
+  EXPECT_GT(p.high_ms, 2.5);
+}
+
+TEST(FitHardCases, ZeroAndNegativeTimesAreDropped) {
+  auto rows = volumes_truth();
+  rows.push_back(obs(3, 1e6, 0));
+  rows.push_back(obs(3, 1e6, -1));
+  const FitResult r = fit(form_of({"1", "lights", "lights*pixels"}), rows);
+  EXPECT_EQ(r.rows_used, 48);
+  EXPECT_TRUE(has_note(r, "2 rows with zero or negative time dropped")) << r.brief();
+  EXPECT_NEAR(theta_of(r, "lights"), 0.05, 1e-7);
+}
+
+TEST(FitHardCases, NanRowsAreDropped) {
+  auto rows = volumes_truth();
+  rows.push_back(obs(3, NAN, 1));
+  rows.push_back(obs(3, 1e6, NAN));
+  rows.push_back(obs(INFINITY, 1e6, 1));
+  const FitResult r = fit(form_of({"1", "lights", "lights*pixels"}), rows);
+  EXPECT_EQ(r.rows_used, 48);
+  EXPECT_TRUE(has_note(r, "3 rows with NaN")) << r.brief();
+  for (double t : r.theta) EXPECT_TRUE(std::isfinite(t));
+}
+
+TEST(FitHardCases, TenOrdersOfMagnitudeBetweenTerms) {
+  // 1 ms constant beside particles*pixels ~ 1e13 with a 1e-13 coefficient.
+  std::vector<Observation> rows;
+  for (double particles : {1e5, 3e5, 1e6}) {
+    for (double px : {1e6, 4e6, 1e7}) {
+      Observation o;
+      o[Feature::kParticles] = particles;
+      o[Feature::kPixels] = px;
+      o.frame_ms = 1.0 + 1e-13 * particles * px;
+      rows.push_back(o);
+    }
+  }
+  const FitResult r = fit(form_of({"1", "particles*pixels"}), rows);
+  ASSERT_EQ(r.status, FitResult::Status::kOk) << r.brief();
+  EXPECT_NEAR(theta_of(r, "1"), 1.0, 1e-6);
+  EXPECT_NEAR(theta_of(r, "particles*pixels"), 1e-13, 1e-19);
+}
+
+TEST(FitHardCases, ConstantTermBesideInterceptIsDropped) {
+  // Every row has 8 lights: "lights" is constant, so it cannot be told from "1".
+  std::vector<Observation> rows;
+  for (double px : {1e5, 5e5, 1e6, 2e6}) rows.push_back(obs(8, px, 1 + 1e-6 * px));
+  const FitResult r = fit(form_of({"1", "lights", "pixels"}), rows);
+  EXPECT_EQ(r.status, FitResult::Status::kReduced);
+  EXPECT_EQ(r.terms.size(), 2u);
+  EXPECT_NEAR(predict(r, obs(8, 3e6, 0)).frame_ms, 4.0, 1e-6);
+}
+
+TEST(FitHardCases, AllZeroTermIsDropped) {
+  const auto rows = volumes_truth();  // polygons are 0 throughout
+  const FitResult r = fit(form_of({"1", "lights", "lights*pixels", "polygons"}), rows);
+  EXPECT_TRUE(has_note(r, "'polygons' dropped: zero on every row")) << r.brief();
+}
+
+TEST(FitHardCases, NoRowsIsRefusedWithoutNaN) {
+  const FitResult r = fit(form_of({"1"}), std::vector<Observation>{obs(1, 1, NAN)});
+  EXPECT_EQ(r.status, FitResult::Status::kRefused);
+  EXPECT_TRUE(has_note(r, "refused")) << r.brief();
+  const Prediction p = predict(r, obs(1, 1, 0));
+  EXPECT_EQ(p.frame_ms, 0);
+  EXPECT_FALSE(std::isnan(p.low_ms) || std::isnan(p.high_ms));
+}
+
+TEST(Fit, HuberResistsAnOutlier) {
+  auto rows = volumes_truth();
+  rows[10].frame_ms *= 10;  // one wild repetition
+  const FitResult robust = fit(form_of({"1", "lights", "lights*pixels"}), rows);
+  FitOptions squared;
+  squared.loss = FitOptions::Loss::kSquared;
+  const FitResult plain = fit(form_of({"1", "lights", "lights*pixels"}), rows, squared);
+  const auto clean = volumes_truth();
+  double worst_robust = 0, worst_plain = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    if (i == 10) continue;
+    const double y = clean[i].frame_ms;
+    worst_robust = std::max(worst_robust, std::fabs(predict(robust, clean[i]).frame_ms - y) / y);
+    worst_plain = std::max(worst_plain, std::fabs(predict(plain, clean[i]).frame_ms - y) / y);
+  }
+  EXPECT_LT(worst_robust, 0.02);
+  EXPECT_GT(worst_plain, worst_robust);
+}
+
+TEST(Fit, CovarianceMatchesTheNormalEquations) {
+  // With squared loss, Cov = s^2 (A^T A)^-1 in scaled units; check the unscaled variance
+  // of a one-term model analytically: y = theta x, weights 1/(f y).
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0, 0.03);
+  std::vector<Observation> rows;
+  for (int l = 1; l <= 20; ++l) rows.push_back(obs(l, 0, 0.5 * l * (1 + noise(rng))));
+  FitOptions o;
+  o.loss = FitOptions::Loss::kSquared;
+  const FitResult r = fit(form_of({"lights"}), rows, o);
+  ASSERT_EQ(r.terms.size(), 1u);
+  double ata = 0, rss = 0;
+  for (const auto& row : rows) {
+    const double s = o.relative_floor * row.frame_ms;
+    const double a = row[Feature::kLights] / s;
+    ata += a * a;
+    const double res = (r.theta[0] * row[Feature::kLights] - row.frame_ms) / s;
+    rss += res * res;
+  }
+  const double expected = (rss / 19) / ata;
+  EXPECT_NEAR(r.covariance[0], expected, expected * 1e-6);
+}
+
+TEST(Fit, NinetyPercentIntervalsAreCalibrated) {
+  // 5% multiplicative noise. A single training set's residual scale is itself an estimate
+  // (about +-9% at 60 rows), so one set's coverage wanders; averaged over 100 training
+  // sets of 60 rows with 100 held-out draws each, the share inside the 90% interval must
+  // lie in [0.87, 0.93] (the binomial spread of 10000 draws is 0.003).
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0, 0.05);
+  std::uniform_int_distribution<int> lights(1, 16);
+  const double pixels[] = {0.5e6, 1e6, 2e6};
+  std::uniform_int_distribution<int> pick(0, 2);
+  auto draw = [&](int l, double px) {
+    return obs(l, px, (0.8 + 0.05 * l + 4e-8 * l * px) * (1 + noise(rng)));
+  };
+  int inside = 0, total = 0;
+  for (int set = 0; set < 100; ++set) {
+    std::vector<Observation> train;
+    for (int l = 1; l <= 15; ++l) {
+      for (double px : pixels) train.push_back(draw(l, px));
+      train.push_back(draw(l, pixels[pick(rng)]));
+    }
+    const FitResult r = fit(form_of({"1", "lights", "lights*pixels"}), train);
+    ASSERT_EQ(r.status, FitResult::Status::kOk) << r.brief();
+    for (int t = 0; t < 100; ++t) {
+      const Observation o = draw(lights(rng), pixels[pick(rng)]);
+      const Prediction p = predict(r, o);
+      inside += (p.low_ms <= o.frame_ms && o.frame_ms <= p.high_ms) ? 1 : 0;
+      ++total;
+    }
+  }
+  const double coverage = inside / static_cast<double>(total);
+  EXPECT_GE(coverage, 0.87);
+  EXPECT_LE(coverage, 0.93);
+}
+
+TEST(StudentT, KnownQuantiles) {
+  // Two-sided 95%: t(1) = 12.7062, t(10) = 2.2281; 90%: t(5) = 2.0150; large dof -> 1.96.
+  EXPECT_NEAR(student_t_quantile(0.95, 1), 12.7062, 1e-4);
+  EXPECT_NEAR(student_t_quantile(0.95, 10), 2.2281, 1e-4);
+  EXPECT_NEAR(student_t_quantile(0.90, 5), 2.0150, 1e-4);
+  EXPECT_NEAR(student_t_quantile(0.95, 100000), 1.95997, 1e-4);
+  EXPECT_NEAR(student_t_quantile(0.95, 0), 1.95996, 1e-4);
+}
+
+}  // namespace
+}  // namespace frameplan::model
