@@ -10,6 +10,7 @@ if(NOT Eigen3_FOUND)
 endif()
 add_library(frameplan_model
   src/basis.cpp
+  src/cross_validation.cpp
   src/fit.cpp
   src/student_t.cpp)
 target_include_directories(frameplan_model PUBLIC include)

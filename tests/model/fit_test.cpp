@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include "frameplan/model/cross_validation.h"
+
 namespace frameplan::model {
 namespace {
 
@@ -254,6 +256,54 @@ TEST(StudentT, KnownQuantiles) {
   EXPECT_NEAR(student_t_quantile(0.90, 5), 2.0150, 1e-4);
   EXPECT_NEAR(student_t_quantile(0.95, 100000), 1.95997, 1e-4);
   EXPECT_NEAR(student_t_quantile(0.95, 0), 1.95996, 1e-4);
+}
+
+}  // namespace
+}  // namespace frameplan::model
+
+namespace frameplan::model {
+namespace {
+
+TEST(CrossValidation, HoldsOutWholeGroupsAndPicksTheTrueForm) {
+  // Truth: per-light fill (lights*pixels) plus a base. A form without the fill term must
+  // lose on held-out light counts; the over-complete form must not win on ties.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0, 0.01);
+  std::vector<Observation> rows;
+  for (int l = 1; l <= 16; ++l) {
+    for (double px : {0.25e6, 1e6, 2e6}) {
+      Observation o;
+      o[Feature::kLights] = l;
+      o[Feature::kPixels] = px;
+      o.frame_ms = (0.5 + 3e-8 * l * px) * (1 + noise(rng));
+      o.group = "lights=" + std::to_string(l);
+      rows.push_back(o);
+    }
+  }
+  std::vector<ModelForm> candidates(2);
+  candidates[0].terms = {parse_basis_term("1"), parse_basis_term("lights")};
+  candidates[1].terms = {parse_basis_term("1"), parse_basis_term("lights*pixels")};
+  const FormChoice choice = choose_form(candidates, rows);
+  ASSERT_EQ(choice.index, 1);
+  const CvResult& cv = choice.results[1];
+  EXPECT_EQ(cv.folds, 16);
+  EXPECT_EQ(cv.predictions, 48);
+  EXPECT_LT(cv.median_abs_rel_error, 0.02);
+  EXPECT_GT(choice.results[0].median_abs_rel_error, 0.1);
+}
+
+TEST(CrossValidation, OneGroupHasNothingToHoldOut) {
+  std::vector<Observation> rows(3);
+  for (int i = 0; i < 3; ++i) {
+    rows[i][Feature::kLights] = i + 1;
+    rows[i].frame_ms = i + 1;
+    rows[i].group = "all";
+  }
+  ModelForm f;
+  f.terms = {parse_basis_term("lights")};
+  EXPECT_EQ(cross_validate(f, rows).folds, 0);
+  std::vector<ModelForm> forms = {f};
+  EXPECT_EQ(choose_form(forms, rows).index, -1);
 }
 
 }  // namespace

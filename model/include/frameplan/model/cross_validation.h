@@ -1,0 +1,41 @@
+// Choosing a model form by grouped cross-validation.
+//
+// Rows are held out a whole group at a time (a light count, a mesh: Observation::group),
+// never row by row, because a cost model is used to predict configurations it has not
+// seen, and neighbouring rows of one configuration share most of their error. Each group
+// is predicted by a fit to all the others; the errors and interval coverage of those
+// predictions are what a form is judged by.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "frameplan/model/fit.h"
+
+namespace frameplan::model {
+
+struct CvResult {
+  int folds = 0;                    // groups held out
+  int predictions = 0;              // held-out rows predicted
+  double median_abs_rel_error = 0;  // |predicted - measured| / measured
+  double p95_abs_rel_error = 0;
+  double coverage90 = 0;               // share of held-out rows inside their 90% interval
+  std::vector<double> abs_rel_errors;  // one per held-out row, in row order of use
+};
+
+// Leave-one-group-out. With fewer than two groups there is nothing to hold out: folds 0.
+CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows,
+                        const FitOptions& options = {});
+
+struct FormChoice {
+  int index = -1;                 // into the candidates; -1 when none could be fitted
+  std::vector<CvResult> results;  // one per candidate
+};
+
+// The candidate with the lowest median held-out error (ties: fewer terms, then the
+// earlier candidate).
+FormChoice choose_form(std::span<const ModelForm> candidates, std::span<const Observation> rows,
+                       const FitOptions& options = {});
+
+}  // namespace frameplan::model
