@@ -9,7 +9,9 @@ add_library(frameplan_measure
   ${CMAKE_CURRENT_LIST_DIR}/src/stats.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/perf_db.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/perf_csv.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/benchmark_import.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/src/benchmark_import.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sweep.cpp)
 target_include_directories(frameplan_measure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(frameplan_measure
+  PUBLIC frameplan_scene
   PRIVATE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json frameplan_options)

@@ -1,6 +1,8 @@
 add_executable(frameplan_measure_tests
   stats_test.cpp
-  perf_db_test.cpp)
+  perf_db_test.cpp
+  sweep_test.cpp)
 target_link_libraries(frameplan_measure_tests PRIVATE
   frameplan_measure GTest::gtest_main nlohmann_json::nlohmann_json frameplan_options)
 gtest_discover_tests(frameplan_measure_tests DISCOVERY_TIMEOUT 60)
+target_compile_definitions(frameplan_measure_tests PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

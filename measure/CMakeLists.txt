@@ -1,0 +1,8 @@
+# Google Benchmark binaries (FRAMEPLAN_BUILD_BENCHMARKS). Peers run in the same binary and
+# the same run as ours, so ratios hold on a noisy machine.
+
+# frameplan's Mamdani engine against fuzzylite 6 on the same FCL (thesis 5.2 selector).
+add_executable(frameplan_fuzzy_benchmark benchmarks/fuzzy_benchmark.cpp)
+target_link_libraries(frameplan_fuzzy_benchmark PRIVATE
+  benchmark::benchmark frameplan_fuzzy PkgConfig::FUZZYLITE frameplan_options)
+target_compile_definitions(frameplan_fuzzy_benchmark PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
