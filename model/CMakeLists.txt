@@ -12,8 +12,11 @@ add_library(frameplan_model
   src/basis.cpp
   src/cross_validation.cpp
   src/fit.cpp
+  src/model_forms.cpp
+  src/composition.cpp
+  src/models_file.cpp
   src/student_t.cpp)
 target_include_directories(frameplan_model PUBLIC include)
 target_link_libraries(frameplan_model
-  PUBLIC frameplan_scene
-  PRIVATE Ceres::ceres Eigen3::Eigen frameplan_options)
+  PUBLIC frameplan_scene frameplan_measure
+  PRIVATE Ceres::ceres Eigen3::Eigen nlohmann_json::nlohmann_json frameplan_options)

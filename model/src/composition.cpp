@@ -1,0 +1,196 @@
+#include "frameplan/model/composition.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "frameplan/scene/catalog.h"
+#include "frameplan/scene/features.h"
+
+namespace frameplan::model {
+namespace {
+
+Observation observation_of_spec(const scene::SceneSpec& spec) {
+  const scene::Features f = scene::features(spec);
+  Observation o;
+  o[Feature::kLights] = f.lights;
+  o[Feature::kDynamicLights] = f.dynamic_lights;
+  o[Feature::kStaticLights] = f.static_lights;
+  o[Feature::kPolygons] = static_cast<double>(f.polygons);
+  o[Feature::kObjects] = f.objects;
+  o[Feature::kParticles] = f.particles;
+  o[Feature::kPixels] = static_cast<double>(f.pixels);
+  return o;
+}
+
+// Highest first, among the subsystem's variants that have a model.
+std::vector<std::string> modelled_variants(const ModelsFile& models, scene::Subsystem s) {
+  std::vector<std::pair<int, std::string>> ranked;
+  for (std::string_view id : scene::variant_ids(s)) {
+    const std::string full = scene::qualified_name(s, id);
+    if (models.variants.count(full) != 0 && models.variants.at(full).fit.usable()) {
+      ranked.push_back({*scene::quality_rank(s, id), std::string(id)});
+    }
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<std::string> out;
+  for (auto& r : ranked) out.push_back(r.second);
+  return out;
+}
+
+}  // namespace
+
+std::string Scaling::validate() const {
+  if (!(gpu_speed > 0) || !std::isfinite(gpu_speed)) return "--gpu-speed must be positive";
+  if (!(cpu_speed > 0) || !std::isfinite(cpu_speed)) return "--cpu-speed must be positive";
+  return "";
+}
+
+bool is_cpu_side(const std::string& variant) {
+  return variant.rfind("physics.cpu.", 0) == 0 || variant.rfind("particles.cpu.", 0) == 0 ||
+         variant == "reflection.medium";
+}
+
+FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& spec,
+                              const std::map<scene::Subsystem, std::string>& chosen,
+                              Composition composition, const Scaling& scaling) {
+  FramePrediction out;
+  const Observation x = observation_of_spec(spec);
+  std::vector<std::string> variants = {"frame.base"};
+  for (const auto& [s, choice] : spec.effects) {
+    auto it = chosen.find(s);
+    std::string id = it != chosen.end() ? it->second : (choice.automatic ? "" : choice.variant);
+    if (id.empty()) continue;  // auto without a choice: not counted
+    variants.push_back(scene::qualified_name(s, id));
+  }
+  double gpu = 0, cpu = 0, var_gpu = 0, var_cpu = 0;
+  for (const std::string& v : variants) {
+    PartPrediction part;
+    part.variant = v;
+    part.cpu_side = is_cpu_side(v);
+    auto it = models.variants.find(v);
+    if (it == models.variants.end() || !it->second.fit.usable()) {
+      out.unmodelled.push_back(v);
+      out.parts.push_back(part);
+      continue;
+    }
+    part.modelled = true;
+    Prediction p = predict(it->second.fit, x);
+    const double speed = part.cpu_side ? scaling.cpu_speed : scaling.gpu_speed;
+    p.frame_ms /= speed;
+    p.low_ms /= speed;
+    p.high_ms /= speed;
+    part.cost = p;
+    const double half = 0.5 * (p.high_ms - p.low_ms);
+    (part.cpu_side ? cpu : gpu) += p.frame_ms;
+    (part.cpu_side ? var_cpu : var_gpu) += half * half;
+    out.parts.push_back(part);
+  }
+  if (composition == Composition::kSum) {
+    out.frame_ms = gpu + cpu;
+    const double half = std::sqrt(var_gpu + var_cpu);
+    out.low_ms = std::max(0.0, out.frame_ms - half);
+    out.high_ms = out.frame_ms + half;
+  } else {
+    const bool gpu_bound = gpu >= cpu;
+    out.frame_ms = std::max(gpu, cpu);
+    const double half = std::sqrt(gpu_bound ? var_gpu : var_cpu);
+    out.low_ms = std::max(0.0, out.frame_ms - half);
+    out.high_ms = out.frame_ms + half;
+  }
+  out.fps = out.frame_ms > 0 ? 1000.0 / out.frame_ms : 0;
+  return out;
+}
+
+Plan plan_frame(const ModelsFile& models, const scene::SceneSpec& spec, double target_fps,
+                Composition composition, const Scaling& scaling) {
+  Plan plan;
+  plan.target_fps = target_fps;
+  plan.budget_ms = 1000.0 / target_fps;
+  std::map<scene::Subsystem, std::string> chosen;
+  // Start every auto subsystem at its lowest modelled variant.
+  for (const auto& [s, choice] : spec.effects) {
+    if (!choice.automatic) continue;
+    const auto options = modelled_variants(models, s);
+    if (!options.empty()) chosen[s] = options.back();
+  }
+  for (const auto& [s, choice] : spec.effects) {
+    SubsystemPlan sp{s, choice.variant, false, !choice.automatic};
+    if (choice.automatic) {
+      const auto options = modelled_variants(models, s);
+      for (const std::string& v : options) {  // highest first
+        std::map<scene::Subsystem, std::string> trial = chosen;
+        trial[s] = v;
+        if (predict_frame(models, spec, trial, composition, scaling).frame_ms <= plan.budget_ms) {
+          sp.variant = v;
+          sp.fits = true;
+          break;
+        }
+      }
+      if (!sp.fits && !options.empty()) sp.variant = options.back();
+      if (!sp.variant.empty()) chosen[s] = sp.variant;
+    }
+    plan.subsystems.push_back(sp);
+  }
+  plan.frame = predict_frame(models, spec, chosen, composition, scaling);
+
+  // Capacity under each modelled variant of each subsystem the spec calls for (the others
+  // as planned): the most lights, objects and particles that still fit. Every cost grows
+  // with these counts (non-negative terms), so doubling then bisection finds the largest.
+  const bool static_only = spec.dynamic_lights == 0 && spec.static_lights > 0;
+  auto largest = [&](const std::map<scene::Subsystem, std::string>& variants, auto set_count,
+                     long long cap) -> long long {
+    auto fits = [&](long long n) {
+      scene::SceneSpec trial = spec;
+      set_count(trial, n);
+      return predict_frame(models, trial, variants, composition, scaling).frame_ms <=
+             plan.budget_ms;
+    };
+    if (!fits(0)) return -1;
+    long long lo = 0, hi = 1;
+    while (hi < cap && fits(hi)) {
+      lo = hi;
+      hi = std::min(cap, hi * 2);
+    }
+    if (hi == cap && fits(cap)) return cap;
+    while (hi - lo > 1) {
+      const long long mid = lo + (hi - lo) / 2;
+      (fits(mid) ? lo : hi) = mid;
+    }
+    return lo;
+  };
+  auto add_limits = [&](const std::string& label,
+                        const std::map<scene::Subsystem, std::string>& variants) {
+    plan.limits.push_back({label, "lights",
+                           largest(
+                               variants,
+                               [&](scene::SceneSpec& t, long long n) {
+                                 (static_only ? t.static_lights : t.dynamic_lights) =
+                                     static_cast<int>(n);
+                               },
+                               scene::kMaxLights)});
+    plan.limits.push_back(
+        {label, "objects",
+         largest(
+             variants, [](scene::SceneSpec& t, long long n) { t.objects = static_cast<int>(n); },
+             scene::kMaxObjects)});
+    plan.limits.push_back(
+        {label, "particles",
+         largest(
+             variants, [](scene::SceneSpec& t, long long n) { t.particles = static_cast<int>(n); },
+             scene::kMaxParticles)});
+  };
+  if (spec.effects.empty()) add_limits("frame.base", chosen);
+  for (const auto& [s, choice] : spec.effects) {
+    std::vector<std::string> options =
+        choice.automatic ? modelled_variants(models, s) : std::vector<std::string>{choice.variant};
+    for (const std::string& v : options) {
+      std::map<scene::Subsystem, std::string> variants = chosen;
+      variants[s] = v;
+      add_limits(scene::qualified_name(s, v), variants);
+    }
+  }
+  return plan;
+}
+
+}  // namespace frameplan::model

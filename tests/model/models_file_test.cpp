@@ -1,0 +1,157 @@
+#include "frameplan/model/models_file.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "frameplan/model/composition.h"
+
+namespace frameplan::model {
+namespace {
+
+double base_ms(int lights, double pixels, double polygons) {
+  return 0.5 + 1e-6 * pixels + 2e-8 * lights * pixels + 1e-6 * lights * polygons;
+}
+double shadow_map_ms(int lights, double polygons) {
+  return 0.1 * lights + 1e-5 * lights * polygons;
+}
+
+measure::FlatSummary row(const std::string& variant, int lights, double pixels, int polygons,
+                         double ms) {
+  measure::FlatSummary f;
+  f.machine_key = "m1";
+  f.machine.cpu_model = "test";
+  f.configuration.variant = variant;
+  f.configuration.lights = lights;
+  f.configuration.dynamic_lights = lights;
+  f.configuration.polygons = polygons;
+  f.configuration.objects = 1;
+  f.configuration.pixels = static_cast<std::int64_t>(pixels);
+  f.summary.metric = "frame_ms";
+  f.summary.stats.median = ms;
+  f.summary.stats.count = 30;
+  f.summary.stats.mad = 0.005 * ms;
+  return f;
+}
+
+std::vector<measure::FlatSummary> dataset() {
+  std::vector<measure::FlatSummary> rows;
+  for (int lights : {1, 2, 4, 8, 12, 16}) {
+    for (int polygons : {599, 1628, 4136, 9664}) {
+      for (double pixels : {320.0 * 180, 640.0 * 360}) {
+        const double b = base_ms(lights, pixels, polygons);
+        rows.push_back(row("frame.base", lights, pixels, polygons, b));
+        rows.push_back(row("shadows.shadow_map", lights, pixels, polygons,
+                           b + shadow_map_ms(lights, polygons)));
+      }
+    }
+  }
+  return rows;
+}
+
+TEST(Models, FitsBaseAndIncrementsAndPredictsHeldOutConfigurations) {
+  const ModelsFile m = fit_models(dataset(), "synthetic");
+  ASSERT_EQ(m.variants.count("frame.base"), 1u);
+  ASSERT_EQ(m.variants.count("shadows.shadow_map"), 1u);
+  const VariantModel& sm = m.variants.at("shadows.shadow_map");
+  EXPECT_LT(sm.cv_lights.median_abs_rel_error, 0.01) << sm.fit.brief();
+  EXPECT_LT(sm.cv_meshes.median_abs_rel_error, 0.01) << sm.fit.brief();
+  EXPECT_EQ(sm.cv_lights.folds, 6);
+  EXPECT_EQ(sm.cv_meshes.folds, 4);
+
+  scene::SceneSpec spec;
+  spec.width = 640;
+  spec.height = 360;
+  spec.mesh = "car";
+  spec.dynamic_lights = 6;  // not a measured light count
+  spec.effects[scene::Subsystem::kShadows] = {false, "shadow_map"};
+  const FramePrediction p = predict_frame(m, spec);
+  const double truth = base_ms(6, 640 * 360, 1628) + shadow_map_ms(6, 1628);
+  EXPECT_NEAR(p.frame_ms, truth, truth * 0.01);
+  EXPECT_LE(p.low_ms, p.frame_ms);
+  EXPECT_GE(p.high_ms, p.frame_ms);
+  ASSERT_EQ(p.parts.size(), 2u);
+  EXPECT_TRUE(p.unmodelled.empty());
+}
+
+TEST(Models, FileRoundTrip) {
+  const ModelsFile m = fit_models(dataset(), "synthetic");
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("frameplan_models_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  write_models_file(m, path);
+  const ModelsFile back = read_models_file(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(back.variants.size(), m.variants.size());
+  for (const auto& [name, v] : m.variants) {
+    const VariantModel& b = back.variants.at(name);
+    ASSERT_EQ(b.fit.theta.size(), v.fit.theta.size());
+    for (std::size_t k = 0; k < v.fit.theta.size(); ++k) EXPECT_EQ(b.fit.theta[k], v.fit.theta[k]);
+    EXPECT_EQ(b.fit.covariance, v.fit.covariance);
+    EXPECT_EQ(b.form, v.form);
+  }
+}
+
+TEST(Models, BadModelsFileNamesThePath) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("frameplan_badmodels_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  std::ofstream(path) << R"({"format": "frameplan-models", "machine_key": "m",
+    "variants": {"frame.base": {"form": "x", "status": "ok",
+      "terms": [{"term": "lights", "ms_per_unit": -1}], "covariance": [0],
+      "residual_scale": 1, "degrees_of_freedom": 3, "relative_floor": 0.02}}})";
+  try {
+    read_models_file(path);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("variants.frame.base.terms"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Models, NoBaseRowsIsAClearError) {
+  auto rows = dataset();
+  std::erase_if(rows, [](const auto& r) { return r.configuration.variant == "frame.base"; });
+  EXPECT_THROW(fit_models(rows, "synthetic"), std::invalid_argument);
+}
+
+TEST(Plan, PicksWhatFitsAndFindsCapacity) {
+  const ModelsFile m = fit_models(dataset(), "synthetic");
+  scene::SceneSpec spec;
+  spec.width = 640;
+  spec.height = 360;
+  spec.mesh = "battleship";
+  spec.dynamic_lights = 4;
+  spec.effects[scene::Subsystem::kShadows] = {true, ""};
+  // Budget between the base frame and base + shadow_map: shadow_map does not fit.
+  const double base = base_ms(4, 640 * 360, 9664);
+  const double with = base + shadow_map_ms(4, 9664);
+  const double fps = 1000.0 / (0.5 * (base + with));
+  const Plan p = plan_frame(m, spec, fps);
+  ASSERT_EQ(p.subsystems.size(), 1u);
+  EXPECT_FALSE(p.subsystems[0].fits);
+  // A GPU three times as fast makes it fit.
+  Scaling fast;
+  fast.gpu_speed = 3;
+  const Plan q = plan_frame(m, spec, fps, Composition::kSum, fast);
+  EXPECT_TRUE(q.subsystems[0].fits);
+  EXPECT_EQ(q.subsystems[0].variant, "shadow_map");
+  // Capacity: the largest light count under shadow_map meets the budget, one more does not.
+  long long lights = -2;
+  for (const auto& l : q.limits) {
+    if (l.variant == "shadows.shadow_map" && l.quantity == "lights") lights = l.largest;
+  }
+  ASSERT_GT(lights, 4);
+  std::map<scene::Subsystem, std::string> v = {{scene::Subsystem::kShadows, "shadow_map"}};
+  scene::SceneSpec at = spec;
+  at.dynamic_lights = static_cast<int>(lights);
+  EXPECT_LE(predict_frame(m, at, v, Composition::kSum, fast).frame_ms, q.budget_ms);
+  at.dynamic_lights = static_cast<int>(lights + 1);
+  EXPECT_GT(predict_frame(m, at, v, Composition::kSum, fast).frame_ms, q.budget_ms);
+}
+
+}  // namespace
+}  // namespace frameplan::model
