@@ -36,17 +36,13 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(FrameplanDeps)
 
 add_subdirectory(model/scene)
-include(measure/frameplan_measure.cmake)
-add_subdirectory(model)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy/CMakeLists.txt" AND NOT "fuzzy" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
-  add_subdirectory(fuzzy)
-endif()
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt" AND NOT "render" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
-  add_subdirectory(render)
-endif()
+add_subdirectory(fuzzy)
+add_subdirectory(render)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt" AND NOT "sim" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
   add_subdirectory(sim)
 endif()
+include(measure/frameplan_measure.cmake)
+add_subdirectory(model)
 add_subdirectory(cli)
 
 if(FRAMEPLAN_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/measure/CMakeLists.txt")

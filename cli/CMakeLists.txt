@@ -9,16 +9,18 @@ add_custom_target(frameplan_version
 add_executable(frameplan
   main.cpp
   scene_command.cpp
-  db_command.cpp)
+  db_command.cpp
+  fuzzy_command.cpp
+  select_command.cpp
+  model_commands.cpp
+  run_command.cpp
+  bench_command.cpp)
 add_dependencies(frameplan frameplan_version)
 target_include_directories(frameplan PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
                                              "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(frameplan PRIVATE
-  frameplan_scene frameplan_measure CLI11::CLI11 nlohmann_json::nlohmann_json frameplan_options)
+  frameplan_scene frameplan_measure frameplan_harness frameplan_render frameplan_model
+  frameplan_fuzzy CLI11::CLI11 nlohmann_json::nlohmann_json frameplan_options)
 
-# Interim while the fuzzy module is being written alongside (removed once it lands).
-if(TARGET frameplan_fuzzy AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzzy_command.cpp")
-  target_sources(frameplan PRIVATE fuzzy_command.cpp)
-  target_link_libraries(frameplan PRIVATE frameplan_fuzzy)
-  target_compile_definitions(frameplan PRIVATE FRAMEPLAN_INTERIM_WITH_FUZZY=1)
-endif()
+target_compile_definitions(frameplan PRIVATE FRAMEPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+

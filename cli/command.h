@@ -11,6 +11,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 
 namespace CLI {
 class App;
@@ -27,5 +28,10 @@ constexpr int kExitBadInput = 2;
 void add_scene_command(CLI::App& app, Action& action);
 void add_fuzzy_command(CLI::App& app, Action& action);
 void add_db_command(CLI::App& app, Action& action);
+void add_select_command(CLI::App& app, Action& action);
+void add_run_command(CLI::App& app, Action& action);
+void add_model_commands(CLI::App& app, Action& action);
+// `command_line` is recorded with each run in the performance database.
+void add_bench_command(CLI::App& app, Action& action, const std::string& command_line);
 
 }  // namespace frameplan::cli

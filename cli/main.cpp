@@ -21,9 +21,15 @@ int main(int argc, char** argv) {
   Action action;
   add_scene_command(app, action);
   add_db_command(app, action);
-#ifdef FRAMEPLAN_INTERIM_WITH_FUZZY
   add_fuzzy_command(app, action);
-#endif
+  add_select_command(app, action);
+  add_model_commands(app, action);
+  add_run_command(app, action);
+  {
+    std::string command_line;
+    for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+    add_bench_command(app, action, command_line);
+  }
 
   try {
     app.parse(argc, argv);

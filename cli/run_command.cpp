@@ -10,6 +10,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "command.h"
 #include "frameplan/render/image.h"
@@ -52,10 +53,10 @@ void write_png_atomically(const render::Image& image, const std::string& path) {
   try {
     render::write_png(image, partial);
     std::filesystem::rename(partial, path);
-  } catch (...) {
+  } catch (const std::exception& e) {
     std::error_code ignored;
     std::filesystem::remove(partial, ignored);
-    throw;
+    throw std::runtime_error(path + ": cannot write the PNG file (" + e.what() + ")");
   }
 }
 
@@ -117,15 +118,15 @@ int run_render(const RunCommandOptions& opt) {
   if (s.time_passes) {
     std::cout << "  ambient    median " << ms(s.ambient_ms.median) << ", MAD "
               << ms(s.ambient_ms.mad) << "\n"
-              << "  shadow     median " << ms(s.shadow_ms.median) << ", MAD "
-              << ms(s.shadow_ms.mad) << "\n"
+              << "  shadow     median " << ms(s.shadow_ms.median) << ", MAD " << ms(s.shadow_ms.mad)
+              << "\n"
               << "  lighting   median " << ms(s.lighting_ms.median) << ", MAD "
               << ms(s.lighting_ms.mad) << "\n";
   }
   const render::FrameCounters& c = s.counters;
-  std::cout << "  counters   " << c.draw_calls << " draw calls, " << c.triangles
-            << " triangles, " << c.fragments << " fragments (" << c.fragments_ambient
-            << " ambient, " << c.fragments_lighting << " lighting)\n";
+  std::cout << "  counters   " << c.draw_calls << " draw calls, " << c.triangles << " triangles, "
+            << c.fragments << " fragments (" << c.fragments_ambient << " ambient, "
+            << c.fragments_lighting << " lighting)\n";
   if (!opt.png.empty()) std::cout << "  png        " << opt.png << "\n";
   return kExitOk;
 }

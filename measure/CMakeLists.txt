@@ -6,3 +6,9 @@ add_executable(frameplan_fuzzy_benchmark benchmarks/fuzzy_benchmark.cpp)
 target_link_libraries(frameplan_fuzzy_benchmark PRIVATE
   benchmark::benchmark frameplan_fuzzy PkgConfig::FUZZYLITE frameplan_options)
 target_compile_definitions(frameplan_fuzzy_benchmark PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Physics and particle microbenchmarks (issue 5), written alongside; they ask to be
+# included from here.
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
+  include("${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
+endif()

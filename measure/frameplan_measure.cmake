@@ -15,3 +15,14 @@ target_include_directories(frameplan_measure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/in
 target_link_libraries(frameplan_measure
   PUBLIC frameplan_scene
   PRIVATE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json frameplan_options)
+
+# frameplan_harness: the frame harness and `frameplan bench`, which need the renderer.
+# Kept apart from frameplan_measure so the models (which read the database's rows) do not
+# link OpenGL.
+add_library(frameplan_harness
+  ${CMAKE_CURRENT_LIST_DIR}/src/frame_harness.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/bench.cpp)
+target_include_directories(frameplan_harness PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
+target_link_libraries(frameplan_harness
+  PUBLIC frameplan_measure frameplan_render
+  PRIVATE nlohmann_json::nlohmann_json frameplan_options)

@@ -6,8 +6,8 @@
 // frameplan computes the exact centroid; fuzzylite samples at its default resolution
 // (IntegralDefuzzifier::defaultResolution(), 100).
 //
-//   build/<dir>/measure/frameplan_fuzzy_benchmark --benchmark_repetitions=5 \
-//       --benchmark_report_aggregates_only=true
+//   build/<dir>/measure/frameplan_fuzzy_benchmark --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true   (one command line)
 #include <benchmark/benchmark.h>
 
 #include <array>

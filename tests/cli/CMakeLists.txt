@@ -7,3 +7,10 @@ target_compile_definitions(frameplan_cli_tests PRIVATE
   FRAMEPLAN_BIN="$<TARGET_FILE:frameplan>")
 add_dependencies(frameplan_cli_tests frameplan)
 gtest_discover_tests(frameplan_cli_tests DISCOVERY_TIMEOUT 60)
+
+# A killed sweep resumes with nothing lost or twice (issue 7).
+add_executable(frameplan_bench_tests bench_resume_test.cpp)
+target_link_libraries(frameplan_bench_tests PRIVATE GTest::gtest_main frameplan_options)
+target_compile_definitions(frameplan_bench_tests PRIVATE FRAMEPLAN_BIN="$<TARGET_FILE:frameplan>")
+add_dependencies(frameplan_bench_tests frameplan)
+gtest_discover_tests(frameplan_bench_tests DISCOVERY_TIMEOUT 60)

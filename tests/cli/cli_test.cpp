@@ -171,3 +171,68 @@ TEST_F(DbCli, ImportNeedsASource) {
   EXPECT_EQ(run("db import " + p("a.sqlite")).status, 2);
   EXPECT_FALSE(std::filesystem::exists(p("a.sqlite")));
 }
+
+// frameplan select: the thesis's shadow table (T4.2) on the shipped scenes.
+TEST(SelectCli, ShadowsFollowTableFourTwo) {
+  struct Case {
+    const char* scene;
+    const char* variant;
+  } cases[] = {
+      {"reference_room.json", "chan_durand"},   // 1 dynamic light, casters near
+      {"static_lights.json", "octree_sse"},     // static lights only
+      {"many_dynamic_far.json", "shadow_map"},  // 13 dynamic, casters far
+  };
+  for (const Case& c : cases) {
+    const Result r = run("select --json --scene " + kData + "/scenes/" + c.scene +
+                         " --facts gpu_load=0.5,others_need_resources=0");
+    ASSERT_EQ(r.status, 0) << c.scene << ": " << r.err;
+    const auto doc = nlohmann::json::parse(r.out);
+    ASSERT_GE(doc["selections"].size(), 1u);
+    EXPECT_EQ(doc["selections"][0]["subsystem"], "shadows");
+    EXPECT_EQ(doc["selections"][0]["variant"], c.variant) << c.scene;
+  }
+}
+
+TEST(SelectCli, FixedVariantsAreReportedNotSelected) {
+  const Result r = run("select --json --scene " + kData + "/scenes/many_dynamic_far.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["selections"].size(), 2u);
+  EXPECT_EQ(doc["selections"][1]["subsystem"], "shading");
+  EXPECT_EQ(doc["selections"][1]["variant"], "high");
+  EXPECT_EQ(doc["selections"][1]["source"], "spec");
+}
+
+TEST(SelectCli, MissingLoadFactsExitTwoAndNameThem) {
+  const Result r = run("select --scene " + kData + "/scenes/every_subsystem.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("shading.fcl"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gpu_load"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(SelectCli, MalformedFactsExitTwo) {
+  const Result r =
+      run("select --scene " + kData + "/scenes/reference_room.json --facts gpu_load=fast");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("gpu_load"), std::string::npos) << r.err;
+}
+
+TEST(SelectCli, ExplainShowsRulesAndMargin) {
+  const Result r = run("select --explain --scene " + kData + "/scenes/reference_room.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("RULE 2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("margin"), std::string::npos) << r.out;
+}
+
+TEST(SelectCli, EverySubsystemWithLoadFacts) {
+  const Result r = run("select --json --scene " + kData +
+                       "/scenes/every_subsystem.json --facts gpu_load=0.6,cpu_load=0.5,"
+                       "cpu_can_help=1,others_need_resources=0,higher_overburdens=0,"
+                       "smoothness_drop=0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["selections"].size(), 7u);
+  // 25 objects, nothing overburdened: T4.9 Very High physics, on the default device.
+  EXPECT_EQ(doc["selections"][4]["variant"], "cpu.very_high");
+}

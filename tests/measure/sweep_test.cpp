@@ -55,7 +55,9 @@ TEST_F(SweepTest, ExpandsTheProductMinusExclusions) {
       EXPECT_EQ(c.subsystem, "shadows");
       EXPECT_TRUE(c.spec.calls_for(scene::Subsystem::kShadows));
     }
-    if (c.variant == "shadows.octree_sse") EXPECT_EQ(c.spec.dynamic_lights, 0);
+    if (c.variant == "shadows.octree_sse") {
+      EXPECT_EQ(c.spec.dynamic_lights, 0);
+    }
   }
   EXPECT_EQ(s.repetition.min_frames, 10);
   EXPECT_EQ(s.repetition.max_frames, 50);

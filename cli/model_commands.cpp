@@ -1,0 +1,215 @@
+// frameplan fit / predict / plan: cost models from the performance database, frame-time
+// predictions with intervals, and what-if capacity planning.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "frameplan/measure/perf_db.h"
+#include "frameplan/model/composition.h"
+#include "frameplan/model/models_file.h"
+#include "frameplan/scene/scene_json.h"
+
+namespace frameplan::cli {
+namespace {
+
+using Json = nlohmann::json;
+
+// Published anchors for cost-model accuracy (issue 8): printed beside our held-out errors.
+constexpr const char* kAnchors =
+    "anchors: GAMORRA (regression over pipeline-stage workloads from microbenchmarks) 9.45% "
+    "mean error; random forest over rasterizer counters 14% out of sample";
+
+struct ModelOptions {
+  std::string db, out, models = FRAMEPLAN_DATA_DIR "/models/default.json", scene;
+  std::string machine_key, composition = "sum";
+  double target_fps = 60, gpu_speed = 1, cpu_speed = 1;
+  bool json = false;
+};
+
+std::string percent(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100 * v);
+  return buf;
+}
+
+model::Composition composition_of(const std::string& s) {
+  return s == "pipelined" ? model::Composition::kPipelined : model::Composition::kSum;
+}
+
+model::Scaling scaling_of(const ModelOptions& o) {
+  model::Scaling s{o.gpu_speed, o.cpu_speed};
+  if (const std::string problem = s.validate(); !problem.empty()) {
+    throw std::invalid_argument(problem);
+  }
+  return s;
+}
+
+int run_fit(const ModelOptions& o) {
+  const measure::PerfDb db = measure::PerfDb::open(o.db, measure::PerfDb::Mode::kReadOnly);
+  model::ModelsFile models = model::fit_models(db.summaries(), o.db, o.machine_key);
+  model::write_models_file(models, o.out);
+  Json doc = {{"out", o.out}, {"source_rows", models.source_rows}, {"variants", Json::object()}};
+  std::cout << o.out << ": " << models.variants.size() << " variant models from "
+            << models.source_rows << " summaries (" << models.machine << ")\n";
+  for (const auto& [name, m] : models.variants) {
+    doc["variants"][name] = {{"form", m.form},
+                             {"brief", m.fit.brief()},
+                             {"heldout_lights_median", m.cv_lights.median_abs_rel_error},
+                             {"heldout_lights_p95", m.cv_lights.p95_abs_rel_error},
+                             {"heldout_meshes_median", m.cv_meshes.median_abs_rel_error},
+                             {"heldout_meshes_p95", m.cv_meshes.p95_abs_rel_error},
+                             {"coverage90_lights", m.cv_lights.coverage90},
+                             {"coverage90_meshes", m.cv_meshes.coverage90}};
+    if (o.json) continue;
+    std::cout << "  " << name << " [" << m.form << "]: held out by light count median "
+              << percent(m.cv_lights.median_abs_rel_error) << ", p95 "
+              << percent(m.cv_lights.p95_abs_rel_error) << ", 90% interval covers "
+              << percent(m.cv_lights.coverage90) << "; by mesh median "
+              << percent(m.cv_meshes.median_abs_rel_error) << ", p95 "
+              << percent(m.cv_meshes.p95_abs_rel_error) << "\n    " << m.fit.brief() << "\n";
+  }
+  if (o.json) {
+    doc["anchors"] = kAnchors;
+    std::cout << doc.dump(2) << "\n";
+  } else {
+    std::cout << "  " << kAnchors << "\n";
+  }
+  return kExitOk;
+}
+
+Json prediction_json(const model::FramePrediction& p) {
+  Json parts = Json::array();
+  for (const auto& part : p.parts) {
+    parts.push_back({{"variant", part.variant},
+                     {"side", part.cpu_side ? "cpu" : "gpu"},
+                     {"modelled", part.modelled},
+                     {"ms", part.cost.frame_ms},
+                     {"low_ms", part.cost.low_ms},
+                     {"high_ms", part.cost.high_ms}});
+  }
+  return {
+      {"frame_ms", p.frame_ms}, {"low_ms", p.low_ms}, {"high_ms", p.high_ms},      {"fps", p.fps},
+      {"level", 0.90},          {"parts", parts},     {"unmodelled", p.unmodelled}};
+}
+
+void print_prediction(const model::FramePrediction& p) {
+  std::printf("frame %.3f ms [%.3f, %.3f] (90%% interval), %.1f FPS\n", p.frame_ms, p.low_ms,
+              p.high_ms, p.fps);
+  for (const auto& part : p.parts) {
+    if (part.modelled) {
+      std::printf("  %-28s %s %8.3f ms [%.3f, %.3f]\n", part.variant.c_str(),
+                  part.cpu_side ? "cpu" : "gpu", part.cost.frame_ms, part.cost.low_ms,
+                  part.cost.high_ms);
+    } else {
+      std::printf("  %-28s     no model in the file: not counted\n", part.variant.c_str());
+    }
+  }
+}
+
+int run_predict(const ModelOptions& o) {
+  const model::ModelsFile models = model::read_models_file(o.models);
+  const scene::SceneSpec spec = scene::load_scene_file(o.scene);
+  const auto p =
+      model::predict_frame(models, spec, {}, composition_of(o.composition), scaling_of(o));
+  if (o.json) {
+    std::cout << prediction_json(p).dump(2) << "\n";
+  } else {
+    print_prediction(p);
+    for (const auto& [s, c] : spec.effects) {
+      if (c.automatic) {
+        std::cout << "  (" << scene::subsystem_name(s)
+                  << " is auto: not counted; `frameplan plan` chooses it)\n";
+      }
+    }
+  }
+  return kExitOk;
+}
+
+int run_plan(const ModelOptions& o) {
+  if (!(o.target_fps > 0)) throw std::invalid_argument("--target-fps must be positive");
+  const model::ModelsFile models = model::read_models_file(o.models);
+  const scene::SceneSpec spec = scene::load_scene_file(o.scene);
+  const model::Plan plan =
+      model::plan_frame(models, spec, o.target_fps, composition_of(o.composition), scaling_of(o));
+  Json subsystems = Json::array();
+  for (const auto& s : plan.subsystems) {
+    subsystems.push_back({{"subsystem", scene::subsystem_name(s.subsystem)},
+                          {"variant", s.variant},
+                          {"fits", s.fits},
+                          {"fixed_by_spec", s.fixed_by_spec}});
+  }
+  Json limits = Json::array();
+  for (const auto& l : plan.limits) {
+    limits.push_back({{"variant", l.variant}, {"quantity", l.quantity}, {"largest", l.largest}});
+  }
+  if (o.json) {
+    std::cout << Json{{"target_fps", plan.target_fps},
+                      {"budget_ms", plan.budget_ms},
+                      {"gpu_speed", o.gpu_speed},
+                      {"cpu_speed", o.cpu_speed},
+                      {"subsystems", subsystems},
+                      {"frame", prediction_json(plan.frame)},
+                      {"limits", limits}}
+                     .dump(2)
+              << "\n";
+    return kExitOk;
+  }
+  std::printf("target %.1f FPS (%.3f ms), GPU x%g, CPU x%g\n", plan.target_fps, plan.budget_ms,
+              o.gpu_speed, o.cpu_speed);
+  for (const auto& s : plan.subsystems) {
+    std::printf("  %-13s %-16s %s\n", std::string(scene::subsystem_name(s.subsystem)).c_str(),
+                s.variant.empty() ? "(no model)" : s.variant.c_str(),
+                s.fixed_by_spec ? "fixed by the spec"
+                : s.fits        ? "best quality that fits"
+                                : "nothing fits: lowest");
+  }
+  print_prediction(plan.frame);
+  std::cout << "largest counts that still meet the target:\n";
+  for (const auto& l : plan.limits) {
+    std::printf("  %-34s %-9s %s\n", l.variant.c_str(), l.quantity.c_str(),
+                l.largest < 0 ? "none (even 0 misses)" : std::to_string(l.largest).c_str());
+  }
+  return kExitOk;
+}
+
+void add_common(CLI::App* cmd, ModelOptions& o) {
+  cmd->add_option("--models", o.models, "Models file (default: the shipped one)")
+      ->capture_default_str();
+  cmd->add_option("--scene", o.scene, "Scene spec JSON")->required();
+  cmd->add_option("--composition", o.composition,
+                  "How parts combine: sum (serialized) or pipelined (max of CPU and GPU)")
+      ->check(CLI::IsMember({"sum", "pipelined"}))
+      ->capture_default_str();
+  cmd->add_option("--gpu-speed", o.gpu_speed, "What-if: GPU-side work this many times faster")
+      ->capture_default_str();
+  cmd->add_option("--cpu-speed", o.cpu_speed, "What-if: CPU-side work this many times faster")
+      ->capture_default_str();
+  cmd->add_flag("--json", o.json, "Print one JSON document on stdout");
+}
+
+}  // namespace
+
+void add_model_commands(CLI::App& app, Action& action) {
+  auto o = std::make_shared<ModelOptions>();
+  CLI::App* fit = app.add_subcommand("fit", "Fit cost models to a performance database");
+  fit->add_option("--db", o->db, "Performance database")->required();
+  fit->add_option("--out", o->out, "Models file to write")->required();
+  fit->add_option("--machine", o->machine_key, "Machine key, when the database holds several");
+  fit->add_flag("--json", o->json, "Print one JSON document on stdout");
+  fit->callback([o, &action] { action = [o] { return run_fit(*o); }; });
+
+  CLI::App* predict = app.add_subcommand(
+      "predict", "Predict a scene's frame time, FPS and interval from the models");
+  add_common(predict, *o);
+  predict->callback([o, &action] { action = [o] { return run_predict(*o); }; });
+
+  CLI::App* plan = app.add_subcommand(
+      "plan", "The best quality per subsystem that meets a frame rate, and capacity limits");
+  add_common(plan, *o);
+  plan->add_option("--target-fps", o->target_fps, "Frame rate to meet")->required();
+  plan->callback([o, &action] { action = [o] { return run_plan(*o); }; });
+}
+
+}  // namespace frameplan::cli

@@ -1,0 +1,102 @@
+// A knowledge base: linguistic variables, their terms, and rule blocks, as read from an
+// FCL file or built in code. This is the editable, cold description; Engine::compile turns
+// it into flat arrays for evaluation.
+//
+// Rules may use an output variable in their antecedent (forward chaining, thesis F2): a
+// derived concept such as "overly complex" is concluded from "a lot of lights" and "high
+// geometric complexity" and then used by further rules. Outputs are computed in dependency
+// order; the antecedent sees the output's crisp (defuzzified) value.
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frameplan/fuzzy/errors.h"
+#include "frameplan/fuzzy/operators.h"
+#include "frameplan/fuzzy/terms.h"
+
+namespace frameplan::fuzzy {
+
+struct InputVariable {
+  std::string name;
+  double minimum = 0.0;
+  double maximum = 1.0;
+  std::vector<Term> terms;
+  SourceLocation location;
+};
+
+struct OutputVariable {
+  std::string name;
+  double minimum = 0.0;
+  double maximum = 1.0;
+  std::vector<Term> terms;
+  Defuzzifier method = Defuzzifier::kCentroid;
+  // ACCU; when unset, the ACCU of the rule blocks concluding on it, else MAX.
+  std::optional<SNorm> accumulation;
+  // DEFAULT: the value when no rule fired (nan: none).
+  double default_value = std::nan("");
+  // DEFAULT := ... | NC (or DEFAULT := NC): when no rule fired, keep the previous value.
+  bool lock_previous = false;
+  // LOCK : RANGE: clamp the crisp value to the range.
+  bool lock_range = false;
+  SourceLocation location;
+};
+
+// An antecedent as a small tree stored in a vector; children are indices into it.
+struct Condition {
+  enum class Kind { kIs, kAnd, kOr, kNot };
+  Kind kind = Kind::kIs;
+  // kIs: "variable IS hedges... term". Hedges apply right to left, as in English:
+  // "very not a" is very(not(a)).
+  std::string variable;
+  std::string term;
+  std::vector<Hedge> hedges;
+  int left = -1;   // kAnd, kOr, kNot (the operand)
+  int right = -1;  // kAnd, kOr
+  SourceLocation location;
+};
+
+struct Conclusion {
+  std::string variable;
+  std::string term;
+  SourceLocation location;
+};
+
+struct Rule {
+  int number = 0;  // RULE n
+  std::vector<Condition> conditions;
+  int root = -1;  // index of the antecedent's root in conditions
+  std::vector<Conclusion> conclusions;
+  double weight = 1.0;  // WITH w, in [0, 1]
+  SourceLocation location;
+};
+
+struct RuleBlock {
+  std::string name;
+  TNorm conjunction = TNorm::kMinimum;  // AND
+  SNorm disjunction = SNorm::kMaximum;  // OR
+  TNorm implication = TNorm::kMinimum;  // ACT
+  std::optional<SNorm> accumulation;    // ACCU (standard place; fuzzylite puts it in DEFUZZIFY)
+  std::vector<Rule> rules;
+  SourceLocation location;
+};
+
+struct KnowledgeBase {
+  std::string name;         // FUNCTION_BLOCK name
+  std::string source_file;  // for error messages; may be empty
+  std::vector<InputVariable> inputs;
+  std::vector<OutputVariable> outputs;
+  std::vector<RuleBlock> rule_blocks;
+
+  // Throws InputError naming the place and what is wrong: duplicate names, empty or
+  // inverted ranges, bad term parameters, undefined variables or terms in rules, weights
+  // outside [0, 1], defuzzifiers that do not fit the output's terms, chaining cycles.
+  void validate() const;
+
+  const InputVariable* find_input(std::string_view name) const;
+  const OutputVariable* find_output(std::string_view name) const;
+};
+
+}  // namespace frameplan::fuzzy

@@ -1,0 +1,822 @@
+#include "frameplan/fuzzy/engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "compiled.h"
+#include "dependency_order.h"
+#include "frameplan/fuzzy/explanation.h"
+#include "frameplan/fuzzy/fcl.h"
+
+namespace frameplan::fuzzy {
+namespace {
+
+using internal::ActiveTerm;
+using internal::CompiledTerm;
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+enum class Op : std::uint8_t { kTerm, kNot, kAnd, kOr };
+
+struct Instruction {  // 12 bytes
+  Op op;
+  std::uint8_t hedge_count;
+  std::uint16_t pad;
+  std::uint32_t term;         // kTerm: global term index (into mu_)
+  std::uint32_t hedge_begin;  // kTerm: into hedges
+};
+
+// How a rule's antecedent is evaluated: the general stack machine, or (the common case)
+// a flat AND or OR of hedge-free terms, a tight loop over their memberships.
+enum class Form : std::uint8_t { kGeneral, kFlatAnd, kFlatOr };
+
+struct CompiledRule {
+  std::uint32_t code_begin;
+  std::uint32_t code_end;
+  std::uint32_t flat_begin;  // kFlat*: term indices in flat_terms
+  std::uint32_t flat_count;
+  double weight;
+  TNorm conjunction;
+  SNorm disjunction;
+  Form form;
+  bool chained;  // uses an output variable: evaluated once that output is known
+  std::uint32_t block;
+  std::uint32_t index;  // in the block
+};
+
+struct Activation {
+  std::uint32_t rule;
+  std::uint32_t term;  // global term index
+  TNorm implication;
+};
+
+struct CompiledInput {
+  double minimum;
+  double maximum;
+  std::uint32_t term_begin;
+  std::uint32_t term_count;
+};
+
+struct CompiledOutput {
+  double minimum;
+  double maximum;
+  double default_value;
+  std::uint32_t term_begin;
+  std::uint32_t term_count;
+  std::uint32_t act_begin;
+  std::uint32_t act_count;
+  std::uint32_t chained_begin;  // activations by chained rules, into chained_acts
+  std::uint32_t chained_count;
+  std::uint32_t vertex_begin;  // sorted distinct vertices of its terms inside the range
+  std::uint32_t vertex_count;
+  SNorm aggregation;
+  Defuzzifier method;
+  bool singleton;
+  bool chained;  // used in some antecedent
+  bool lock_previous;
+  bool lock_range;
+  bool exact;  // the exact breakpoint integration applies (shapes, implications, aggregation)
+};
+
+}  // namespace
+
+struct Engine::Impl {
+  KnowledgeBase kb;
+  EngineSettings settings;
+  std::vector<std::string> input_names, output_names;
+  std::vector<std::vector<std::string>> term_names;  // per output
+
+  std::vector<double> params;
+  std::vector<CompiledTerm> terms;
+  std::vector<double> poly_x, poly_y, poly_slope;
+  std::vector<double> output_vertices;
+  std::vector<CompiledInput> inputs;
+  std::vector<CompiledOutput> outputs;
+  std::vector<std::uint32_t> order;
+  std::vector<Instruction> code;
+  std::vector<Hedge> hedges;
+  std::vector<CompiledRule> rules;
+  std::vector<std::uint32_t> flat_terms;
+  std::vector<Activation> acts;
+
+  // Scratch, sized at compile time.
+  std::vector<double> mu;
+  std::vector<double> strength;
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t epoch = 0;
+  std::vector<double> stack;
+  std::vector<ActiveTerm> active;             // per output, at its act_begin
+  std::vector<std::uint32_t> active_count;    // per output
+  std::vector<std::uint8_t> fired;            // per output: some rule concluding on it fired
+  std::vector<double> degrees;                // singleton outputs: per term (global index)
+  struct RuleConclusion {
+    std::uint32_t output;
+    std::uint32_t term;
+    TNorm implication;
+  };
+  std::vector<RuleConclusion> conclusions;    // per rule, at conclusion_begin
+  std::vector<std::uint32_t> conclusion_begin;  // per rule, plus one at the end
+  std::vector<Activation> chained_acts;       // per output, at chained_begin
+  internal::Scratch scratch;
+
+  // State.
+  std::vector<double> previous;
+  std::vector<std::uint8_t> has_previous;
+  std::vector<double> set_inputs;
+  std::vector<double> last_outputs;
+
+  void build(const KnowledgeBase& source, const EngineSettings& s);
+  double run_rule(std::uint32_t r);
+  void add_activation(std::uint32_t o, std::uint32_t term, TNorm implication, double s);
+  EvalStatus evaluate(const double* in, double* out, Explanation* ex);
+  internal::OutputShape shape_of(const CompiledOutput& co, std::size_t count) const {
+    return {terms.data(), poly_x.data(), poly_y.data(), poly_slope.data(), active.data() + co.act_begin, count,
+            co.aggregation, co.minimum, co.maximum, output_vertices.data() + co.vertex_begin, co.vertex_count};
+  }
+  void memberships(std::size_t o, double crisp, double* m) const;
+  TermChoice choose(std::size_t o, double crisp) const;
+};
+
+std::string EngineSettings::validate() const {
+  if (resolution < 1) return "resolution must be at least 1";
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return "tolerance must lie in (0, 1)";
+  return {};
+}
+
+namespace {
+
+// A term's vertices clipped to [lo, hi], starting at lo and ending at hi.
+void clip_vertices(const Term& term, double lo, double hi, std::vector<double>& xs,
+                   std::vector<double>& ys) {
+  const std::vector<double> v = term_vertices(term);
+  const std::size_t n = v.size() / 2;
+  // The value of the vertex line at x, from the right (right = true) or the left.
+  const auto value_at = [&](double x, bool right) {
+    if (x < v[0] || (x == v[0] && !right)) return v[1];
+    if (x > v[2 * (n - 1)] || (x == v[2 * (n - 1)] && right)) return v[2 * n - 1];
+    for (std::size_t j = 0; j + 1 < n; ++j) {
+      const double x0 = v[2 * j], x1 = v[2 * j + 2];
+      const bool inside = right ? (x >= x0 && x < x1) : (x > x0 && x <= x1);
+      if (!inside) continue;
+      if (!std::isfinite(x0)) return v[2 * j + 3];
+      if (!std::isfinite(x1)) return v[2 * j + 1];
+      return v[2 * j + 1] + (v[2 * j + 3] - v[2 * j + 1]) * (x - x0) / (x1 - x0);
+    }
+    return right ? v[2 * n - 1] : v[1];
+  };
+  xs.push_back(lo);
+  ys.push_back(value_at(lo, true));
+  for (std::size_t j = 0; j < n; ++j) {
+    if (v[2 * j] > lo && v[2 * j] < hi) {
+      xs.push_back(v[2 * j]);
+      ys.push_back(v[2 * j + 1]);
+    }
+  }
+  xs.push_back(hi);
+  ys.push_back(value_at(hi, false));
+}
+
+double spike_position(const Term& t) {
+  const auto& p = t.parameters;
+  switch (t.shape) {
+    case TermShape::kTriangle: return (p[0] == p[1] && p[1] == p[2]) ? p[1] : kNan;
+    case TermShape::kTrapezoid: return (p[0] == p[3]) ? p[0] : kNan;
+    case TermShape::kRectangle: return (p[0] == p[1]) ? p[0] : kNan;
+    default: return kNan;
+  }
+}
+
+}  // namespace
+
+void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
+  source.validate();
+  const std::string problem = s.validate();
+  if (!problem.empty()) throw InputError(source.source_file, {}, "engine settings: " + problem);
+  kb = source;
+  settings = s;
+
+  // Terms: inputs' first, then outputs'.
+  std::vector<const Term*> all_terms;
+  std::vector<std::pair<double, double>> term_range;
+  for (const auto& v : kb.inputs) {
+    input_names.push_back(v.name);
+    inputs.push_back({v.minimum, v.maximum, static_cast<std::uint32_t>(all_terms.size()),
+                      static_cast<std::uint32_t>(v.terms.size())});
+    for (const Term& t : v.terms) {
+      all_terms.push_back(&t);
+      term_range.emplace_back(v.minimum, v.maximum);
+    }
+  }
+  for (const auto& v : kb.outputs) {
+    output_names.push_back(v.name);
+    term_names.emplace_back();
+    CompiledOutput co{};
+    co.minimum = v.minimum;
+    co.maximum = v.maximum;
+    co.default_value = v.default_value;
+    co.term_begin = static_cast<std::uint32_t>(all_terms.size());
+    co.term_count = static_cast<std::uint32_t>(v.terms.size());
+    co.method = v.method;
+    co.singleton = v.terms.front().shape == TermShape::kSingleton;
+    co.lock_previous = v.lock_previous;
+    co.lock_range = v.lock_range;
+    co.aggregation = SNorm::kMaximum;
+    outputs.push_back(co);
+    for (const Term& t : v.terms) {
+      all_terms.push_back(&t);
+      term_names.back().push_back(t.name);
+      term_range.emplace_back(v.minimum, v.maximum);
+    }
+  }
+  for (const Term* t : all_terms) params.insert(params.end(), t->parameters.begin(), t->parameters.end());
+  std::size_t offset = 0;
+  for (std::size_t i = 0; i < all_terms.size(); ++i) {
+    const Term& t = *all_terms[i];
+    CompiledTerm ct{};
+    ct.params = params.data() + offset;
+    ct.param_count = static_cast<std::uint32_t>(t.parameters.size());
+    offset += t.parameters.size();
+    ct.shape = t.shape;
+    ct.height = t.height;
+    ct.poly_begin = static_cast<std::uint32_t>(poly_x.size());
+    if (is_piecewise_linear(t.shape)) clip_vertices(t, term_range[i].first, term_range[i].second, poly_x, poly_y);
+    ct.poly_count = static_cast<std::uint32_t>(poly_x.size()) - ct.poly_begin;
+    ct.spike_at = spike_position(t);
+    ct.support_lo = -INFINITY;
+    ct.support_hi = INFINITY;
+    if (ct.poly_count > 0) {
+      const double* px = poly_x.data() + ct.poly_begin;
+      const double* py = poly_y.data() + ct.poly_begin;
+      std::uint32_t first = 0, last = ct.poly_count - 1;
+      while (first + 1 < ct.poly_count && py[first] == 0.0 && py[first + 1] == 0.0) ++first;
+      while (last > 0 && py[last] == 0.0 && py[last - 1] == 0.0) --last;
+      if (py[first] == 0.0 || first > 0) ct.support_lo = px[first];
+      if (py[last] == 0.0 || last + 1 < ct.poly_count) ct.support_hi = px[last];
+    }
+    terms.push_back(ct);
+  }
+
+  const auto global_term = [&](const std::string& variable, const std::string& term) -> std::uint32_t {
+    for (std::size_t i = 0; i < kb.inputs.size(); ++i) {
+      if (kb.inputs[i].name != variable) continue;
+      for (std::size_t j = 0; j < kb.inputs[i].terms.size(); ++j) {
+        if (kb.inputs[i].terms[j].name == term) return inputs[i].term_begin + static_cast<std::uint32_t>(j);
+      }
+    }
+    for (std::size_t i = 0; i < kb.outputs.size(); ++i) {
+      if (kb.outputs[i].name != variable) continue;
+      for (std::size_t j = 0; j < kb.outputs[i].terms.size(); ++j) {
+        if (kb.outputs[i].terms[j].name == term) return outputs[i].term_begin + static_cast<std::uint32_t>(j);
+      }
+    }
+    return 0;  // validate() has ruled this out
+  };
+
+  // Rules to postfix code.
+  std::size_t max_depth = 1;
+  std::vector<std::vector<Activation>> per_output(outputs.size());
+  std::vector<std::optional<SNorm>> block_accu(outputs.size());
+  for (std::size_t b = 0; b < kb.rule_blocks.size(); ++b) {
+    const RuleBlock& block = kb.rule_blocks[b];
+    for (std::size_t r = 0; r < block.rules.size(); ++r) {
+      const Rule& rule = block.rules[r];
+      CompiledRule cr{};
+      cr.code_begin = static_cast<std::uint32_t>(code.size());
+      cr.weight = rule.weight;
+      cr.conjunction = block.conjunction;
+      cr.disjunction = block.disjunction;
+      cr.block = static_cast<std::uint32_t>(b);
+      cr.index = static_cast<std::uint32_t>(r);
+      std::size_t depth = 0;
+      const auto emit = [&](auto&& self, int node) -> void {
+        const Condition& c = rule.conditions[node];
+        switch (c.kind) {
+          case Condition::Kind::kIs: {
+            Instruction ins{Op::kTerm, static_cast<std::uint8_t>(std::min<std::size_t>(c.hedges.size(), 255)), 0,
+                            global_term(c.variable, c.term), static_cast<std::uint32_t>(hedges.size())};
+            hedges.insert(hedges.end(), c.hedges.begin(), c.hedges.begin() + ins.hedge_count);
+            code.push_back(ins);
+            ++depth;
+            max_depth = std::max(max_depth, depth);
+            for (std::size_t o = 0; o < kb.outputs.size(); ++o) {
+              if (kb.outputs[o].name == c.variable) outputs[o].chained = true;
+            }
+            break;
+          }
+          case Condition::Kind::kNot:
+            self(self, c.left);
+            code.push_back({Op::kNot, 0, 0, 0, 0});
+            break;
+          case Condition::Kind::kAnd:
+          case Condition::Kind::kOr:
+            self(self, c.left);
+            self(self, c.right);
+            code.push_back({c.kind == Condition::Kind::kAnd ? Op::kAnd : Op::kOr, 0, 0, 0, 0});
+            --depth;
+            break;
+        }
+      };
+      emit(emit, rule.root);
+      cr.code_end = static_cast<std::uint32_t>(code.size());
+      // A flat form when every operator is the same (AND or OR) and no term has hedges.
+      cr.form = Form::kGeneral;
+      Op binary = Op::kTerm;
+      bool flat = true;
+      for (std::uint32_t i = cr.code_begin; i < cr.code_end && flat; ++i) {
+        const Instruction& ins = code[i];
+        if (ins.op == Op::kNot || (ins.op == Op::kTerm && ins.hedge_count > 0)) flat = false;
+        if (ins.op == Op::kAnd || ins.op == Op::kOr) {
+          if (binary != Op::kTerm && binary != ins.op) flat = false;
+          binary = ins.op;
+        }
+      }
+      if (flat) {
+        cr.form = binary == Op::kOr ? Form::kFlatOr : Form::kFlatAnd;
+        cr.flat_begin = static_cast<std::uint32_t>(flat_terms.size());
+        for (std::uint32_t i = cr.code_begin; i < cr.code_end; ++i) {
+          if (code[i].op == Op::kTerm) flat_terms.push_back(code[i].term);
+        }
+        cr.flat_count = static_cast<std::uint32_t>(flat_terms.size()) - cr.flat_begin;
+      }
+      cr.chained = false;
+      for (const Condition& c : rule.conditions) {
+        if (c.kind == Condition::Kind::kIs && kb.find_output(c.variable) != nullptr) cr.chained = true;
+      }
+      const auto rule_index = static_cast<std::uint32_t>(rules.size());
+      rules.push_back(cr);
+      for (const Conclusion& c : rule.conclusions) {
+        for (std::size_t o = 0; o < kb.outputs.size(); ++o) {
+          if (kb.outputs[o].name != c.variable) continue;
+          per_output[o].push_back({rule_index, global_term(c.variable, c.term), block.implication});
+          if (block.accumulation && !block_accu[o]) block_accu[o] = block.accumulation;
+        }
+      }
+    }
+  }
+  std::size_t max_acts = 1, max_events = 4, max_terms = 1;
+  for (std::size_t o = 0; o < outputs.size(); ++o) {
+    CompiledOutput& co = outputs[o];
+    co.aggregation = kb.outputs[o].accumulation.value_or(block_accu[o].value_or(SNorm::kMaximum));
+    co.act_begin = static_cast<std::uint32_t>(acts.size());
+    co.act_count = static_cast<std::uint32_t>(per_output[o].size());
+    acts.insert(acts.end(), per_output[o].begin(), per_output[o].end());
+    max_acts = std::max<std::size_t>(max_acts, co.act_count);
+    max_terms = std::max<std::size_t>(max_terms, co.term_count);
+    // Events: vertices and clip crossings (exact), or characteristic points (adaptive).
+    std::size_t events = 4;
+    for (const Activation& a : per_output[o]) {
+      events += 2 * terms[a.term].poly_count + 2 * terms[a.term].param_count + 4;
+    }
+    for (std::uint32_t t = co.term_begin; t < co.term_begin + co.term_count; ++t) events += terms[t].poly_count;
+    max_events = std::max(max_events, events);
+  }
+  for (std::uint32_t o : internal::output_order(kb)) order.push_back(o);
+  {
+    std::vector<std::vector<RuleConclusion>> per_rule(rules.size());
+    for (std::uint32_t o = 0; o < outputs.size(); ++o) {
+      CompiledOutput& co = outputs[o];
+      co.chained_begin = static_cast<std::uint32_t>(chained_acts.size());
+      for (std::uint32_t a = co.act_begin; a < co.act_begin + co.act_count; ++a) {
+        if (rules[acts[a].rule].chained) chained_acts.push_back(acts[a]);
+        else per_rule[acts[a].rule].push_back({o, acts[a].term, acts[a].implication});
+      }
+      co.chained_count = static_cast<std::uint32_t>(chained_acts.size()) - co.chained_begin;
+    }
+    for (const auto& list : per_rule) {
+      conclusion_begin.push_back(static_cast<std::uint32_t>(conclusions.size()));
+      conclusions.insert(conclusions.end(), list.begin(), list.end());
+    }
+    conclusion_begin.push_back(static_cast<std::uint32_t>(conclusions.size()));
+  }
+  poly_slope.assign(poly_x.size(), 0.0);
+  for (const CompiledTerm& t : terms) {
+    for (std::uint32_t j = t.poly_begin; j + 1 < t.poly_begin + t.poly_count; ++j) {
+      if (poly_x[j + 1] > poly_x[j]) poly_slope[j] = (poly_y[j + 1] - poly_y[j]) / (poly_x[j + 1] - poly_x[j]);
+    }
+  }
+  for (CompiledOutput& co : outputs) {
+    std::vector<double> v;
+    for (std::uint32_t t = co.term_begin; t < co.term_begin + co.term_count; ++t) {
+      for (std::uint32_t j = terms[t].poly_begin; j < terms[t].poly_begin + terms[t].poly_count; ++j) {
+        if (poly_x[j] > co.minimum && poly_x[j] < co.maximum) v.push_back(poly_x[j]);
+      }
+    }
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    co.vertex_begin = static_cast<std::uint32_t>(output_vertices.size());
+    co.vertex_count = static_cast<std::uint32_t>(v.size());
+    output_vertices.insert(output_vertices.end(), v.begin(), v.end());
+  }
+  for (CompiledOutput& co : outputs) {
+    std::vector<ActiveTerm> all;
+    for (std::uint32_t a = co.act_begin; a < co.act_begin + co.act_count; ++a)
+      all.push_back({acts[a].term, acts[a].implication, 1.0});
+    internal::OutputShape shape{terms.data(), poly_x.data(), poly_y.data(), poly_slope.data(), all.data(),
+                                all.size(), co.aggregation, co.minimum, co.maximum};
+    co.exact = !co.singleton && internal::exact_applies(shape);
+  }
+
+  mu.assign(terms.size(), 0.0);
+  strength.assign(rules.size(), 0.0);
+  stamp.assign(rules.size(), 0);
+  stack.assign(max_depth + 1, 0.0);
+  active.assign(acts.size() + 1, ActiveTerm{});
+  active_count.assign(outputs.size(), 0);
+  fired.assign(outputs.size(), 0);
+  degrees.assign(terms.size(), 0.0);
+  (void)max_terms;
+  scratch.events.assign(max_events, 0.0);
+  scratch.cursors.assign(max_acts, 0);
+  scratch.line_l.assign(max_acts, 0.0);
+  scratch.line_r.assign(max_acts, 0.0);
+  scratch.line_s.assign(max_acts, 0.0);
+  scratch.candidates_x.assign(internal::kAdaptiveGrid + max_events, 0.0);
+  scratch.candidates_y.assign(internal::kAdaptiveGrid + max_events, 0.0);
+  previous.assign(outputs.size(), kNan);
+  has_previous.assign(outputs.size(), 0);
+  set_inputs.assign(inputs.size(), kNan);
+  last_outputs.assign(outputs.size(), kNan);
+}
+
+void Engine::Impl::add_activation(std::uint32_t o, std::uint32_t term, TNorm implication, double s) {
+  const CompiledOutput& co = outputs[o];
+  fired[o] = 1;
+  if (co.singleton) {
+    degrees[term] = compute(co.aggregation, degrees[term], s);
+    return;
+  }
+  ActiveTerm* act = active.data() + co.act_begin;
+  std::uint32_t& n = active_count[o];
+  if (co.aggregation == SNorm::kMaximum) {
+    // max over I(mu, d_k) is I(mu, max d_k) for any t-norm (monotone): one entry per term.
+    for (std::uint32_t k = 0; k < n; ++k) {
+      if (act[k].term == term && act[k].implication == implication) {
+        act[k].degree = std::max(act[k].degree, s);
+        return;
+      }
+    }
+  }
+  act[n++] = {term, implication, s};
+}
+
+[[gnu::always_inline]] inline double Engine::Impl::run_rule(std::uint32_t r) {
+  const CompiledRule& cr = rules[r];
+  if (cr.form != Form::kGeneral) {
+    const std::uint32_t* t = flat_terms.data() + cr.flat_begin;
+    double v = mu[t[0]];
+    if (cr.form == Form::kFlatAnd) {
+      if (cr.conjunction == TNorm::kMinimum) {
+        for (std::uint32_t i = 1; i < cr.flat_count; ++i) v = std::min(v, mu[t[i]]);
+      } else {
+        for (std::uint32_t i = 1; i < cr.flat_count; ++i) v = compute(cr.conjunction, v, mu[t[i]]);
+      }
+    } else if (cr.disjunction == SNorm::kMaximum) {
+      for (std::uint32_t i = 1; i < cr.flat_count; ++i) v = std::max(v, mu[t[i]]);
+    } else {
+      for (std::uint32_t i = 1; i < cr.flat_count; ++i) v = compute(cr.disjunction, v, mu[t[i]]);
+    }
+    return v;
+  }
+  double* st = stack.data();
+  std::size_t sp = 0;
+  for (std::uint32_t i = cr.code_begin; i < cr.code_end; ++i) {
+    const Instruction& ins = code[i];
+    switch (ins.op) {
+      case Op::kTerm: {
+        double v = mu[ins.term];
+        for (std::uint32_t h = ins.hedge_count; h > 0; --h) v = apply_hedge(hedges[ins.hedge_begin + h - 1], v);
+        st[sp++] = v;
+        break;
+      }
+      case Op::kNot:
+        st[sp - 1] = 1.0 - st[sp - 1];
+        break;
+      case Op::kAnd:
+        --sp;
+        st[sp - 1] = compute(cr.conjunction, st[sp - 1], st[sp]);
+        break;
+      case Op::kOr:
+        --sp;
+        st[sp - 1] = compute(cr.disjunction, st[sp - 1], st[sp]);
+        break;
+    }
+  }
+  return st[0];
+}
+
+EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex) {
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (std::isnan(in[i])) {
+      std::fill(out, out + outputs.size(), kNan);
+      return EvalStatus::kNanInput;
+    }
+  }
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const CompiledInput& ci = inputs[i];
+    const double x = std::clamp(in[i], ci.minimum, ci.maximum);
+    for (std::uint32_t t = ci.term_begin; t < ci.term_begin + ci.term_count; ++t) mu[t] = internal::term_membership(terms[t], x);
+    if (ex != nullptr) {
+      InputExplanation ie;
+      ie.variable = input_names[i];
+      ie.value = in[i];
+      ie.used_value = x;
+      ie.clamped = x != in[i];
+      for (std::uint32_t t = 0; t < ci.term_count; ++t)
+        ie.memberships.push_back({kb.inputs[i].terms[t].name, mu[ci.term_begin + t]});
+      ex->inputs.push_back(std::move(ie));
+    }
+  }
+  if (++epoch == 0) {
+    std::fill(stamp.begin(), stamp.end(), 0);
+    epoch = 1;
+  }
+  for (std::uint32_t o = 0; o < outputs.size(); ++o) {
+    active_count[o] = 0;
+    fired[o] = 0;
+    if (outputs[o].singleton)
+      std::fill(degrees.begin() + outputs[o].term_begin, degrees.begin() + outputs[o].term_begin + outputs[o].term_count, 0.0);
+  }
+  // Rules on inputs only, in one tight pass, each firing rule straight into its outputs'
+  // activations; chained rules wait for the outputs they use.
+  for (std::uint32_t r = 0; r < rules.size(); ++r) {
+    if (rules[r].chained) continue;
+    const double s = rules[r].weight * run_rule(r);
+    strength[r] = s;
+    stamp[r] = epoch;
+    if (!(s > 0.0)) continue;
+    for (std::uint32_t c = conclusion_begin[r]; c < conclusion_begin[r + 1]; ++c)
+      add_activation(conclusions[c].output, conclusions[c].term, conclusions[c].implication, s);
+  }
+  for (std::uint32_t o : order) {
+    const CompiledOutput& co = outputs[o];
+    for (std::uint32_t a = co.chained_begin; a < co.chained_begin + co.chained_count; ++a) {
+      const Activation& act = chained_acts[a];
+      if (stamp[act.rule] != epoch) {
+        stamp[act.rule] = epoch;
+        strength[act.rule] = rules[act.rule].weight * run_rule(act.rule);
+      }
+      const double s = strength[act.rule];
+      if (s > 0.0) add_activation(o, act.term, act.implication, s);
+    }
+    const std::size_t na = active_count[o];
+    const bool any_fired = fired[o] != 0;
+    double value = kNan;
+    bool used_previous = false;
+    if (any_fired) {
+      if (co.singleton) {
+        value = internal::defuzzify_singletons(terms.data() + co.term_begin, degrees.data() + co.term_begin,
+                                               co.term_count, co.method);
+      } else {
+        const internal::Method how = settings.mode == DefuzzificationMode::kSampled ? internal::Method::kSampled
+                                                                                  : internal::Method::kExact;
+        value = internal::defuzzify_shape(shape_of(co, na), co.method, how, co.exact, settings.resolution,
+                                          settings.tolerance, scratch);
+      }
+    }
+    const bool defaulted = std::isnan(value);
+    if (defaulted) {
+      if (co.lock_previous && has_previous[o]) {
+        value = previous[o];
+        used_previous = true;
+      } else {
+        value = co.default_value;
+      }
+    }
+    if (co.lock_range && !std::isnan(value)) value = std::clamp(value, co.minimum, co.maximum);
+    out[o] = value;
+    if (!std::isnan(value)) {
+      previous[o] = value;
+      has_previous[o] = 1;
+    }
+    if (co.chained) {
+      for (std::uint32_t t = co.term_begin; t < co.term_begin + co.term_count; ++t)
+        mu[t] = std::isnan(value) ? 0.0 : internal::term_membership(terms[t], value);
+    }
+    if (ex != nullptr) {
+      OutputExplanation oe;
+      oe.variable = output_names[o];
+      oe.value = value;
+      oe.no_rule_fired = !any_fired;
+      oe.used_default = defaulted && !used_previous;
+      oe.used_previous = used_previous;
+      oe.method = std::string(fcl_name(co.method));
+      const internal::OutputShape shape = shape_of(co, na);
+      oe.exact = co.exact && settings.mode == DefuzzificationMode::kExact;
+      for (std::uint32_t t = 0; t < co.term_count; ++t) {
+        double d = 0.0;
+        if (co.singleton) {
+          d = degrees[co.term_begin + t];
+        } else {
+          for (std::size_t k = 0; k < na; ++k) {
+            const ActiveTerm& at = active[co.act_begin + k];
+            if (at.term == co.term_begin + t) d = compute(co.aggregation, d, at.degree);
+          }
+        }
+        oe.activations.push_back({term_names[o][t], d});
+      }
+      if (co.singleton) {
+        for (std::uint32_t t = 0; t < co.term_count; ++t)
+          oe.shape.emplace_back(terms[co.term_begin + t].params[0], degrees[co.term_begin + t]);
+      } else if (any_fired) {
+        oe.shape = internal::trace_shape(shape, 201, scratch);
+      }
+      const TermChoice choice = choose(o, value);
+      if (choice.best >= 0) {
+        oe.chosen = term_names[o][choice.best];
+        oe.chosen_membership = choice.best_membership;
+      }
+      if (choice.runner_up >= 0) {
+        oe.runner_up = term_names[o][choice.runner_up];
+        oe.runner_up_membership = choice.runner_up_membership;
+      }
+      oe.margin = choice.margin;
+      ex->outputs.push_back(std::move(oe));
+    }
+  }
+  if (ex != nullptr) {
+    for (std::uint32_t r = 0; r < rules.size(); ++r) {
+      const CompiledRule& cr = rules[r];
+      if (stamp[r] != epoch) {  // a rule concluding on nothing evaluated: run it for the record
+        stamp[r] = epoch;
+        strength[r] = cr.weight * run_rule(r);
+      }
+      RuleExplanation re;
+      const RuleBlock& block = kb.rule_blocks[cr.block];
+      const Rule& rule = block.rules[cr.index];
+      re.block = block.name;
+      re.number = rule.number;
+      re.text = format_rule(rule);
+      re.weight = cr.weight;
+      re.antecedent = run_rule(r);
+      re.strength = strength[r];
+      ex->rules.push_back(std::move(re));
+    }
+    // Outputs in declaration order, not evaluation order.
+    std::sort(ex->outputs.begin(), ex->outputs.end(), [&](const OutputExplanation& a, const OutputExplanation& b) {
+      return std::find(output_names.begin(), output_names.end(), a.variable) <
+             std::find(output_names.begin(), output_names.end(), b.variable);
+    });
+  }
+  return EvalStatus::kOk;
+}
+
+void Engine::Impl::memberships(std::size_t o, double crisp, double* m) const {
+  const CompiledOutput& co = outputs[o];
+  for (std::uint32_t t = 0; t < co.term_count; ++t) {
+    const CompiledTerm& ct = terms[co.term_begin + t];
+    if (std::isnan(crisp)) {
+      m[t] = 0.0;
+    } else if (co.singleton) {
+      m[t] = std::max(0.0, 1.0 - std::abs(crisp - ct.params[0]) / (co.maximum - co.minimum));
+    } else {
+      m[t] = internal::term_membership(ct, crisp);
+    }
+  }
+}
+
+TermChoice Engine::Impl::choose(std::size_t o, double crisp) const {
+  TermChoice c;
+  if (std::isnan(crisp)) return c;
+  const CompiledOutput& co = outputs[o];
+  double best = -1.0, second = -1.0;
+  for (std::uint32_t t = 0; t < co.term_count; ++t) {
+    const CompiledTerm& ct = terms[co.term_begin + t];
+    const double m = co.singleton ? std::max(0.0, 1.0 - std::abs(crisp - ct.params[0]) / (co.maximum - co.minimum))
+                                  : internal::term_membership(ct, crisp);
+    if (m > best) {
+      second = best;
+      c.runner_up = c.best;
+      best = m;
+      c.best = static_cast<int>(t);
+    } else if (m > second) {
+      second = m;
+      c.runner_up = static_cast<int>(t);
+    }
+  }
+  c.best_membership = best;
+  c.runner_up_membership = c.runner_up >= 0 ? second : 0.0;
+  c.margin = best - c.runner_up_membership;
+  return c;
+}
+
+// ---- Engine ----------------------------------------------------------------------------
+
+Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Engine Engine::compile(const KnowledgeBase& kb, const EngineSettings& settings) {
+  auto impl = std::make_unique<Impl>();
+  impl->build(kb, settings);
+  return Engine(std::move(impl));
+}
+
+Engine::Engine(const Engine& other) : impl_(std::make_unique<Impl>()) {
+  impl_->build(other.impl_->kb, other.impl_->settings);
+  impl_->previous = other.impl_->previous;
+  impl_->has_previous = other.impl_->has_previous;
+  impl_->set_inputs = other.impl_->set_inputs;
+  impl_->last_outputs = other.impl_->last_outputs;
+}
+
+Engine& Engine::operator=(const Engine& other) {
+  if (this != &other) *this = Engine(other);
+  return *this;
+}
+
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+Engine::~Engine() = default;
+
+std::size_t Engine::input_count() const { return impl_->inputs.size(); }
+std::size_t Engine::output_count() const { return impl_->outputs.size(); }
+const std::string& Engine::input_name(std::size_t i) const { return impl_->input_names.at(i); }
+const std::string& Engine::output_name(std::size_t i) const { return impl_->output_names.at(i); }
+
+int Engine::input_index(std::string_view name) const {
+  for (std::size_t i = 0; i < impl_->input_names.size(); ++i) {
+    if (impl_->input_names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int Engine::output_index(std::string_view name) const {
+  for (std::size_t i = 0; i < impl_->output_names.size(); ++i) {
+    if (impl_->output_names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::size_t Engine::term_count(std::size_t output) const { return impl_->term_names.at(output).size(); }
+const std::string& Engine::term_name(std::size_t output, std::size_t term) const {
+  return impl_->term_names.at(output).at(term);
+}
+const KnowledgeBase& Engine::knowledge_base() const { return impl_->kb; }
+const EngineSettings& Engine::settings() const { return impl_->settings; }
+
+EvalStatus Engine::evaluate(const double* inputs, double* outputs) {
+  return impl_->evaluate(inputs, outputs, nullptr);
+}
+
+std::size_t Engine::evaluate_batch(const double* inputs, std::size_t count, double* outputs) {
+  const std::size_t ni = impl_->inputs.size(), no = impl_->outputs.size();
+  std::size_t rejected = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (impl_->evaluate(inputs + i * ni, outputs + i * no, nullptr) != EvalStatus::kOk) ++rejected;
+  }
+  return rejected;
+}
+
+void Engine::set_input(std::string_view name, double value) {
+  const int i = input_index(name);
+  if (i < 0) throw InputError(impl_->kb.source_file, {}, "no input variable '" + std::string(name) + "'");
+  impl_->set_inputs[i] = value;
+}
+
+void Engine::process() {
+  for (std::size_t i = 0; i < impl_->set_inputs.size(); ++i) {
+    if (std::isnan(impl_->set_inputs[i]))
+      throw InputError(impl_->kb.source_file, {}, "input '" + impl_->input_names[i] + "' is nan (or was not set)");
+  }
+  impl_->evaluate(impl_->set_inputs.data(), impl_->last_outputs.data(), nullptr);
+}
+
+double Engine::output(std::string_view name) const {
+  const int o = output_index(name);
+  if (o < 0) throw InputError(impl_->kb.source_file, {}, "no output variable '" + std::string(name) + "'");
+  return impl_->last_outputs[o];
+}
+
+double Engine::output(std::size_t i) const { return impl_->last_outputs.at(i); }
+
+std::string_view Engine::chosen_term(std::string_view name) const {
+  const int o = output_index(name);
+  if (o < 0) throw InputError(impl_->kb.source_file, {}, "no output variable '" + std::string(name) + "'");
+  const TermChoice c = impl_->choose(o, impl_->last_outputs[o]);
+  if (c.best < 0) return {};
+  return impl_->term_names[o][c.best];
+}
+
+TermChoice Engine::choose_term(std::size_t output, double crisp) const { return impl_->choose(output, crisp); }
+
+void Engine::term_memberships(std::size_t output, double crisp, double* memberships) const {
+  impl_->memberships(output, crisp, memberships);
+}
+
+void Engine::reset() {
+  std::fill(impl_->previous.begin(), impl_->previous.end(), kNan);
+  std::fill(impl_->has_previous.begin(), impl_->has_previous.end(), 0);
+}
+
+Explanation Engine::explain(const double* inputs) const {
+  for (std::size_t i = 0; i < impl_->inputs.size(); ++i) {
+    if (std::isnan(inputs[i]))
+      throw InputError(impl_->kb.source_file, {}, "input '" + impl_->input_names[i] + "' is nan");
+  }
+  Engine copy(*this);
+  Explanation ex;
+  std::vector<double> out(impl_->outputs.size());
+  copy.impl_->evaluate(inputs, out.data(), &ex);
+  return ex;
+}
+
+}  // namespace frameplan::fuzzy

@@ -1,0 +1,59 @@
+// The frame harness: renders one configuration in the real renderer and measures it per
+// frame, repeating until the median is stable (thesis 4.1; DESIGN.md decisions 2, 3).
+//
+// Per frame it records the frame time and per-pass times (wall clock with glFinish at the
+// edges), the work counters, and the process's CPU utilisation over the frame (user +
+// system CPU time from getrusage over wall time, as a share of all cores: on llvmpipe the
+// "GPU" is rasterizer threads in this process, so this is the machine's load). Over the
+// window it keeps the minimum, maximum and average utilisation (thesis F8). Frames are
+// rendered in batches of `min_frames` after the warm-up, until the median's 95% interval
+// is within `target_relative_ci` of it or `max_frames` is reached; a summary still wider
+// than `noisy_relative_ci` is flagged noisy.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "frameplan/measure/stats.h"
+#include "frameplan/measure/sweep.h"
+#include "frameplan/render/frame_stats.h"
+#include "frameplan/render/platform.h"
+#include "frameplan/scene/scene_spec.h"
+
+namespace frameplan::measure {
+
+struct HarnessOptions {
+  render::PlatformKind platform = render::PlatformKind::kOsmesa;
+  RepetitionPolicy repetition;
+  // glFinish around every pass gives per-pass times but serialises the passes and slows
+  // the frame (up to 1.75x measured on llvmpipe), so frame totals are measured without it.
+  bool time_passes = false;
+};
+
+struct FrameSample {
+  double frame_ms = 0;
+  double ambient_ms = 0;
+  double shadow_ms = 0;
+  double lighting_ms = 0;
+  double prepare_ms = 0;
+  double cpu_utilisation = 0;  // share of all cores busy in this process during the frame
+  render::FrameCounters counters;
+};
+
+struct ConfigMeasurement {
+  std::vector<FrameSample> frames;  // the timed frames (warm-up dropped)
+  Summary frame_ms;
+  bool converged = false;  // the interval reached the target before max_frames
+  bool noisy = false;
+  double cpu_utilisation_min = 0, cpu_utilisation_max = 0, cpu_utilisation_avg = 0;
+  std::string gl_renderer;
+  std::string gl_version;
+};
+
+// Throws std::invalid_argument for a spec calling for a variant this build cannot render
+// (named), render::PlatformError when the platform cannot start.
+ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
+                                        const HarnessOptions& options);
+
+}  // namespace frameplan::measure

@@ -1,0 +1,157 @@
+#include "frameplan/measure/bench.h"
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "frameplan/measure/perf_db.h"
+#include "frameplan/render/platform.h"
+#include "frameplan/scene/features.h"
+#include "frameplan/scene/scene_json.h"
+
+namespace frameplan::measure {
+namespace {
+
+using Json = nlohmann::json;
+
+std::string mesa_version_of(const std::string& gl_version) {
+  const std::size_t at = gl_version.find("Mesa ");
+  if (at == std::string::npos) return "";
+  const std::size_t end = gl_version.find_first_of(" )", at + 5);
+  return gl_version.substr(at + 5, end == std::string::npos ? std::string::npos : end - at - 5);
+}
+
+std::string duration(double seconds) {
+  char buf[32];
+  const long s = static_cast<long>(seconds + 0.5);
+  if (s >= 3600) {
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  }
+  return buf;
+}
+
+SummaryRow summary_of(const std::string& metric, const std::vector<double>& v, bool noisy) {
+  return {metric, summarize(v), noisy};
+}
+
+}  // namespace
+
+BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostream& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<SweepConfig> mine = shard_of(sweep.configurations, options.shard);
+  BenchReport report;
+  report.total = static_cast<int>(mine.size());
+
+  PerfDb db = PerfDb::open(options.db_path, PerfDb::Mode::kCreate);
+  // The machine as the renderer sees it: probe once with a real context.
+  MachineInfo machine = probe_machine();
+  {
+    const auto platform = render::create_platform(options.harness.platform);
+    machine.renderer = platform->renderer();
+    machine.mesa_version = mesa_version_of(platform->version());
+  }
+  const std::int64_t machine_id = db.add_machine(machine);
+  const std::string machine_key = machine.key();
+  RunInfo run;
+  run.run_key = new_run_key();
+  run.git_revision = options.git_revision;
+  run.started_at = utc_now_iso8601();
+  run.command_line = options.command_line;
+  const std::int64_t run_id = db.add_run(machine_id, run);
+
+  HarnessOptions harness = options.harness;
+  harness.repetition = sweep.repetition;
+  int done = 0;
+  double measuring_seconds = 0;
+  for (const SweepConfig& c : mine) {
+    ++done;
+    if (options.resume && db.has_configuration(machine_key, c.key)) {
+      ++report.skipped;
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    ConfigMeasurement m;
+    try {
+      m = measure_configuration(c.spec, harness);
+    } catch (const std::invalid_argument& e) {
+      ++report.failed;
+      progress << "[" << done << "/" << report.total << "] " << c.key << ": skipped: " << e.what()
+               << "\n";
+      continue;
+    }
+    const scene::Features f = scene::features(c.spec);
+    ConfigurationRow row;
+    row.config_key = c.key;
+    row.variant = c.variant;
+    row.lights = f.lights;
+    row.dynamic_lights = f.dynamic_lights;
+    row.polygons = f.polygons;
+    row.objects = f.objects;
+    row.particles = f.particles;
+    row.pixels = f.pixels;
+    row.features_json = Json{{"spec", Json::parse(scene::to_json_text(c.spec))},
+                             {"platform", render::platform_name(harness.platform)},
+                             {"gl_renderer", m.gl_renderer},
+                             {"gl_version", m.gl_version},
+                             {"converged", m.converged},
+                             {"cpu_utilisation",
+                              {{"min", m.cpu_utilisation_min},
+                               {"max", m.cpu_utilisation_max},
+                               {"avg", m.cpu_utilisation_avg}}}}
+                            .dump();
+    std::vector<SampleRow> samples;
+    std::vector<double> frame, ambient, shadow, lighting, util;
+    samples.reserve(m.frames.size());
+    for (std::size_t i = 0; i < m.frames.size(); ++i) {
+      const FrameSample& s = m.frames[i];
+      const auto& k = s.counters;
+      samples.push_back({static_cast<int>(i), s.frame_ms,
+                         Json{{"ambient_ms", s.ambient_ms},
+                              {"shadow_ms", s.shadow_ms},
+                              {"lighting_ms", s.lighting_ms},
+                              {"prepare_ms", s.prepare_ms}}
+                             .dump(),
+                         Json{{"draw_calls", k.draw_calls},
+                              {"triangles", k.triangles},
+                              {"fragments", k.fragments},
+                              {"fragments_ambient", k.fragments_ambient},
+                              {"fragments_lighting", k.fragments_lighting},
+                              {"silhouette_edges", k.silhouette_edges},
+                              {"shadow_volume_triangles", k.shadow_volume_triangles},
+                              {"cpu_utilisation", s.cpu_utilisation}}
+                             .dump()});
+      frame.push_back(s.frame_ms);
+      ambient.push_back(s.ambient_ms);
+      shadow.push_back(s.shadow_ms);
+      lighting.push_back(s.lighting_ms);
+      util.push_back(s.cpu_utilisation);
+    }
+    const std::vector<SummaryRow> summaries = {
+        {"frame_ms", m.frame_ms, m.noisy},          summary_of("ambient_ms", ambient, false),
+        summary_of("shadow_ms", shadow, false),     summary_of("lighting_ms", lighting, false),
+        summary_of("cpu_utilisation", util, false),
+    };
+    db.record_configuration(run_id, row, samples, summaries);
+    ++report.measured;
+    report.noisy += m.noisy ? 1 : 0;
+    measuring_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rate = report.measured / std::max(measuring_seconds, 1e-9);
+    const int left = report.total - done;
+    char line[256];
+    std::snprintf(line, sizeof line, "%.3f ms +-%.1f%% (%zu frames%s)", m.frame_ms.median,
+                  100 * m.frame_ms.relative_half_width(), m.frames.size(),
+                  m.noisy ? ", noisy" : "");
+    progress << "[" << done << "/" << report.total << "] " << c.key << ": " << line << "  " << rate
+             << " configs/s, ETA " << duration(left / std::max(rate, 1e-9)) << "\n";
+    progress.flush();
+  }
+  report.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace frameplan::measure

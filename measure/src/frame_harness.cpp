@@ -1,0 +1,98 @@
+#include "frameplan/measure/frame_harness.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "frameplan/render/mesh.h"
+#include "frameplan/render/renderer.h"
+
+namespace frameplan::measure {
+namespace {
+
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void check_renderable(const scene::SceneSpec& spec) {
+  for (const auto& [s, choice] : spec.effects) {
+    if (s == scene::Subsystem::kShadows && !choice.automatic && choice.variant == "none") continue;
+    throw std::invalid_argument(
+        scene::qualified_name(s, choice.automatic ? "auto" : choice.variant) +
+        ": this build of the renderer cannot draw it yet (the harness measures frame.base and "
+        "shadows.none)");
+  }
+}
+
+}  // namespace
+
+ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
+                                        const HarnessOptions& options) {
+  if (const std::string problem = options.repetition.validate(); !problem.empty()) {
+    throw std::invalid_argument("repetition: " + problem);
+  }
+  check_renderable(spec);
+  const render::Mesh mesh = render::load_mesh(spec.mesh);
+  std::unique_ptr<render::Platform> platform = render::create_platform(options.platform);
+  render::RendererOptions ro;
+  ro.time_passes = options.time_passes;
+  render::Renderer renderer(*platform, spec, mesh, ro);
+
+  ConfigMeasurement out;
+  out.gl_renderer = platform->renderer();
+  out.gl_version = platform->version();
+  const RepetitionPolicy& rep = options.repetition;
+  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  render::FrameStats stats;
+  std::int64_t frame = 0;
+  for (; frame < rep.warmup_frames; ++frame) renderer.render_frame(frame, stats);
+  out.frames.reserve(static_cast<std::size_t>(rep.max_frames));
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(rep.max_frames));
+  while (static_cast<int>(out.frames.size()) < rep.max_frames) {
+    const int batch =
+        std::min(rep.min_frames, rep.max_frames - static_cast<int>(out.frames.size()));
+    for (int i = 0; i < batch; ++i, ++frame) {
+      const double cpu0 = cpu_seconds();
+      const auto wall0 = std::chrono::steady_clock::now();
+      renderer.render_frame(frame, stats);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      const double cpu = cpu_seconds() - cpu0;
+      FrameSample s;
+      s.frame_ms = stats.frame_ms;
+      s.ambient_ms = stats.ambient_ms;
+      s.shadow_ms = stats.shadow_ms;
+      s.lighting_ms = stats.lighting_ms;
+      s.prepare_ms = stats.prepare_ms;
+      s.cpu_utilisation = wall > 0 ? std::min(1.0, cpu / (wall * cores)) : 0;
+      s.counters = stats.counters;
+      out.frames.push_back(s);
+      times.push_back(s.frame_ms);
+    }
+    out.frame_ms = summarize(times);
+    if (out.frame_ms.coverage >= 0.95 &&
+        out.frame_ms.relative_half_width() <= rep.target_relative_ci) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.noisy = out.frame_ms.relative_half_width() > rep.noisy_relative_ci;
+  double sum = 0;
+  out.cpu_utilisation_min = 1;
+  for (const FrameSample& s : out.frames) {
+    out.cpu_utilisation_min = std::min(out.cpu_utilisation_min, s.cpu_utilisation);
+    out.cpu_utilisation_max = std::max(out.cpu_utilisation_max, s.cpu_utilisation);
+    sum += s.cpu_utilisation;
+  }
+  out.cpu_utilisation_avg = out.frames.empty() ? 0 : sum / static_cast<double>(out.frames.size());
+  return out;
+}
+
+}  // namespace frameplan::measure

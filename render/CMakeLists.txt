@@ -1,0 +1,25 @@
+# frameplan_render: headless OpenGL 4.5 (OSMesa or EGL), meshes, the thesis scene and its
+# forward passes (DESIGN.md decisions 1, 3, 4). GL stays inside src/: public headers carry
+# no GL types, so modules that use the renderer do not see GL.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+
+add_library(frameplan_render
+  src/edge_adjacency.cpp
+  src/gl_functions.cpp
+  src/image.cpp
+  src/mesh_builtin.cpp
+  src/obj_loader.cpp
+  src/platform.cpp
+  src/platform_egl.cpp
+  src/platform_osmesa.cpp
+  src/renderer.cpp
+  src/run.cpp
+  src/scene_script.cpp)
+target_include_directories(frameplan_render
+  PUBLIC include
+  PRIVATE src)
+target_link_libraries(frameplan_render
+  PUBLIC frameplan_scene glm::glm
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL frameplan_options)

@@ -1,0 +1,44 @@
+// FrameStats: what one frame cost and how much work it did (DESIGN.md decision 3).
+//
+// Times are wall clock (std::chrono::steady_clock) around the work with glFinish at
+// both edges, since llvmpipe's timer queries do not see its CPU-side work. With pass
+// timing on, each pass is bracketed by glFinish too (this serialises passes, which is
+// what a per-pass cost model needs); with it off only the frame is.
+//
+// Counters: fragments are GL_SAMPLES_PASSED occlusion queries around each pass
+// (samples that passed depth and stencil tests); draw calls and triangles are what the
+// renderer and the shadow technique submitted. Silhouette edges and shadow-volume
+// triangles come from the shadow technique (0 without one).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace frameplan::render {
+
+struct FrameCounters {
+  std::int64_t draw_calls = 0;
+  std::int64_t triangles = 0;            // submitted (instances x triangles)
+  std::int64_t fragments = 0;            // all passes
+  std::int64_t fragments_ambient = 0;    // depth/ambient pass
+  std::int64_t fragments_lighting = 0;   // all additive light passes
+  std::int64_t silhouette_edges = 0;     // from the shadow technique
+  std::int64_t shadow_volume_triangles = 0;  // from the shadow technique
+  std::int64_t shadow_draw_calls = 0;    // included in draw_calls
+};
+
+struct FrameStats {
+  std::int64_t frame = 0;   // the frame index rendered
+  double frame_ms = 0;      // whole frame, glFinish at both edges
+  double ambient_ms = 0;    // per-frame uploads, clear, depth/ambient pass (pass timing only)
+  double prepare_ms = 0;    // the shadow technique's prepare step (pass timing only)
+  double shadow_ms = 0;     // all lights' shadow steps (pass timing only)
+  double lighting_ms = 0;   // all additive light passes (pass timing only)
+  FrameCounters counters;
+  // Per light, in light order (sized once by the renderer).
+  std::vector<double> light_shadow_ms;
+  std::vector<double> light_lit_ms;
+  std::vector<std::int64_t> light_fragments;
+};
+
+}  // namespace frameplan::render

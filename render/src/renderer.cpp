@@ -1,0 +1,626 @@
+#include "frameplan/render/renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "frameplan/render/edge_adjacency.h"
+#include "gl_functions.h"
+#include "shaders.h"
+
+namespace frameplan::render {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+constexpr float kAmbient = 0.12f;
+constexpr std::int64_t kRoomTriangles = 12;
+
+struct Vertex {
+  float position[3];
+  float normal[3];
+};
+static_assert(sizeof(Vertex) == 24);
+
+// Per instance: world_from_object (column-major mat4) then albedo (rgba): 80 bytes.
+struct InstanceData {
+  float world_from_object[16];
+  float albedo[4];
+};
+static_assert(sizeof(InstanceData) == 80);
+
+// The Frame uniform block (std140): 80 bytes.
+struct FrameBlock {
+  float view_proj[16];
+  float eye[4];
+};
+static_assert(sizeof(FrameBlock) == 80);
+
+GLuint compile(const gl::Functions& gl, GLenum type, const char* source, const char* name,
+               const char* header = nullptr) {
+  const GLuint shader = gl.CreateShader(type);
+  const char* sources[2] = {header, source};
+  if (header != nullptr) {
+    gl.ShaderSource(shader, 2, sources, nullptr);
+  } else {
+    gl.ShaderSource(shader, 1, &source, nullptr);
+  }
+  gl.CompileShader(shader);
+  GLint ok = 0;
+  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
+    gl.DeleteShader(shader);
+    throw std::runtime_error(std::string("renderer: shader ") + name + " does not compile: " + log);
+  }
+  return shader;
+}
+
+GLuint link(const gl::Functions& gl, GLuint vertex, GLuint fragment, const char* name) {
+  const GLuint program = gl.CreateProgram();
+  gl.AttachShader(program, vertex);
+  gl.AttachShader(program, fragment);
+  gl.LinkProgram(program);
+  gl.DetachShader(program, vertex);
+  gl.DetachShader(program, fragment);
+  GLint ok = 0;
+  gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+    gl.DeleteProgram(program);
+    throw std::runtime_error(std::string("renderer: program ") + name + " does not link: " + log);
+  }
+  return program;
+}
+
+Mesh make_room(float room_size) {
+  Mesh room;
+  room.name = "room";
+  const float h = 0.5f * room_size;
+  // Each wall: its inward normal and two in-plane axes.
+  const glm::vec3 normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const glm::vec3& n : normals) {
+    const glm::vec3 a = std::fabs(n.y) > 0.5f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    const glm::vec3 b = glm::cross(n, a);
+    const glm::vec3 centre = -n * h;
+    const auto base = static_cast<std::uint32_t>(room.positions.size());
+    room.positions.push_back(centre - a * h - b * h);
+    room.positions.push_back(centre + a * h - b * h);
+    room.positions.push_back(centre + a * h + b * h);
+    room.positions.push_back(centre - a * h + b * h);
+    for (int k = 0; k < 4; ++k) room.normals.push_back(n);
+    std::array<std::uint32_t, 3> t0{base, base + 1, base + 2};
+    std::array<std::uint32_t, 3> t1{base, base + 2, base + 3};
+    const glm::vec3 face = glm::cross(room.positions[base + 1] - room.positions[base],
+                                      room.positions[base + 2] - room.positions[base]);
+    if (glm::dot(face, n) < 0) {  // counter-clockwise seen from inside the room
+      std::swap(t0[1], t0[2]);
+      std::swap(t1[1], t1[2]);
+    }
+    room.triangles.push_back(t0);
+    room.triangles.push_back(t1);
+  }
+  return room;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  Platform& platform;
+  const gl::Functions& gl;
+  RendererOptions options;
+  int width;
+  int height;
+  Mesh mesh;
+  Mesh room;
+  EdgeAdjacency adjacency;
+  SceneScript script;
+  bool mesh_closed;
+  std::int64_t pass_triangles = 0;
+  int pass_draws = 0;
+
+  GLuint fbo = 0, color_rb = 0, depth_rb = 0;
+  GLuint mesh_vao = 0, mesh_vbo = 0, mesh_ibo = 0, mesh_instances = 0;
+  GLuint room_vao = 0, room_vbo = 0, room_ibo = 0, room_instance = 0;
+  GLsizei mesh_index_count = 0, room_index_count = 0;
+  GLsizei instance_count = 0;
+  GLuint frame_ubo = 0;
+  // One lit program per way of honouring a shadow mark (shaders.h).
+  struct LitProgram {
+    GLuint program = 0;
+    GLint light_position = -1, light_color = -1, light_range = -1, shadow_bias = -1;
+  };
+  GLuint ambient_program = 0;
+  LitProgram lit_plain, lit_cube;
+  const LitProgram* lit = &lit_plain;  // the one the current light pass uses
+  GLint u_ambient = -1;
+  std::vector<GLuint> queries;  // 0: ambient, 1 + i: light i
+  std::vector<PointLight> lights;
+  std::vector<std::uint8_t> readback;
+  ShadowTechnique* technique = nullptr;
+
+  Impl(Platform& p, const scene::SceneSpec& spec, const Mesh& source, const RendererOptions& o)
+      : platform(p),
+        gl(p.gl()),
+        options(o),
+        width(spec.width),
+        height(spec.height),
+        mesh(source),
+        room(make_room(static_cast<float>(spec.room_size))),
+        script(spec) {
+    fit_mesh_to_room(mesh, static_cast<float>(spec.room_size));
+    adjacency = build_edge_adjacency(mesh);
+    mesh_closed = adjacency.closed_and_oriented();
+    lights.resize(static_cast<std::size_t>(script.light_count()));
+    platform.make_current();
+    try {
+      create_target();
+      create_programs();
+      create_geometry();
+      queries.resize(1 + lights.size());
+      gl.GenQueries(static_cast<GLsizei>(queries.size()), queries.data());
+      readback.resize(static_cast<std::size_t>(width) * height * 4);
+      const GLenum error = gl.GetError();
+      if (error != GL_NO_ERROR) {
+        throw std::runtime_error("renderer: GL error 0x" + hex(error) + " while building the scene");
+      }
+    } catch (...) {
+      destroy();
+      throw;
+    }
+    const std::int64_t instances = static_cast<std::int64_t>(script.objects().size());
+    pass_triangles = kRoomTriangles + (instances > 0 ? instances * mesh.triangle_count() : 0);
+    pass_draws = 1 + (instances > 0 ? 1 : 0);
+  }
+
+  ~Impl() {
+    try {
+      platform.make_current();  // the GL objects are this context's
+    } catch (const PlatformError&) {
+      return;  // the context is gone with its objects
+    }
+    destroy();
+  }
+
+  static std::string hex(unsigned value) {
+    char text[16];
+    std::snprintf(text, sizeof text, "%04x", value);
+    return text;
+  }
+
+  void create_target() {
+    gl.GenRenderbuffers(1, &color_rb);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, color_rb);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    gl.GenRenderbuffers(1, &depth_rb);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, depth_rb);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
+    gl.GenFramebuffers(1, &fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                               depth_rb);
+    const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("renderer: the " + std::to_string(width) + "x" +
+                               std::to_string(height) +
+                               " RGBA8 + DEPTH24_STENCIL8 framebuffer is incomplete (status 0x" +
+                               hex(status) + ")");
+    }
+    GLint depth_bits = 0, stencil_bits = 0;
+    gl.GetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
+                                           GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &depth_bits);
+    gl.GetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_STENCIL_ATTACHMENT,
+                                           GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE, &stencil_bits);
+    if (depth_bits < 24 || stencil_bits < 8) {
+      throw std::runtime_error("renderer: the framebuffer has depth " + std::to_string(depth_bits) +
+                               " and stencil " + std::to_string(stencil_bits) +
+                               " bits, need 24 and 8");
+    }
+    const GLenum draw_buffer = GL_COLOR_ATTACHMENT0;
+    gl.DrawBuffers(1, &draw_buffer);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  }
+
+  void create_programs() {
+    const GLuint vs = compile(gl, GL_VERTEX_SHADER, shaders::kSceneVertex, "scene.vert");
+    GLuint fragment[3] = {0, 0, 0};
+    try {
+      fragment[0] = compile(gl, GL_FRAGMENT_SHADER, shaders::kAmbientFragment, "ambient.frag");
+      fragment[1] = compile(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit.frag",
+                            shaders::kLitPlainHeader);
+      fragment[2] = compile(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit_cube.frag",
+                            shaders::kLitCubeHeader);
+      ambient_program = link(gl, vs, fragment[0], "ambient");
+      lit_plain.program = link(gl, vs, fragment[1], "lit");
+      lit_cube.program = link(gl, vs, fragment[2], "lit_cube");
+    } catch (...) {
+      gl.DeleteShader(vs);
+      for (GLuint f : fragment) {
+        if (f) gl.DeleteShader(f);
+      }
+      throw;
+    }
+    gl.DeleteShader(vs);
+    for (GLuint f : fragment) gl.DeleteShader(f);
+    u_ambient = gl.GetUniformLocation(ambient_program, "u_ambient");
+    for (LitProgram* p : {&lit_plain, &lit_cube}) {
+      p->light_position = gl.GetUniformLocation(p->program, "u_light_position");
+      p->light_color = gl.GetUniformLocation(p->program, "u_light_color");
+      p->light_range = gl.GetUniformLocation(p->program, "u_light_range");
+      p->shadow_bias = gl.GetUniformLocation(p->program, "u_shadow_bias");
+    }
+    gl.UseProgram(ambient_program);
+    gl.Uniform3fv(u_ambient, 1, glm::value_ptr(glm::vec3(kAmbient)));
+    gl.UseProgram(0);
+  }
+
+  void upload(const Mesh& m, const std::vector<InstanceData>& instances, GLuint& vao,
+              GLuint& vbo, GLuint& ibo, GLuint& instance_buffer, GLsizei& index_count) {
+    std::vector<Vertex> vertices(m.positions.size());
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+      std::memcpy(vertices[i].position, glm::value_ptr(m.positions[i]), sizeof(float) * 3);
+      std::memcpy(vertices[i].normal, glm::value_ptr(m.normals[i]), sizeof(float) * 3);
+    }
+    gl.GenVertexArrays(1, &vao);
+    gl.BindVertexArray(vao);
+    gl.GenBuffers(1, &vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
+                  vertices.data(), GL_STATIC_DRAW);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                           reinterpret_cast<const void*>(offsetof(Vertex, position)));
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                           reinterpret_cast<const void*>(offsetof(Vertex, normal)));
+    gl.GenBuffers(1, &ibo);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                  static_cast<GLsizeiptr>(m.triangles.size() * sizeof(m.triangles[0])),
+                  m.triangles.data(), GL_STATIC_DRAW);
+    index_count = static_cast<GLsizei>(m.triangles.size() * 3);
+    gl.GenBuffers(1, &instance_buffer);
+    gl.BindBuffer(GL_ARRAY_BUFFER, instance_buffer);
+    gl.BufferData(GL_ARRAY_BUFFER,
+                  static_cast<GLsizeiptr>(std::max<std::size_t>(instances.size(), 1) *
+                                          sizeof(InstanceData)),
+                  instances.empty() ? nullptr : instances.data(), GL_STATIC_DRAW);
+    for (GLuint column = 0; column < 4; ++column) {
+      gl.EnableVertexAttribArray(2 + column);
+      gl.VertexAttribPointer(2 + column, 4, GL_FLOAT, GL_FALSE, sizeof(InstanceData),
+                             reinterpret_cast<const void*>(sizeof(float) * 4 * column));
+      gl.VertexAttribDivisor(2 + column, 1);
+    }
+    gl.EnableVertexAttribArray(6);
+    gl.VertexAttribPointer(6, 4, GL_FLOAT, GL_FALSE, sizeof(InstanceData),
+                           reinterpret_cast<const void*>(offsetof(InstanceData, albedo)));
+    gl.VertexAttribDivisor(6, 1);
+    gl.BindVertexArray(0);
+  }
+
+  void create_geometry() {
+    std::vector<InstanceData> instances;
+    for (const ObjectInstance& o : script.objects()) {
+      InstanceData d{};
+      std::memcpy(d.world_from_object, glm::value_ptr(o.world_from_object), sizeof(float) * 16);
+      d.albedo[0] = o.albedo.r;
+      d.albedo[1] = o.albedo.g;
+      d.albedo[2] = o.albedo.b;
+      d.albedo[3] = 1.0f;
+      instances.push_back(d);
+    }
+    instance_count = static_cast<GLsizei>(instances.size());
+    upload(mesh, instances, mesh_vao, mesh_vbo, mesh_ibo, mesh_instances, mesh_index_count);
+    InstanceData room_data{};
+    std::memcpy(room_data.world_from_object, glm::value_ptr(glm::mat4(1.0f)), sizeof(float) * 16);
+    room_data.albedo[0] = 0.80f;
+    room_data.albedo[1] = 0.78f;
+    room_data.albedo[2] = 0.74f;
+    room_data.albedo[3] = 1.0f;
+    upload(room, {room_data}, room_vao, room_vbo, room_ibo, room_instance, room_index_count);
+    gl.GenBuffers(1, &frame_ubo);
+    gl.BindBuffer(GL_UNIFORM_BUFFER, frame_ubo);
+    gl.BufferData(GL_UNIFORM_BUFFER, sizeof(FrameBlock), nullptr, GL_DYNAMIC_DRAW);
+    gl.BindBuffer(GL_UNIFORM_BUFFER, 0);
+  }
+
+  void destroy() {
+    if (!queries.empty() && queries[0] != 0) {
+      gl.DeleteQueries(static_cast<GLsizei>(queries.size()), queries.data());
+    }
+    const GLuint buffers[] = {mesh_vbo, mesh_ibo, mesh_instances, room_vbo,
+                              room_ibo, room_instance, frame_ubo};
+    for (GLuint b : buffers) {
+      if (b) gl.DeleteBuffers(1, &b);
+    }
+    if (mesh_vao) gl.DeleteVertexArrays(1, &mesh_vao);
+    if (room_vao) gl.DeleteVertexArrays(1, &room_vao);
+    if (ambient_program) gl.DeleteProgram(ambient_program);
+    if (lit_plain.program) gl.DeleteProgram(lit_plain.program);
+    if (lit_cube.program) gl.DeleteProgram(lit_cube.program);
+    if (fbo) gl.DeleteFramebuffers(1, &fbo);
+    if (color_rb) gl.DeleteRenderbuffers(1, &color_rb);
+    if (depth_rb) gl.DeleteRenderbuffers(1, &depth_rb);
+    fbo = color_rb = depth_rb = mesh_vao = room_vao = ambient_program = 0;
+    lit_plain.program = lit_cube.program = 0;
+    mesh_vbo = mesh_ibo = mesh_instances = room_vbo = room_ibo = room_instance = frame_ubo = 0;
+  }
+
+  ShadowSetup shadow_setup() const {
+    ShadowSetup s;
+    s.gl = &gl;
+    s.geometry.mesh = &mesh;
+    s.geometry.adjacency = &adjacency;
+    s.geometry.objects = std::span<const ObjectInstance>(script.objects());
+    s.geometry.mesh_vao = mesh_vao;
+    s.geometry.mesh_index_count = mesh_index_count;
+    s.geometry.room_vao = room_vao;
+    s.geometry.room_index_count = room_index_count;
+    s.geometry.frame_ubo = frame_ubo;
+    s.target_framebuffer = fbo;
+    s.width = width;
+    s.height = height;
+    s.light_count = static_cast<int>(lights.size());
+    s.room_size = script.room_size();
+    return s;
+  }
+
+  void check(const char* pass) {
+    if (!options.check_errors) return;
+    const GLenum error = gl.GetError();
+    if (error != GL_NO_ERROR) {
+      throw std::runtime_error(std::string("renderer: GL error 0x") + hex(error) + " in the " +
+                               pass + " pass");
+    }
+  }
+
+  // Objects first, then the room behind them: in the ambient pass the early depth test
+  // then rejects the wall pixels the objects cover.
+  void draw_scene() {
+    if (instance_count > 0) {
+      if (mesh_closed) {
+        gl.Enable(GL_CULL_FACE);
+      } else {
+        gl.Disable(GL_CULL_FACE);  // open meshes are seen from both sides
+      }
+      gl.BindVertexArray(mesh_vao);
+      gl.DrawElementsInstanced(GL_TRIANGLES, mesh_index_count, GL_UNSIGNED_INT, nullptr,
+                               instance_count);
+    }
+    gl.Enable(GL_CULL_FACE);
+    gl.BindVertexArray(room_vao);
+    gl.DrawElementsInstanced(GL_TRIANGLES, room_index_count, GL_UNSIGNED_INT, nullptr, 1);
+  }
+
+  // The state every additive pass starts from.
+  void set_lit_state(const ShadowMark& mark) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.Viewport(0, 0, width, height);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_EQUAL);
+    gl.DepthMask(GL_FALSE);
+    gl.Disable(GL_POLYGON_OFFSET_FILL);
+    gl.Enable(GL_BLEND);
+    gl.BlendEquation(GL_FUNC_ADD);
+    gl.BlendFunc(GL_ONE, GL_ONE);
+    gl.CullFace(GL_BACK);
+    gl.FrontFace(GL_CCW);
+    gl.StencilMask(0);
+    if (mark.kind == ShadowMarkKind::kStencil) {
+      gl.Enable(GL_STENCIL_TEST);
+      gl.StencilFunc(GL_EQUAL, 0, 0xff);
+      gl.StencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    } else {
+      gl.Disable(GL_STENCIL_TEST);
+    }
+    if (mark.kind == ShadowMarkKind::kCubeDistance) {
+      lit = &lit_cube;
+      gl.UseProgram(lit->program);
+      gl.ActiveTexture(GL_TEXTURE0 + kShadowTextureUnit);
+      gl.BindTexture(GL_TEXTURE_CUBE_MAP, mark.texture);
+      gl.ActiveTexture(GL_TEXTURE0);
+      gl.Uniform1f(lit->shadow_bias, mark.bias);
+    } else {
+      lit = &lit_plain;
+      gl.UseProgram(lit->program);
+    }
+  }
+
+  void render(std::int64_t frame, FrameStats& stats) {
+    const std::size_t n = lights.size();
+    if (stats.light_lit_ms.size() != n) {
+      stats.light_lit_ms.assign(n, 0.0);
+      stats.light_shadow_ms.assign(n, 0.0);
+      stats.light_fragments.assign(n, 0);
+    }
+    stats.frame = frame;
+    stats.counters = FrameCounters{};
+    stats.ambient_ms = stats.shadow_ms = stats.lighting_ms = stats.prepare_ms = 0;
+
+    gl.Finish();
+    const Clock::time_point frame_start = Clock::now();
+
+    // Per-frame data: camera and lights (no allocation: `lights` is sized once).
+    const CameraState camera = script.camera(frame);
+    script.lights(frame, lights);
+    FrameBlock block{};
+    const glm::mat4 view_proj = camera.projection * camera.view;
+    std::memcpy(block.view_proj, glm::value_ptr(view_proj), sizeof block.view_proj);
+    block.eye[0] = camera.position.x;
+    block.eye[1] = camera.position.y;
+    block.eye[2] = camera.position.z;
+    block.eye[3] = 1.0f;
+    gl.BindBuffer(GL_UNIFORM_BUFFER, frame_ubo);
+    gl.BufferSubData(GL_UNIFORM_BUFFER, 0, sizeof block, &block);
+    gl.BindBufferBase(GL_UNIFORM_BUFFER, 0, frame_ubo);
+
+    // Clear and the depth/ambient pass.
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.Viewport(0, 0, width, height);
+    gl.Disable(GL_BLEND);
+    gl.Disable(GL_STENCIL_TEST);
+    gl.Disable(GL_SCISSOR_TEST);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.DepthMask(GL_TRUE);
+    gl.StencilMask(0xff);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LESS);
+    gl.CullFace(GL_BACK);
+    gl.FrontFace(GL_CCW);
+    gl.ClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    gl.ClearDepth(1.0);
+    gl.ClearStencil(0);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    gl.UseProgram(ambient_program);
+    gl.BeginQuery(GL_SAMPLES_PASSED, queries[0]);
+    draw_scene();
+    gl.EndQuery(GL_SAMPLES_PASSED);
+    stats.counters.draw_calls += pass_draws;
+    stats.counters.triangles += pass_triangles;
+    check("ambient");
+    Clock::time_point mark = frame_start;
+    if (options.time_passes) {
+      gl.Finish();
+      const Clock::time_point now = Clock::now();
+      stats.ambient_ms = ms_between(mark, now);
+      mark = now;
+    }
+
+    const ShadowFrame shadow_frame{frame, &camera, std::span<const PointLight>(lights)};
+    if (technique != nullptr) {
+      technique->prepare_frame(shadow_frame);
+      check("shadow prepare");
+      if (options.time_passes) {
+        gl.Finish();
+        const Clock::time_point now = Clock::now();
+        stats.prepare_ms = ms_between(mark, now);
+        mark = now;
+      }
+    }
+
+    // The additive passes, one per light, each after its shadow step.
+    const ShadowMark no_shadow{};
+    if (technique == nullptr) set_lit_state(no_shadow);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (technique != nullptr) {
+        // The entry state of the contract (shadow_technique.h).
+        gl.DepthFunc(GL_LESS);
+        gl.DepthMask(GL_FALSE);
+        gl.Disable(GL_BLEND);
+        gl.Disable(GL_STENCIL_TEST);
+        gl.Enable(GL_CULL_FACE);
+        gl.CullFace(GL_BACK);
+        const ShadowMark shadow_mark = technique->mark_shadow(static_cast<int>(i), shadow_frame);
+        check("shadow");
+        if (options.time_passes) {
+          gl.Finish();
+          const Clock::time_point now = Clock::now();
+          stats.light_shadow_ms[i] = ms_between(mark, now);
+          stats.shadow_ms += stats.light_shadow_ms[i];
+          mark = now;
+        }
+        set_lit_state(shadow_mark);
+      }
+      const PointLight& light = lights[i];
+      gl.Uniform3fv(lit->light_position, 1, glm::value_ptr(light.position));
+      gl.Uniform3fv(lit->light_color, 1, glm::value_ptr(light.color));
+      gl.Uniform1f(lit->light_range, light.range);
+      gl.BeginQuery(GL_SAMPLES_PASSED, queries[1 + i]);
+      draw_scene();
+      gl.EndQuery(GL_SAMPLES_PASSED);
+      stats.counters.draw_calls += pass_draws;
+      stats.counters.triangles += pass_triangles;
+      check("light");
+      if (options.time_passes) {
+        gl.Finish();
+        const Clock::time_point now = Clock::now();
+        stats.light_lit_ms[i] = ms_between(mark, now);
+        stats.lighting_ms += stats.light_lit_ms[i];
+        mark = now;
+      }
+    }
+    gl.Finish();
+    stats.frame_ms = ms_between(frame_start, Clock::now());
+
+    // Counters (the results are ready: the frame has finished).
+    GLuint64 samples = 0;
+    gl.GetQueryObjectui64v(queries[0], GL_QUERY_RESULT, &samples);
+    stats.counters.fragments_ambient = static_cast<std::int64_t>(samples);
+    for (std::size_t i = 0; i < n; ++i) {
+      gl.GetQueryObjectui64v(queries[1 + i], GL_QUERY_RESULT, &samples);
+      stats.light_fragments[i] = static_cast<std::int64_t>(samples);
+      stats.counters.fragments_lighting += stats.light_fragments[i];
+    }
+    stats.counters.fragments = stats.counters.fragments_ambient + stats.counters.fragments_lighting;
+    if (technique != nullptr) {
+      const ShadowCounters sc = technique->counters();
+      stats.counters.draw_calls += sc.draw_calls;
+      stats.counters.shadow_draw_calls = sc.draw_calls;
+      stats.counters.triangles += sc.triangles;
+      stats.counters.silhouette_edges = sc.silhouette_edges;
+      stats.counters.shadow_volume_triangles = sc.shadow_volume_triangles;
+    }
+    gl.BindVertexArray(0);
+    gl.UseProgram(0);
+  }
+
+  Image read() {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    Image image;
+    image.width = width;
+    image.height = height;
+    image.rgba.resize(readback.size());
+    const std::size_t row = static_cast<std::size_t>(width) * 4;
+    for (int y = 0; y < height; ++y) {  // GL's first row is the bottom one
+      std::memcpy(image.rgba.data() + static_cast<std::size_t>(y) * row,
+                  readback.data() + static_cast<std::size_t>(height - 1 - y) * row, row);
+    }
+    return image;
+  }
+};
+
+Renderer::Renderer(Platform& platform, const scene::SceneSpec& spec, const Mesh& mesh,
+                   const RendererOptions& options)
+    : impl_(std::make_unique<Impl>(platform, spec, mesh, options)) {}
+
+Renderer::~Renderer() = default;
+
+void Renderer::set_shadow_technique(ShadowTechnique* technique) {
+  impl_->technique = technique;
+  if (technique != nullptr) technique->setup(impl_->shadow_setup());
+}
+
+void Renderer::render_frame(std::int64_t frame, FrameStats& stats) { impl_->render(frame, stats); }
+
+FrameStats Renderer::render_frame(std::int64_t frame) {
+  FrameStats stats;
+  impl_->render(frame, stats);
+  return stats;
+}
+
+Image Renderer::read_image() { return impl_->read(); }
+const SceneScript& Renderer::script() const { return impl_->script; }
+const Mesh& Renderer::mesh() const { return impl_->mesh; }
+const EdgeAdjacency& Renderer::adjacency() const { return impl_->adjacency; }
+int Renderer::width() const { return impl_->width; }
+int Renderer::height() const { return impl_->height; }
+
+}  // namespace frameplan::render

@@ -1,0 +1,84 @@
+#include "frameplan/render/run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "frameplan/render/mesh.h"
+#include "frameplan/render/renderer.h"
+
+namespace frameplan::render {
+
+std::string RunOptions::validate() const {
+  if (frames < 1) return "frames must be at least 1, got " + std::to_string(frames);
+  if (warmup < 0) return "warm-up frames must be 0 or more, got " + std::to_string(warmup);
+  return "ok";
+}
+
+Statistic median_and_mad(std::vector<double> values) {
+  Statistic s;
+  if (values.empty()) return s;
+  auto median_of = [](std::vector<double>& v) {
+    const std::size_t mid = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+    double m = v[mid];
+    if (v.size() % 2 == 0) {
+      m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
+    }
+    return m;
+  };
+  s.median = median_of(values);
+  for (double& v : values) v = std::fabs(v - s.median);
+  s.mad = median_of(values);
+  return s;
+}
+
+RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
+  const std::string why = options.validate();
+  if (why != "ok") throw std::invalid_argument("run options: " + why);
+  const Mesh mesh = load_mesh(spec.mesh);
+  std::unique_ptr<Platform> platform = create_platform(options.platform);
+  RendererOptions renderer_options;
+  renderer_options.time_passes = options.time_passes;
+  renderer_options.check_errors = options.check_errors;
+  Renderer renderer(*platform, spec, mesh, renderer_options);
+
+  RunSummary summary;
+  summary.platform = std::string(platform_name(options.platform));
+  summary.gl_renderer = platform->renderer();
+  summary.gl_version = platform->version();
+  summary.mesh = spec.mesh;
+  summary.width = spec.width;
+  summary.height = spec.height;
+  summary.lights = spec.lights();
+  summary.objects = spec.objects;
+  summary.mesh_triangles = mesh.triangle_count();
+  summary.frames = options.frames;
+  summary.warmup = options.warmup;
+  summary.time_passes = options.time_passes;
+
+  FrameStats stats;
+  for (int i = 0; i < options.warmup; ++i) renderer.render_frame(i, stats);
+  std::vector<double> ambient, shadow, lighting;
+  summary.frame_times_ms.reserve(static_cast<std::size_t>(options.frames));
+  ambient.reserve(static_cast<std::size_t>(options.frames));
+  shadow.reserve(static_cast<std::size_t>(options.frames));
+  lighting.reserve(static_cast<std::size_t>(options.frames));
+  for (int i = 0; i < options.frames; ++i) {
+    renderer.render_frame(options.warmup + i, stats);
+    summary.frame_times_ms.push_back(stats.frame_ms);
+    ambient.push_back(stats.ambient_ms);
+    shadow.push_back(stats.shadow_ms);
+    lighting.push_back(stats.lighting_ms);
+  }
+  summary.frame_ms = median_and_mad(summary.frame_times_ms);
+  summary.ambient_ms = median_and_mad(ambient);
+  summary.shadow_ms = median_and_mad(shadow);
+  summary.lighting_ms = median_and_mad(lighting);
+  summary.fps = summary.frame_ms.median > 0 ? 1000.0 / summary.frame_ms.median : 0.0;
+  summary.counters = stats.counters;
+  if (options.keep_image) summary.image = renderer.read_image();
+  return summary;
+}
+
+}  // namespace frameplan::render
