@@ -9,6 +9,6 @@ target_compile_definitions(frameplan_fuzzy_benchmark PRIVATE FRAMEPLAN_SOURCE_DI
 
 # Physics and particle microbenchmarks (issue 5), written alongside; they ask to be
 # included from here.
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
+if(TARGET frameplan_sim AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
   include("${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
 endif()

@@ -1,10 +1,23 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, and runs the most complete command
-# frameplan has so far on the shipped data.
+# The main job: installs what is missing, builds, and runs frameplan's pipeline end to end
+# on the shipped data, writing into out/: validate the scenes, select variants with the
+# thesis's rules, render the reference room, measure the quick sweep into a performance
+# database, fit cost models to it and predict a scene from them.
+# (Once the validator lands this becomes `frameplan validate --mode both --report out/`.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh release --target frameplan
 fp=build/release/cli/frameplan
+mkdir -p out
+rm -f out/perf.sqlite out/perf.sqlite-wal out/perf.sqlite-shm
+set -x
 "$fp" --version
 "$fp" scene check data/scenes/*.json
+"$fp" select --scene data/scenes/every_subsystem.json --explain \
+  --facts gpu_load=0.6,cpu_load=0.5,cpu_can_help=1,others_need_resources=0,higher_overburdens=0,smoothness_drop=0
+"$fp" run --scene data/scenes/reference_room.json --frames 30 --png out/reference_room.png
+"$fp" bench --sweep data/sweeps/reference.json --db out/perf.sqlite --quick
+"$fp" db export out/perf.sqlite --csv out/perf.csv
+"$fp" fit --db out/perf.sqlite --out out/models.json
+"$fp" predict --models out/models.json --scene data/scenes/reference_room.json

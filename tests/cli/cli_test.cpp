@@ -236,3 +236,77 @@ TEST(SelectCli, EverySubsystemWithLoadFacts) {
   // 25 objects, nothing overburdened: T4.9 Very High physics, on the default device.
   EXPECT_EQ(doc["selections"][4]["variant"], "cpu.very_high");
 }
+
+// frameplan fuzzy eval / export: the FLD table layout of DESIGN.md.
+class FuzzyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("frameplan_fuzzycli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(FuzzyCli, EvalPrintsInputsThenOutputsWithNineDecimals) {
+  const std::string table = write("cases.fld",
+                                  "light_nature dynamic_lights caster_distance\n"
+                                  "1 10 80\n"
+                                  "0 0 20\n");
+  const Result r = run("fuzzy eval " + kData + "/knowledge/shadows.fcl --inputs " + table);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out,
+            "light_nature dynamic_lights caster_distance shadows\n"
+            "1.000000000 10.000000000 80.000000000 0.000000000\n"
+            "0.000000000 0.000000000 20.000000000 2.000000000\n");
+}
+
+TEST_F(FuzzyCli, NoRuleFiredPrintsNan) {
+  // Shading gap: GPU half used, 8 lights, nothing would overburden (data/knowledge/README.md).
+  const std::string table = write("gap.fld",
+                                  "gpu_load others_need_resources lights caster_distance "
+                                  "higher_overburdens\n0.5 0 8 10 0\n");
+  const Result r = run("fuzzy eval " + kData + "/knowledge/shading.fcl --inputs " + table);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(" nan\n"), std::string::npos) << r.out;
+}
+
+TEST_F(FuzzyCli, ExportedFclEvaluatesTheSame) {
+  const Result exported = run("fuzzy export " + kData + "/knowledge/post.fcl --to fcl");
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  const std::string copy = write("post.fcl", exported.out);
+  const std::string table = write("post.fld",
+                                  "gpu_load others_need_resources higher_overburdens lights\n"
+                                  "0.5 0 0 5\n1.0 0 1 15\n1.8 1 1 25\n0.9 0 0.4 12\n");
+  const Result a = run("fuzzy eval " + kData + "/knowledge/post.fcl --inputs " + table);
+  const Result b = run("fuzzy eval " + copy + " --inputs " + table);
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+}
+
+TEST_F(FuzzyCli, BadFclExitsTwoWithFileLineAndColumn) {
+  const std::string fcl = write("bad.fcl",
+                                "FUNCTION_BLOCK f\nVAR_INPUT\n  x : REAL;\nEND_VAR\n"
+                                "FUZZIFY x\n  RANGE := (0 .. 1);\n  TERM a := (0, 0) (1, 1;\n"
+                                "END_FUZZIFY\nEND_FUNCTION_BLOCK\n");
+  const Result r = run("fuzzy eval " + fcl + " --inputs /dev/null");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(fcl + ":7:"), std::string::npos) << r.err;
+}
+
+TEST_F(FuzzyCli, BadTableLineExitsTwoNamingTheLine) {
+  const std::string table = write("bad.fld",
+                                  "light_nature dynamic_lights caster_distance\n1 10 80\n1 ten 80\n");
+  const Result r = run("fuzzy eval " + kData + "/knowledge/shadows.fcl --inputs " + table);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(table), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(table + ":3:"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "half-written output: " << r.out;
+}
