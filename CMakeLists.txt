@@ -38,11 +38,10 @@ include(FrameplanDeps)
 add_subdirectory(model/scene)
 add_subdirectory(fuzzy)
 add_subdirectory(render)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt" AND NOT "sim" IN_LIST FRAMEPLAN_INTERIM_SKIP)  # interim, see cli/
-  add_subdirectory(sim)
-endif()
+add_subdirectory(sim)
 include(measure/frameplan_measure.cmake)
 add_subdirectory(model)
+add_subdirectory(validate)
 add_subdirectory(cli)
 
 if(FRAMEPLAN_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/measure/CMakeLists.txt")

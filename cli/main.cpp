@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add_fuzzy_command(app, action);
   add_select_command(app, action);
   add_model_commands(app, action);
+  add_validate_command(app, action);
   add_run_command(app, action);
   {
     std::string command_line;

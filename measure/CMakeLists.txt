@@ -7,8 +7,5 @@ target_link_libraries(frameplan_fuzzy_benchmark PRIVATE
   benchmark::benchmark frameplan_fuzzy PkgConfig::FUZZYLITE frameplan_options)
 target_compile_definitions(frameplan_fuzzy_benchmark PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# Physics and particle microbenchmarks (issue 5), written alongside; they ask to be
-# included from here.
-if(TARGET frameplan_sim AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
-  include("${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
-endif()
+# Physics and particle microbenchmarks with Bullet as the peer (issue 5).
+include("${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")

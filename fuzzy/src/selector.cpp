@@ -66,8 +66,8 @@ SubsystemSelection Selector::select(const std::string& subsystem,
     }
   }
   if (!missing.empty()) {
-    throw InputError(e.file, {}, "the " + subsystem + " knowledge base needs facts not given: " +
-                                     missing);
+    throw InputError(e.file, {},
+                     "the " + subsystem + " knowledge base needs facts not given: " + missing);
   }
   std::vector<double> outputs(e.engine.output_count());
   e.engine.evaluate(inputs.data(), outputs.data());
@@ -75,6 +75,11 @@ SubsystemSelection Selector::select(const std::string& subsystem,
   out.file = e.file;
   out.crisp = outputs[static_cast<std::size_t>(e.output)];
   out.no_rule_fired = std::isnan(out.crisp);
+  const std::size_t output = static_cast<std::size_t>(e.output);
+  out.terms.resize(e.engine.term_count(output));
+  out.memberships.assign(out.terms.size(), 0.0);
+  for (std::size_t t = 0; t < out.terms.size(); ++t) out.terms[t] = e.engine.term_name(output, t);
+  if (!out.no_rule_fired) e.engine.term_memberships(output, out.crisp, out.memberships.data());
   if (!out.no_rule_fired) {
     const TermChoice choice = e.engine.choose_term(static_cast<std::size_t>(e.output), out.crisp);
     if (choice.best >= 0) {

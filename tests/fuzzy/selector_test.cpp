@@ -30,6 +30,10 @@ TEST(Selector, PicksTheVariantWithRunnerUp) {
   EXPECT_FALSE(sel.runner_up.empty());
   EXPECT_GT(sel.margin, 0.5);
   EXPECT_FALSE(sel.no_rule_fired);
+  ASSERT_EQ(sel.terms.size(), sel.memberships.size());
+  const auto it = std::find(sel.terms.begin(), sel.terms.end(), "shadow_map");
+  ASSERT_NE(it, sel.terms.end());
+  EXPECT_NEAR(sel.memberships[static_cast<std::size_t>(it - sel.terms.begin())], 1.0, 1e-12);
 }
 
 TEST(Selector, MissingFactsAreNamedWithTheFile) {

@@ -28,7 +28,11 @@ struct SubsystemSelection {
   double margin = 0;
   bool no_rule_fired = false;
   std::vector<std::string> clamped_facts;  // given outside their knowledge base's range
-  Explanation explanation;                 // filled when asked for
+  // Every output term and its membership at the crisp value (what the choice ranks by;
+  // zeros when no rule fired): the input a Hysteresis layer needs.
+  std::vector<std::string> terms;
+  std::vector<double> memberships;
+  Explanation explanation;  // filled when asked for
 };
 
 class Selector {

@@ -1,0 +1,105 @@
+// frameplan validate [--scenarios DIR] [--mode model|real|both] [--report DIR] [--json]
+// Replays the thesis's transition scenarios through the selector with the thesis's facts
+// (rule verification: exit 1 on a mismatch), this machine's predicted loads and its
+// measured loads, and writes the report.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "frameplan/validate/report.h"
+#include "frameplan_version.h"
+
+namespace frameplan::cli {
+namespace {
+
+struct ValidateOptions {
+  std::string scenarios = FRAMEPLAN_DATA_DIR "/scenarios";
+  std::string kb = FRAMEPLAN_DATA_DIR "/knowledge";
+  std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
+  std::string mode = "model", report, platform = "osmesa", resolution;
+  bool json = false;
+};
+
+int run_validate(const ValidateOptions& o) {
+  validate::ReplayOptions r;
+  r.mode = o.mode == "real"   ? validate::Mode::kReal
+           : o.mode == "both" ? validate::Mode::kBoth
+                              : validate::Mode::kModel;
+  r.kb_dir = o.kb;
+  r.platform = *render::parse_platform(o.platform);
+  if (!o.resolution.empty()) {
+    if (std::sscanf(o.resolution.c_str(), "%dx%d", &r.width, &r.height) != 2 || r.width < 1 ||
+        r.height < 1 || r.width > 16384 || r.height > 16384) {
+      throw std::invalid_argument("--resolution \"" + o.resolution +
+                                  "\": expected WxH, e.g. 1920x1080");
+    }
+  }
+  model::ModelsFile models;
+  if (r.mode != validate::Mode::kReal) {
+    models = model::read_models_file(o.models);
+    r.models = &models;
+  }
+  const auto scenarios = validate::load_scenarios(o.scenarios);
+  const validate::ReplayReport report = validate::replay(scenarios, r);
+  validate::ReportContext context{models.machine.empty() ? "this machine" : models.machine, o.mode,
+                                  r.models ? o.models : "", FRAMEPLAN_GIT_REVISION};
+  if (!o.report.empty()) validate::write_report(report, context, o.report);
+  if (o.json) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (const auto& s : report.scenarios) {
+      for (const auto& st : s.steps) {
+        steps.push_back({{"scenario", s.id},
+                         {"claim", st.claim},
+                         {"reverse", st.reverse},
+                         {"expected", st.expected},
+                         {"thesis_selection", st.thesis_selection},
+                         {"verified", st.thesis_match},
+                         {"model_selection", st.model.selection},
+                         {"real_selection", st.real.selection}});
+      }
+    }
+    std::cout << nlohmann::json{{"steps", report.steps},
+                                {"verified", report.verified},
+                                {"failed", report.failed},
+                                {"model_agrees", report.model_agrees},
+                                {"real_agrees", report.real_agrees},
+                                {"oscillations", report.oscillations},
+                                {"details", steps}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << validate::report_markdown(report, context);
+    if (!o.report.empty()) std::cout << "report written to " << o.report << "/index.html\n";
+  }
+  return report.failed > 0 ? kExitFailed : kExitOk;
+}
+
+}  // namespace
+
+void add_validate_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<ValidateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "Replay the thesis's transition scenarios through the selector (exit 1 when a "
+      "rule does not give the thesis's selection)");
+  cmd->add_option("--scenarios", o->scenarios, "Folder of scenario files")->capture_default_str();
+  cmd->add_option("--kb", o->kb, "Folder of <subsystem>.fcl knowledge bases")
+      ->capture_default_str();
+  cmd->add_option("--models", o->models, "Models file for the model mode")->capture_default_str();
+  cmd->add_option("--mode", o->mode, "Load facts from the models, real runs, or both")
+      ->check(CLI::IsMember({"model", "real", "both"}))
+      ->capture_default_str();
+  cmd->add_option("--report", o->report, "Folder for report.md and index.html");
+  cmd->add_option("--platform", o->platform, "GL platform for real runs")
+      ->check(CLI::IsMember({"osmesa", "egl"}))
+      ->capture_default_str();
+  cmd->add_option("--resolution", o->resolution,
+                  "Resolution for real runs, WxH (default: the scenarios', 640x360; the "
+                  "thesis's is 1920x1080)");
+  cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
+  cmd->callback([o, &action] { action = [o] { return run_validate(*o); }; });
+}
+
+}  // namespace frameplan::cli

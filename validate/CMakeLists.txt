@@ -1,0 +1,10 @@
+# frameplan_validate: the thesis's scenarios, their replay through the selector against
+# the models and the real renderer, and the report.
+add_library(frameplan_validate
+  src/scenario.cpp
+  src/replay.cpp
+  src/report.cpp)
+target_include_directories(frameplan_validate PUBLIC include)
+target_link_libraries(frameplan_validate
+  PUBLIC frameplan_scene frameplan_fuzzy frameplan_model frameplan_harness
+  PRIVATE nlohmann_json::nlohmann_json frameplan_options)
