@@ -1,7 +1,10 @@
 // frameplan: the command-line entry point. Subcommands register themselves (command.h);
 // this file parses, runs the chosen one and maps errors to exit statuses.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <stdexcept>
@@ -9,7 +12,23 @@
 #include "command.h"
 #include "frameplan_version.h"
 
+namespace {
+
+// The OpenMP runtime (CPU physics and particles) reads OMP_WAIT_POLICY once, when it
+// loads, and its default spin-waiting made a 10,000-body step 8x slower on this 2-core
+// machine when other work shares the cores (94 ms against 11 ms passive). When the user
+// has not chosen, run again with the passive policy; an explicit choice is kept.
+void prefer_passive_openmp_wait(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;
+  execv("/proc/self/exe", argv);
+  // exec failed: carry on with the default policy.
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  prefer_passive_openmp_wait(argv);
   using namespace frameplan::cli;
   CLI::App app{
       "frameplan: model and validate how a real-time renderer trades quality for speed.\n"

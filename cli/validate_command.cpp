@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "frameplan/scene/catalog.h"
 #include "frameplan/validate/report.h"
 #include "frameplan_version.h"
 
@@ -21,6 +22,23 @@ struct ValidateOptions {
   std::string mode = "model", report, platform = "osmesa", resolution;
   bool json = false;
 };
+
+nlohmann::json rule_json(const std::vector<validate::RuleAnalysis>& rules) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& a : rules) {
+    nlohmann::json examples = nlohmann::json::array();
+    for (const auto& f : a.examples) {
+      examples.push_back({{"kind", f.kind}, {"facts", f.where}, {"detail", f.detail}});
+    }
+    out.push_back({{"knowledge_base", a.subsystem},
+                   {"points", a.points},
+                   {"gaps", a.gaps},
+                   {"conflicts", a.conflicts},
+                   {"monotonicity", a.monotonicity},
+                   {"examples", examples}});
+  }
+  return out;
+}
 
 int run_validate(const ValidateOptions& o) {
   validate::ReplayOptions r;
@@ -45,7 +63,11 @@ int run_validate(const ValidateOptions& o) {
   const validate::ReplayReport report = validate::replay(scenarios, r);
   validate::ReportContext context{models.machine.empty() ? "this machine" : models.machine, o.mode,
                                   r.models ? o.models : "", FRAMEPLAN_GIT_REVISION};
-  if (!o.report.empty()) validate::write_report(report, context, o.report);
+  std::vector<std::string> subsystems;
+  for (scene::Subsystem s : scene::kAllSubsystems)
+    subsystems.emplace_back(scene::subsystem_name(s));
+  const std::vector<validate::RuleAnalysis> rules = validate::analyze_rules(o.kb, subsystems);
+  if (!o.report.empty()) validate::write_report(report, rules, context, o.report);
   if (o.json) {
     nlohmann::json steps = nlohmann::json::array();
     for (const auto& s : report.scenarios) {
@@ -66,11 +88,12 @@ int run_validate(const ValidateOptions& o) {
                                 {"model_agrees", report.model_agrees},
                                 {"real_agrees", report.real_agrees},
                                 {"oscillations", report.oscillations},
+                                {"rule_analysis", rule_json(rules)},
                                 {"details", steps}}
                      .dump(2)
               << "\n";
   } else {
-    std::cout << validate::report_markdown(report, context);
+    std::cout << validate::report_markdown(report, rules, context);
     if (!o.report.empty()) std::cout << "report written to " << o.report << "/index.html\n";
   }
   return report.failed > 0 ? kExitFailed : kExitOk;

@@ -69,7 +69,45 @@ struct Scratch {
   std::vector<double> line_l;
   std::vector<double> line_r;
   std::vector<double> line_s;
+  // table_centroid: per-interval lines (l, r, clip level), the clipped lines on one part
+  // of an interval (gl, gr), split points.
+  std::vector<double> tab_l;
+  std::vector<double> tab_r;
+  std::vector<double> tab_d;
+  std::vector<double> tab_gl;
+  std::vector<double> tab_gr;
+  std::vector<double> tab_u;
+  std::vector<double> tab_p;
 };
+
+// The common case compiled to a table: the centroid of MAX-aggregated, MIN-implied
+// piecewise-linear terms. The output's range is cut at every vertex of its terms (sorted
+// once, when compiling); on each of these intervals every term is one line, stored by its
+// values at the interval's ends (one-sided at jumps), only where it is not zero.
+struct CentroidEntry {
+  std::uint32_t term;  // global term index (into the degrees)
+  std::uint32_t pad;
+  double yl;  // value at the interval's left end (from the right)
+  double yr;  // value at its right end (from the left)
+};
+
+struct CentroidTable {
+  const double* breakpoints;         // count + 1: the range's minimum, the vertices, its maximum
+  const std::uint32_t* entry_begin;  // count + 1, into entries
+  const CentroidEntry* entries;
+  std::size_t count;  // intervals
+};
+
+// The exact centroid of x -> max_t min(line_t(x), degree[t]) over the table, by closed-form
+// integration of its linear pieces. nan when the area is zero (the caller falls back to the
+// general path, which knows about zero-width spikes). Scratch: tab_* sized for the widest
+// interval (max_entries lines, max_entries^2 + 2 split points).
+double table_centroid(const CentroidTable& table, const double* degree, Scratch& scratch);
+
+// The value of a clipped vertex list (x non-decreasing) at x in [px[0], px[n - 1]], from
+// the right (the last vertex at a jump) or from the left (the first).
+double poly_value_right(const double* px, const double* py, std::uint32_t n, double x);
+double poly_value_left(const double* px, const double* py, std::uint32_t n, double x);
 
 struct OutputShape {
   const CompiledTerm* terms;

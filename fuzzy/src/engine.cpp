@@ -43,7 +43,14 @@ struct CompiledRule {
   bool chained;  // uses an output variable: evaluated once that output is known
   std::uint32_t block;
   std::uint32_t index;  // in the block
+  // MIN/MAX norms, no hedges, no NOT, and an AND of terms or ORs of terms: a min of maxes,
+  // as term codes in min_max_codes (kGroupStart marks each AND operand's first term).
+  bool min_max;
+  std::uint32_t min_max_begin;
+  std::uint32_t min_max_count;
 };
+
+constexpr std::uint32_t kGroupStart = 0x80000000u;
 
 struct Activation {
   std::uint32_t rule;
@@ -56,6 +63,13 @@ struct CompiledInput {
   double maximum;
   std::uint32_t term_begin;
   std::uint32_t term_count;
+  // Tabulated (every term piecewise linear and continuous on the range): the range cut at
+  // every vertex of its terms, anchors b_0 = minimum < ... < b_K = maximum; on interval j
+  // (b_j <= x < b_{j+1}, or x = b_K for j = K) term t is y[j][t] + m[j][t] (x - b_j).
+  bool tabulated;
+  std::uint32_t anchor_begin;  // into in_anchor, K + 1 values
+  std::uint32_t anchor_count;
+  std::uint32_t table_begin;  // into in_y / in_m, (K + 1) * term_count values
 };
 
 struct CompiledOutput {
@@ -77,6 +91,11 @@ struct CompiledOutput {
   bool lock_previous;
   bool lock_range;
   bool exact;  // the exact breakpoint integration applies (shapes, implications, aggregation)
+  // COG of MIN-implied, MAX-aggregated piecewise-linear terms (exact mode): degrees per term
+  // in Impl::degrees, integrated over the compiled table (internal::table_centroid).
+  bool fast;
+  std::uint32_t table_begin;  // into centroid_bp and centroid_entry_begin (table_count + 1 each)
+  std::uint32_t table_count;
 };
 
 }  // namespace
@@ -98,7 +117,28 @@ struct Engine::Impl {
   std::vector<Hedge> hedges;
   std::vector<CompiledRule> rules;
   std::vector<std::uint32_t> flat_terms;
+  std::vector<std::uint32_t> min_max_codes;
   std::vector<Activation> acts;
+  // The rules that are not chained, in order, in the form the evaluation loop reads.
+  struct DirectRule {
+    std::uint32_t rule;
+    std::uint32_t code_begin;  // min_max: into min_max_codes
+    std::uint32_t code_count;
+    std::uint32_t conclusion_begin;  // into conclusions
+    std::uint32_t conclusion_end;
+    // The rule's one conclusion when it is into a fast output (degrees[term] = max(degrees[term],
+    // strength): branch-free, since strength >= 0 and a max with 0 changes nothing), else kNoTerm.
+    std::uint32_t fast_term;
+    bool min_max;  // CompiledRule::min_max
+    bool all_and;  // min_max with single-term groups only: a plain min
+    double weight;
+  };
+  static constexpr std::uint32_t kNoTerm = 0xffffffffu;
+  std::vector<DirectRule> direct_rules;
+  std::vector<double> in_anchor, in_y, in_m;
+  std::vector<double> centroid_bp;
+  std::vector<std::uint32_t> centroid_entry_begin;
+  std::vector<internal::CentroidEntry> centroid_entries;
 
   // Scratch, sized at compile time.
   std::vector<double> mu;
@@ -114,6 +154,7 @@ struct Engine::Impl {
     std::uint32_t output;
     std::uint32_t term;
     TNorm implication;
+    bool fast;  // into a fast output: degrees[term] = max(degrees[term], strength)
   };
   std::vector<RuleConclusion> conclusions;    // per rule, at conclusion_begin
   std::vector<std::uint32_t> conclusion_begin;  // per rule, plus one at the end
@@ -129,6 +170,10 @@ struct Engine::Impl {
   void build(const KnowledgeBase& source, const EngineSettings& s);
   double run_rule(std::uint32_t r);
   void add_activation(std::uint32_t o, std::uint32_t term, TNorm implication, double s);
+  void build_tables();
+  void fuzzify(const CompiledInput& ci, double x);
+  // Fast outputs: their degrees as an active list, for the general path and explanations.
+  std::size_t activate_from_degrees(std::uint32_t o);
   EvalStatus evaluate(const double* in, double* out, Explanation* ex);
   internal::OutputShape shape_of(const CompiledOutput& co, std::size_t count) const {
     return {terms.data(), poly_x.data(), poly_y.data(), poly_slope.data(), active.data() + co.act_begin, count,
@@ -202,7 +247,7 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
   for (const auto& v : kb.inputs) {
     input_names.push_back(v.name);
     inputs.push_back({v.minimum, v.maximum, static_cast<std::uint32_t>(all_terms.size()),
-                      static_cast<std::uint32_t>(v.terms.size())});
+                      static_cast<std::uint32_t>(v.terms.size()), false, 0, 0, 0});
     for (const Term& t : v.terms) {
       all_terms.push_back(&t);
       term_range.emplace_back(v.minimum, v.maximum);
@@ -339,6 +384,42 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
         }
         cr.flat_count = static_cast<std::uint32_t>(flat_terms.size()) - cr.flat_begin;
       }
+      {
+        // The min-of-maxes form: AND nodes at the top, OR nodes below them, IS at the leaves.
+        std::vector<std::uint32_t> mm;
+        bool ok = block.conjunction == TNorm::kMinimum && block.disjunction == SNorm::kMaximum;
+        const auto leaves = [&](auto&& self, int node, bool in_or) -> void {
+          const Condition& c = rule.conditions[node];
+          if (!ok) return;
+          switch (c.kind) {
+            case Condition::Kind::kIs:
+              if (!c.hedges.empty()) ok = false;
+              mm.push_back(global_term(c.variable, c.term) | (in_or ? 0u : kGroupStart));
+              break;
+            case Condition::Kind::kNot: ok = false; break;
+            case Condition::Kind::kAnd:
+              if (in_or) {
+                ok = false;
+                break;
+              }
+              self(self, c.left, false);
+              self(self, c.right, false);
+              break;
+            case Condition::Kind::kOr: {
+              const std::size_t first = mm.size();
+              self(self, c.left, true);
+              self(self, c.right, true);
+              if (ok && !in_or) mm[first] |= kGroupStart;
+              break;
+            }
+          }
+        };
+        leaves(leaves, rule.root, false);
+        cr.min_max = ok && !mm.empty();
+        cr.min_max_begin = static_cast<std::uint32_t>(min_max_codes.size());
+        cr.min_max_count = cr.min_max ? static_cast<std::uint32_t>(mm.size()) : 0;
+        if (cr.min_max) min_max_codes.insert(min_max_codes.end(), mm.begin(), mm.end());
+      }
       cr.chained = false;
       for (const Condition& c : rule.conditions) {
         if (c.kind == Condition::Kind::kIs && kb.find_output(c.variable) != nullptr) cr.chained = true;
@@ -379,7 +460,7 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
       co.chained_begin = static_cast<std::uint32_t>(chained_acts.size());
       for (std::uint32_t a = co.act_begin; a < co.act_begin + co.act_count; ++a) {
         if (rules[acts[a].rule].chained) chained_acts.push_back(acts[a]);
-        else per_rule[acts[a].rule].push_back({o, acts[a].term, acts[a].implication});
+        else per_rule[acts[a].rule].push_back({o, acts[a].term, acts[a].implication, false});
       }
       co.chained_count = static_cast<std::uint32_t>(chained_acts.size()) - co.chained_begin;
     }
@@ -417,6 +498,24 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
     co.exact = !co.singleton && internal::exact_applies(shape);
   }
 
+  build_tables();
+  for (RuleConclusion& c : conclusions) c.fast = outputs[c.output].fast;
+  for (std::uint32_t r = 0; r < rules.size(); ++r) {
+    const CompiledRule& cr = rules[r];
+    if (cr.chained) continue;
+    const std::uint32_t cb = conclusion_begin[r], ce = conclusion_begin[r + 1];
+    const std::uint32_t fast_term = ce == cb + 1 && conclusions[cb].fast ? conclusions[cb].term : kNoTerm;
+    bool all_and = cr.min_max;
+    for (std::uint32_t i = 0; i < cr.min_max_count; ++i) {
+      if ((min_max_codes[cr.min_max_begin + i] & kGroupStart) == 0) all_and = false;
+    }
+    if (all_and) {  // drop the marks
+      for (std::uint32_t i = 0; i < cr.min_max_count; ++i) min_max_codes[cr.min_max_begin + i] &= ~kGroupStart;
+    }
+    direct_rules.push_back(
+        {r, cr.min_max_begin, cr.min_max_count, cb, ce, fast_term, cr.min_max, all_and, cr.weight});
+  }
+
   mu.assign(terms.size(), 0.0);
   strength.assign(rules.size(), 0.0);
   stamp.assign(rules.size(), 0);
@@ -439,10 +538,126 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
   last_outputs.assign(outputs.size(), kNan);
 }
 
+void Engine::Impl::build_tables() {
+  // Inputs.
+  for (CompiledInput& ci : inputs) {
+    ci.tabulated = true;
+    std::vector<double> b;
+    for (std::uint32_t t = ci.term_begin; t < ci.term_begin + ci.term_count; ++t) {
+      const CompiledTerm& ct = terms[t];
+      if (ct.poly_count < 2) {
+        ci.tabulated = false;
+        break;
+      }
+      for (std::uint32_t j = ct.poly_begin; j < ct.poly_begin + ct.poly_count; ++j) {
+        if (j + 1 < ct.poly_begin + ct.poly_count && poly_x[j] == poly_x[j + 1] && poly_y[j] != poly_y[j + 1])
+          ci.tabulated = false;  // a jump: membership() decides its side per shape
+        if (poly_x[j] > ci.minimum && poly_x[j] < ci.maximum) b.push_back(poly_x[j]);
+      }
+    }
+    if (!ci.tabulated || !(ci.maximum > ci.minimum)) {
+      ci.tabulated = false;
+      continue;
+    }
+    std::sort(b.begin(), b.end());
+    b.erase(std::unique(b.begin(), b.end()), b.end());
+    b.insert(b.begin(), ci.minimum);
+    b.push_back(ci.maximum);
+    ci.anchor_begin = static_cast<std::uint32_t>(in_anchor.size());
+    ci.anchor_count = static_cast<std::uint32_t>(b.size());
+    ci.table_begin = static_cast<std::uint32_t>(in_y.size());
+    in_anchor.insert(in_anchor.end(), b.begin(), b.end());
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      for (std::uint32_t t = ci.term_begin; t < ci.term_begin + ci.term_count; ++t) {
+        const CompiledTerm& ct = terms[t];
+        const double* px = poly_x.data() + ct.poly_begin;
+        const double* py = poly_y.data() + ct.poly_begin;
+        const double y = internal::poly_value_right(px, py, ct.poly_count, b[j]);
+        double m = 0.0;
+        if (j + 1 < b.size())
+          m = (internal::poly_value_left(px, py, ct.poly_count, b[j + 1]) - y) / (b[j + 1] - b[j]);
+        in_y.push_back(y);
+        in_m.push_back(m);
+      }
+    }
+  }
+  // Outputs: the centroid table.
+  std::size_t widest = 1;
+  for (std::uint32_t o = 0; o < outputs.size(); ++o) {
+    CompiledOutput& co = outputs[o];
+    co.fast = !co.singleton && co.exact && settings.mode == DefuzzificationMode::kExact &&
+              co.aggregation == SNorm::kMaximum && co.method == Defuzzifier::kCentroid && co.maximum > co.minimum;
+    std::vector<std::uint8_t> concluded(co.term_count, 0);
+    for (std::uint32_t a = co.act_begin; a < co.act_begin + co.act_count; ++a) {
+      if (acts[a].implication != TNorm::kMinimum) co.fast = false;
+      concluded[acts[a].term - co.term_begin] = 1;
+    }
+    for (std::uint32_t t = 0; t < co.term_count; ++t) {
+      if (concluded[t] && terms[co.term_begin + t].poly_count < 2) co.fast = false;
+    }
+    if (!co.fast) continue;
+    std::vector<double> b(output_vertices.begin() + co.vertex_begin,
+                          output_vertices.begin() + co.vertex_begin + co.vertex_count);
+    b.insert(b.begin(), co.minimum);
+    b.push_back(co.maximum);
+    co.table_begin = static_cast<std::uint32_t>(centroid_bp.size());
+    co.table_count = static_cast<std::uint32_t>(b.size() - 1);
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      centroid_bp.push_back(b[j]);
+      centroid_entry_begin.push_back(static_cast<std::uint32_t>(centroid_entries.size()));
+      if (j + 1 == b.size()) break;
+      for (std::uint32_t t = 0; t < co.term_count; ++t) {
+        if (!concluded[t]) continue;
+        const CompiledTerm& ct = terms[co.term_begin + t];
+        const double* px = poly_x.data() + ct.poly_begin;
+        const double* py = poly_y.data() + ct.poly_begin;
+        const double yl = internal::poly_value_right(px, py, ct.poly_count, b[j]);
+        const double yr = internal::poly_value_left(px, py, ct.poly_count, b[j + 1]);
+        if (yl > 0.0 || yr > 0.0) centroid_entries.push_back({co.term_begin + t, 0, yl, yr});
+      }
+      widest = std::max<std::size_t>(widest, centroid_entries.size() - centroid_entry_begin.back());
+    }
+  }
+  scratch.tab_l.assign(widest, 0.0);
+  scratch.tab_r.assign(widest, 0.0);
+  scratch.tab_d.assign(widest, 0.0);
+  scratch.tab_gl.assign(widest, 0.0);
+  scratch.tab_gr.assign(widest, 0.0);
+  scratch.tab_u.assign(widest + 2, 0.0);
+  scratch.tab_p.assign(widest * widest + 2, 0.0);
+}
+
+[[gnu::always_inline]] inline void Engine::Impl::fuzzify(const CompiledInput& ci, double x) {
+  double* m = mu.data() + ci.term_begin;
+  if (!ci.tabulated) {
+    for (std::uint32_t t = 0; t < ci.term_count; ++t) m[t] = internal::term_membership(terms[ci.term_begin + t], x);
+    return;
+  }
+  const double* b = in_anchor.data() + ci.anchor_begin;
+  std::uint32_t j = 0;
+  for (std::uint32_t k = 1; k < ci.anchor_count; ++k) j += b[k] <= x ? 1u : 0u;  // branch-free
+  const double dx = x - b[j];
+  const std::size_t row = ci.table_begin + static_cast<std::size_t>(j) * ci.term_count;
+  const double* y = in_y.data() + row;
+  const double* s = in_m.data() + row;
+  for (std::uint32_t t = 0; t < ci.term_count; ++t) m[t] = y[t] + s[t] * dx;
+}
+
+std::size_t Engine::Impl::activate_from_degrees(std::uint32_t o) {
+  const CompiledOutput& co = outputs[o];
+  ActiveTerm* act = active.data() + co.act_begin;
+  std::uint32_t n = 0;
+  for (std::uint32_t t = co.term_begin; t < co.term_begin + co.term_count; ++t) {
+    if (degrees[t] > 0.0) act[n++] = {t, TNorm::kMinimum, degrees[t]};
+  }
+  active_count[o] = n;
+  return n;
+}
+
 void Engine::Impl::add_activation(std::uint32_t o, std::uint32_t term, TNorm implication, double s) {
   const CompiledOutput& co = outputs[o];
   fired[o] = 1;
-  if (co.singleton) {
+  if (co.singleton || co.fast) {  // fast: MAX aggregation, one degree per term
     degrees[term] = compute(co.aggregation, degrees[term], s);
     return;
   }
@@ -494,11 +709,13 @@ void Engine::Impl::add_activation(std::uint32_t o, std::uint32_t term, TNorm imp
         break;
       case Op::kAnd:
         --sp;
-        st[sp - 1] = compute(cr.conjunction, st[sp - 1], st[sp]);
+        st[sp - 1] = cr.conjunction == TNorm::kMinimum ? std::min(st[sp - 1], st[sp])
+                                                       : compute(cr.conjunction, st[sp - 1], st[sp]);
         break;
       case Op::kOr:
         --sp;
-        st[sp - 1] = compute(cr.disjunction, st[sp - 1], st[sp]);
+        st[sp - 1] = cr.disjunction == SNorm::kMaximum ? std::max(st[sp - 1], st[sp])
+                                                       : compute(cr.disjunction, st[sp - 1], st[sp]);
         break;
     }
   }
@@ -515,7 +732,7 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const CompiledInput& ci = inputs[i];
     const double x = std::clamp(in[i], ci.minimum, ci.maximum);
-    for (std::uint32_t t = ci.term_begin; t < ci.term_begin + ci.term_count; ++t) mu[t] = internal::term_membership(terms[t], x);
+    fuzzify(ci, x);
     if (ex != nullptr) {
       InputExplanation ie;
       ie.variable = input_names[i];
@@ -534,19 +751,68 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
   for (std::uint32_t o = 0; o < outputs.size(); ++o) {
     active_count[o] = 0;
     fired[o] = 0;
-    if (outputs[o].singleton)
-      std::fill(degrees.begin() + outputs[o].term_begin, degrees.begin() + outputs[o].term_begin + outputs[o].term_count, 0.0);
+    if (outputs[o].singleton || outputs[o].fast) {
+      double* d = degrees.data() + outputs[o].term_begin;
+      std::fill(d, d + outputs[o].term_count, 0.0);
+    }
   }
   // Rules on inputs only, in one tight pass, each firing rule straight into its outputs'
-  // activations; chained rules wait for the outputs they use.
-  for (std::uint32_t r = 0; r < rules.size(); ++r) {
-    if (rules[r].chained) continue;
-    const double s = rules[r].weight * run_rule(r);
-    strength[r] = s;
-    stamp[r] = epoch;
-    if (!(s > 0.0)) continue;
-    for (std::uint32_t c = conclusion_begin[r]; c < conclusion_begin[r + 1]; ++c)
-      add_activation(conclusions[c].output, conclusions[c].term, conclusions[c].implication, s);
+  // activations; chained rules wait for the outputs they use. Their strengths are not kept
+  // (an explanation runs them again). Fast outputs' `fired` is set after the loop from their
+  // degrees (> 0 exactly when a rule concluding on them fired), so the loop stores only doubles.
+  {
+    const double* m = mu.data();
+    const std::uint32_t* mm = min_max_codes.data();
+    double* deg = degrees.data();
+    for (const DirectRule& dr : direct_rules) {
+      double v;
+      if (dr.all_and) {
+        const std::uint32_t* c = mm + dr.code_begin;
+        switch (dr.code_count) {  // the usual sizes unrolled (the branch predicts well)
+          case 1: v = m[c[0]]; break;
+          case 2: v = std::min(m[c[0]], m[c[1]]); break;
+          case 3: v = std::min(std::min(m[c[0]], m[c[1]]), m[c[2]]); break;
+          case 4: v = std::min(std::min(m[c[0]], m[c[1]]), std::min(m[c[2]], m[c[3]])); break;
+          default:
+            v = m[c[0]];
+            for (std::uint32_t i = 1; i < dr.code_count; ++i) v = std::min(v, m[c[i]]);
+        }
+      } else if (dr.min_max) {
+        // min over groups of max over their terms, branch-free (memberships lie in [0, 1]).
+        const std::uint32_t* c = mm + dr.code_begin;
+        double g = INFINITY;
+        v = INFINITY;
+        for (std::uint32_t i = 0; i < dr.code_count; ++i) {
+          const bool start = (c[i] & kGroupStart) != 0;
+          const double x = m[c[i] & ~kGroupStart];
+          v = start ? std::min(v, g) : v;
+          g = start ? x : std::max(g, x);
+        }
+        v = std::min(v, g);
+      } else {
+        v = run_rule(dr.rule);
+      }
+      const double s = dr.weight * v;
+      if (dr.fast_term != kNoTerm) {
+        deg[dr.fast_term] = std::max(deg[dr.fast_term], s);
+        continue;
+      }
+      for (std::uint32_t c = dr.conclusion_begin; c < dr.conclusion_end; ++c) {
+        const RuleConclusion& rc = conclusions[c];
+        if (rc.fast) {
+          deg[rc.term] = std::max(deg[rc.term], s);
+        } else if (s > 0.0) {
+          add_activation(rc.output, rc.term, rc.implication, s);
+        }
+      }
+    }
+  }
+  for (std::uint32_t o = 0; o < outputs.size(); ++o) {
+    const CompiledOutput& co = outputs[o];
+    if (!co.fast) continue;
+    for (std::uint32_t t = co.term_begin; t < co.term_begin + co.term_count; ++t) {
+      if (degrees[t] > 0.0) fired[o] = 1;
+    }
   }
   for (std::uint32_t o : order) {
     const CompiledOutput& co = outputs[o];
@@ -559,18 +825,28 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
       const double s = strength[act.rule];
       if (s > 0.0) add_activation(o, act.term, act.implication, s);
     }
-    const std::size_t na = active_count[o];
     const bool any_fired = fired[o] != 0;
+    if (co.fast && ex != nullptr) activate_from_degrees(o);
     double value = kNan;
     bool used_previous = false;
-    if (any_fired) {
+    if (any_fired && co.fast) {
+      const internal::CentroidTable table{centroid_bp.data() + co.table_begin,
+                                          centroid_entry_begin.data() + co.table_begin, centroid_entries.data(),
+                                          co.table_count};
+      value = internal::table_centroid(table, degrees.data(), scratch);
+      if (std::isnan(value)) {  // zero area: spikes only (the general path knows them)
+        value = internal::defuzzify_shape(shape_of(co, activate_from_degrees(o)), co.method,
+                                          internal::Method::kExact, co.exact, settings.resolution,
+                                          settings.tolerance, scratch);
+      }
+    } else if (any_fired) {
       if (co.singleton) {
         value = internal::defuzzify_singletons(terms.data() + co.term_begin, degrees.data() + co.term_begin,
                                                co.term_count, co.method);
       } else {
         const internal::Method how = settings.mode == DefuzzificationMode::kSampled ? internal::Method::kSampled
                                                                                   : internal::Method::kExact;
-        value = internal::defuzzify_shape(shape_of(co, na), co.method, how, co.exact, settings.resolution,
+        value = internal::defuzzify_shape(shape_of(co, active_count[o]), co.method, how, co.exact, settings.resolution,
                                           settings.tolerance, scratch);
       }
     }
@@ -601,6 +877,7 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
       oe.used_default = defaulted && !used_previous;
       oe.used_previous = used_previous;
       oe.method = std::string(fcl_name(co.method));
+      const std::size_t na = active_count[o];
       const internal::OutputShape shape = shape_of(co, na);
       oe.exact = co.exact && settings.mode == DefuzzificationMode::kExact;
       for (std::uint32_t t = 0; t < co.term_count; ++t) {

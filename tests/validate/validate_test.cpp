@@ -9,6 +9,7 @@
 #include "frameplan/scene/scene_json.h"
 #include "frameplan/validate/replay.h"
 #include "frameplan/validate/report.h"
+#include "frameplan/validate/rule_analysis.h"
 #include "frameplan/validate/scenario.h"
 
 namespace frameplan::validate {
@@ -134,7 +135,7 @@ TEST_F(TempDir, ReportIsWrittenAsMarkdownAndHtml) {
   o.kb_dir = kData + "/knowledge";
   o.models = &models;
   const ReplayReport r = replay(scenarios, o);
-  write_report(r, {"test machine", "model", "models.json", "rev"}, (dir_ / "out").string());
+  write_report(r, {}, {"test machine", "model", "models.json", "rev"}, (dir_ / "out").string());
   std::ifstream md(dir_ / "out/report.md"), html(dir_ / "out/index.html");
   std::stringstream a, b;
   a << md.rdbuf();
@@ -142,6 +143,24 @@ TEST_F(TempDir, ReportIsWrittenAsMarkdownAndHtml) {
   EXPECT_NE(a.str().find("## X-SQ (shading)"), std::string::npos);
   EXPECT_NE(b.str().find("<table>"), std::string::npos);
   EXPECT_NE(b.str().find("X-SH-rev"), std::string::npos);
+}
+
+TEST(RuleAnalysis, FindsTheThesisGapsAndItsOwnNonMonotonicShadowRule) {
+  const auto all = analyze_rules(kData + "/knowledge", {"shadows", "shading"});
+  ASSERT_EQ(all.size(), 2u);
+  const RuleAnalysis& shadows = all[0];
+  const RuleAnalysis& shading = all[1];
+  EXPECT_EQ(shadows.points, 2 * 21 * 6);  // light_nature x every light count x distance
+  // The shipped shadow rules fill the thesis's 1-2 light gap (data/knowledge/README.md).
+  EXPECT_EQ(shadows.gaps, 0);
+  // T4.2 itself: from 13 to 14 dynamic lights with far casters shadow mapping gives way to
+  // Chan & Durand, a higher-quality algorithm for more lights.
+  EXPECT_GT(shadows.monotonicity, 0);
+  // Shading rules 3 and 4 leave e.g. 8 lights with nothing overburdened uncovered.
+  EXPECT_GT(shading.gaps, 0);
+  bool gap_example = false;
+  for (const auto& f : shading.examples) gap_example |= f.kind == "gap";
+  EXPECT_TRUE(gap_example);
 }
 
 TEST(LoadFacts, ThresholdsFollowDecisionEight) {

@@ -123,7 +123,8 @@ std::string markdown_to_html(const std::string& md) {
 
 }  // namespace
 
-std::string report_markdown(const ReplayReport& report, const ReportContext& c) {
+std::string report_markdown(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
+                            const ReportContext& c) {
   std::ostringstream md;
   md << "# frameplan validation: the thesis's transition scenarios\n\n";
   md << "Machine: " << c.machine << ". Mode: " << c.mode
@@ -161,15 +162,38 @@ std::string report_markdown(const ReplayReport& report, const ReportContext& c) 
     }
     md << "\n";
   }
+  if (!rules.empty()) {
+    md << "## Rule-base analysis\n\n";
+    md << "Each knowledge base evaluated over a grid of its input space: where no rule fires "
+          "(gaps), where rules with different conclusions fire about equally (conflicts), and "
+          "where more demand (lights, objects, particles, load) raises the selected quality "
+          "(monotonicity).\n\n";
+    md << "| knowledge base | grid points | gaps | conflicts | monotonicity "
+          "|\n|---|---|---|---|---|\n";
+    for (const RuleAnalysis& a : rules) {
+      char share[32];
+      std::snprintf(share, sizeof share, "%.1f%%", a.points ? 100.0 * a.gaps / a.points : 0.0);
+      md << "| " << a.subsystem << " | " << a.points << " | " << a.gaps << " (" << share << ") | "
+         << a.conflicts << " | " << a.monotonicity << " |\n";
+    }
+    md << "\n| knowledge base | finding | facts | detail |\n|---|---|---|---|\n";
+    for (const RuleAnalysis& a : rules) {
+      for (const RuleFinding& f : a.examples) {
+        md << "| " << a.subsystem << " | " << f.kind << " | " << f.where << " | " << f.detail
+           << " |\n";
+      }
+    }
+    md << "\n";
+  }
   return md.str();
 }
 
-void write_report(const ReplayReport& report, const ReportContext& context,
-                  const std::string& dir) {
+void write_report(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
+                  const ReportContext& context, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the report folder: " + ec.message());
-  const std::string md = report_markdown(report, context);
+  const std::string md = report_markdown(report, rules, context);
   write_atomically(std::filesystem::path(dir) / "report.md", md);
   write_atomically(std::filesystem::path(dir) / "index.html", markdown_to_html(md));
 }

@@ -2,8 +2,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "frameplan/validate/replay.h"
+#include "frameplan/validate/rule_analysis.h"
 
 namespace frameplan::validate {
 
@@ -16,9 +18,11 @@ struct ReportContext {
 
 // Writes DIR/report.md and DIR/index.html (creating DIR), each through a temporary file
 // renamed at the end. Throws std::runtime_error when the folder cannot be written.
-void write_report(const ReplayReport& report, const ReportContext& context, const std::string& dir);
+void write_report(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
+                  const ReportContext& context, const std::string& dir);
 
 // The Markdown text write_report() puts in report.md.
-std::string report_markdown(const ReplayReport& report, const ReportContext& context);
+std::string report_markdown(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
+                            const ReportContext& context);
 
 }  // namespace frameplan::validate
