@@ -15,12 +15,14 @@ add_executable(frameplan
   model_commands.cpp
   run_command.cpp
   bench_command.cpp
-  validate_command.cpp)
+  validate_command.cpp
+  accuracy_command.cpp
+  accuracy_sim.cpp)
 add_dependencies(frameplan frameplan_version)
 target_include_directories(frameplan PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
                                              "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(frameplan PRIVATE
-  frameplan_scene frameplan_measure frameplan_harness frameplan_validate frameplan_render frameplan_model
+  frameplan_scene frameplan_measure frameplan_harness frameplan_validate frameplan_sim frameplan_render frameplan_model
   frameplan_fuzzy CLI11::CLI11 nlohmann_json::nlohmann_json frameplan_options)
 
 target_compile_definitions(frameplan PRIVATE FRAMEPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/data")

@@ -91,7 +91,9 @@ int run_render(const RunCommandOptions& opt) {
         {"mesh_triangles", s.mesh_triangles},
         {"objects", s.objects},
         {"lights", s.lights},
-        {"shadow_technique", "none"},
+        {"shadow_technique", s.shadow_technique},
+        {"shadow_note",
+         s.shadow_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.shadow_note)},
         {"frames", s.frames},
         {"warmup", s.warmup},
         {"pass_timing", s.time_passes},
@@ -109,7 +111,7 @@ int run_render(const RunCommandOptions& opt) {
   }
   std::cout << opt.scene << ": " << s.width << "x" << s.height << ", " << s.mesh << " ("
             << s.mesh_triangles << " triangles) x " << s.objects << ", " << s.lights
-            << " light(s), no shadow technique\n"
+            << " light(s), shadows: " << s.shadow_technique << "\n"
             << "  platform   " << s.platform << " (" << s.gl_renderer << ", " << s.gl_version
             << ", LP_NUM_THREADS=" << (threads != nullptr ? threads : "unset") << ")\n"
             << "  frames     " << s.frames << " timed after " << s.warmup << " warm-up\n"
@@ -127,6 +129,11 @@ int run_render(const RunCommandOptions& opt) {
   std::cout << "  counters   " << c.draw_calls << " draw calls, " << c.triangles << " triangles, "
             << c.fragments << " fragments (" << c.fragments_ambient << " ambient, "
             << c.fragments_lighting << " lighting)\n";
+  if (!s.shadow_note.empty()) std::cout << "  shadows    " << s.shadow_note << "\n";
+  if (c.silhouette_edges > 0 || c.shadow_volume_triangles > 0 || c.shadow_draw_calls > 0) {
+    std::cout << "  shadow     " << c.shadow_draw_calls << " draw calls, " << c.silhouette_edges
+              << " silhouette edges, " << c.shadow_volume_triangles << " volume triangles\n";
+  }
   if (!opt.png.empty()) std::cout << "  png        " << opt.png << "\n";
   return kExitOk;
 }

@@ -9,3 +9,6 @@ target_compile_definitions(frameplan_fuzzy_benchmark PRIVATE FRAMEPLAN_SOURCE_DI
 
 # Physics and particle microbenchmarks with Bullet as the peer (issue 5).
 include("${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
+
+# The shadow algorithms and their CPU kernels (issue 4).
+include("${CMAKE_CURRENT_SOURCE_DIR}/shadows_benchmarks.cmake")

@@ -16,7 +16,21 @@ add_library(frameplan_render
   src/platform_osmesa.cpp
   src/renderer.cpp
   src/run.cpp
-  src/scene_script.cpp)
+  src/scene_script.cpp
+  # Shadow algorithms (issue 4; CLAIMS.md SH): one file per catalog variant id.
+  src/shadows/accuracy.cpp
+  src/shadows/chan_durand.cpp
+  src/shadows/cube_map.cpp
+  src/shadows/depth_fail.cpp
+  src/shadows/factory.cpp
+  src/shadows/gl_util.cpp
+  src/shadows/mccool.cpp
+  src/shadows/octree.cpp
+  src/shadows/octree_sse.cpp
+  src/shadows/reference_raycast.cpp
+  src/shadows/shadow_map.cpp
+  src/shadows/shadow_volume.cpp
+  src/shadows/silhouette.cpp)
 target_include_directories(frameplan_render
   PUBLIC include
   PRIVATE src)

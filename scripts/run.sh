@@ -2,8 +2,9 @@
 # The main job: installs what is missing, builds, and runs frameplan's pipeline end to end
 # on the shipped data, writing into out/: validate the scenes, select variants with the
 # thesis's rules, render the reference room, measure the quick sweep into a performance
-# database, fit cost models to it and predict a scene from them.
-# (Once the validator lands this becomes `frameplan validate --mode both --report out/`.)
+# database, fit cost models to it, predict a scene from them, and replay the thesis's
+# transition scenarios against the shipped models and real runs into out/index.html.
+#   VALIDATE_RESOLUTION=1920x1080 scripts/run.sh   replays the real runs at the thesis's size
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -21,3 +22,4 @@ set -x
 "$fp" db export out/perf.sqlite --csv out/perf.csv
 "$fp" fit --db out/perf.sqlite --out out/models.json
 "$fp" predict --models out/models.json --scene data/scenes/reference_room.json
+"$fp" validate --mode both --report out ${VALIDATE_RESOLUTION:+--resolution "$VALIDATE_RESOLUTION"}

@@ -9,6 +9,7 @@
 
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/renderer.h"
+#include "frameplan/render/shadows/factory.h"
 
 namespace frameplan::measure {
 namespace {
@@ -20,14 +21,21 @@ double cpu_seconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-void check_renderable(const scene::SceneSpec& spec) {
+// The shadow technique the spec calls for (nullptr for none). Subsystems this build cannot
+// render yet are refused by name rather than measured as something else.
+std::unique_ptr<render::ShadowTechnique> technique_for(const scene::SceneSpec& spec) {
+  std::unique_ptr<render::ShadowTechnique> technique;
   for (const auto& [s, choice] : spec.effects) {
-    if (s == scene::Subsystem::kShadows && !choice.automatic && choice.variant == "none") continue;
+    if (s == scene::Subsystem::kShadows && !choice.automatic) {
+      technique = render::make_shadow_technique(choice.variant);  // throws for unknown ids
+      continue;
+    }
     throw std::invalid_argument(
         scene::qualified_name(s, choice.automatic ? "auto" : choice.variant) +
         ": this build of the renderer cannot draw it yet (the harness measures frame.base and "
-        "shadows.none)");
+        "the shadow algorithms)");
   }
+  return technique;
 }
 
 }  // namespace
@@ -37,12 +45,14 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
   if (const std::string problem = options.repetition.validate(); !problem.empty()) {
     throw std::invalid_argument("repetition: " + problem);
   }
-  check_renderable(spec);
   const render::Mesh mesh = render::load_mesh(spec.mesh);
   std::unique_ptr<render::Platform> platform = render::create_platform(options.platform);
+  // Declared after the platform and before the renderer: its GL objects go first.
+  std::unique_ptr<render::ShadowTechnique> technique = technique_for(spec);
   render::RendererOptions ro;
   ro.time_passes = options.time_passes;
   render::Renderer renderer(*platform, spec, mesh, ro);
+  renderer.set_shadow_technique(technique.get());
 
   ConfigMeasurement out;
   out.gl_renderer = platform->renderer();

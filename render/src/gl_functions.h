@@ -105,6 +105,9 @@ namespace frameplan::render::gl {
   X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                 \
   X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                       \
   X(PFNGLTEXSTORAGE2DPROC, TexStorage2D)                                   \
+  X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                                 \
+  X(PFNGLGETTEXIMAGEPROC, GetTexImage)                                     \
+  X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                       \
   X(PFNGLTEXSUBIMAGE2DPROC, TexSubImage2D)
 
 struct Functions {

@@ -6,6 +6,7 @@
 
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/renderer.h"
+#include "frameplan/render/shadows/factory.h"
 
 namespace frameplan::render {
 
@@ -41,9 +42,24 @@ RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
   RendererOptions renderer_options;
   renderer_options.time_passes = options.time_passes;
   renderer_options.check_errors = options.check_errors;
-  Renderer renderer(*platform, spec, mesh, renderer_options);
-
+  // The technique's GL objects go before the platform: it is declared after it and
+  // before the renderer, whose destructor leaves the context current.
+  std::unique_ptr<ShadowTechnique> technique;
   RunSummary summary;
+  const auto shadows = spec.effects.find(scene::Subsystem::kShadows);
+  if (shadows != spec.effects.end()) {
+    if (shadows->second.automatic) {
+      summary.shadow_note =
+          "the spec asks for shadows: auto; run does not select (frameplan select does), so "
+          "this run renders without shadows";
+    } else {
+      technique = make_shadow_technique(shadows->second.variant);
+      if (technique != nullptr) summary.shadow_technique = std::string(technique->variant_id());
+    }
+  }
+  Renderer renderer(*platform, spec, mesh, renderer_options);
+  renderer.set_shadow_technique(technique.get());
+
   summary.platform = std::string(platform_name(options.platform));
   summary.gl_renderer = platform->renderer();
   summary.gl_version = platform->version();

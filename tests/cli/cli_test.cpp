@@ -302,11 +302,43 @@ TEST_F(FuzzyCli, BadFclExitsTwoWithFileLineAndColumn) {
 }
 
 TEST_F(FuzzyCli, BadTableLineExitsTwoNamingTheLine) {
-  const std::string table = write("bad.fld",
-                                  "light_nature dynamic_lights caster_distance\n1 10 80\n1 ten 80\n");
+  const std::string table =
+      write("bad.fld", "light_nature dynamic_lights caster_distance\n1 10 80\n1 ten 80\n");
   const Result r = run("fuzzy eval " + kData + "/knowledge/shadows.fcl --inputs " + table);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find(table), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(table + ":3:"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << "half-written output: " << r.out;
+}
+
+// frameplan accuracy: what accuracy costs in time, per variant.
+TEST(AccuracyCli, ShadowsAgainstTheRayCastReference) {
+  const Result r = run("accuracy --json --scene " + kData +
+                       "/scenes/reference_room.json --resolution 160x90 --variants "
+                       "depth_fail,shadow_map");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(doc.contains("algorithms")) << r.out;
+  ASSERT_EQ(doc["algorithms"].size(), 2u) << r.out;
+  for (const auto& v : doc["algorithms"]) {
+    // Issue 4: depth_fail within 0.5% of pixels; shadow_map pinned at 2% (render tests).
+    EXPECT_LT(v["mismatch_share"].get<double>(), 0.02) << v.dump();
+    EXPECT_GT(v["frame_ms"].get<double>(), 0) << v.dump();
+  }
+}
+
+TEST(AccuracyCli, PhysicsLevelsTradeErrorForTime) {
+  const Result r = run("accuracy --json --subsystem physics");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto levels = nlohmann::json::parse(r.out)["levels"];
+  ASSERT_EQ(levels.size(), 4u);
+  // off is the least accurate, very_high the most (sim/accuracy.h).
+  EXPECT_GT(levels[0]["error"].get<double>(), levels[3]["error"].get<double>());
+}
+
+TEST(AccuracyCli, ThakurIsNotBuiltAndSaysSo) {
+  const Result r = run("accuracy --scene " + kData +
+                       "/scenes/reference_room.json --resolution 96x54 --variants thakur");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("thakur"), std::string::npos) << r.err;
 }

@@ -4,7 +4,11 @@ add_executable(frameplan_render_tests
   mesh_test.cpp
   platform_test.cpp
   renderer_test.cpp
-  run_test.cpp)
+  run_test.cpp
+  shadows_accuracy_test.cpp
+  shadows_hard_cases_test.cpp
+  shadows_kernels_test.cpp
+  shadows_render_test.cpp)
 target_link_libraries(frameplan_render_tests PRIVATE
   frameplan_render GTest::gtest_main nlohmann_json::nlohmann_json frameplan_options)
 # White-box: the test shadow technique in renderer_test.cpp draws with the GL table.

@@ -44,6 +44,11 @@ struct RunSummary {
   int lights = 0;
   int objects = 0;
   std::int64_t mesh_triangles = 0;
+  // The shadow variant rendered ("none" when the spec calls for no shadows or for
+  // `none`), and a note when the spec asked for `auto`, which run_scene does not resolve
+  // (the selector does): it then renders without shadows and says so here.
+  std::string shadow_technique = "none";
+  std::string shadow_note;
   int frames = 0;
   int warmup = 0;
   bool time_passes = true;
@@ -57,8 +62,11 @@ struct RunSummary {
   Image image;  // the last frame (empty unless keep_image)
 };
 
-// Throws std::invalid_argument for bad options, ObjError / scene::SpecError for a bad
-// mesh, PlatformError when the platform cannot start.
+// A spec that calls for shadows with a fixed variant is rendered with that variant
+// (shadows/factory.h); with `auto` it renders without shadows (see shadow_note).
+// Throws std::invalid_argument for bad options or a shadow variant this build does not
+// render, ObjError / scene::SpecError for a bad mesh, PlatformError when the platform
+// cannot start.
 RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options);
 
 Statistic median_and_mad(std::vector<double> values);

@@ -1,0 +1,28 @@
+// The shadow algorithms of the thesis (CLAIMS.md SH row), one ShadowTechnique per catalog
+// variant id, each in render/src/shadows/<id>.cpp:
+//   depth_fail   stencil shadow volumes, depth-fail counting ("Heidmann" baseline)
+//   shadow_map   cube shadow maps (Williams) for point lights
+//   mccool       McCool 2000: volumes reconstructed from a depth map's detected edges
+//   chan_durand  Chan & Durand 2004 hybrid: map decides, volumes only where ambiguous
+//   octree_sse   Rautenbach et al 2008: precomputed volumes per static light in an
+//                octree, frustum-culled per frame, SSE2 silhouettes (C1, C2)
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string_view>
+
+#include "frameplan/render/shadow_technique.h"
+#include "frameplan/render/shadows/settings.h"
+
+namespace frameplan::render {
+
+// nullptr for "none". Throws std::invalid_argument naming the id when it is no shadow
+// variant this factory builds, or when `settings` do not validate.
+std::unique_ptr<ShadowTechnique> make_shadow_technique(std::string_view variant_id,
+                                                       const ShadowSettings& settings = {});
+
+// The variant ids make_shadow_technique builds (without "none").
+std::span<const std::string_view> implemented_shadow_variants();
+
+}  // namespace frameplan::render

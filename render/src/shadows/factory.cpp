@@ -1,0 +1,54 @@
+#include "frameplan/render/shadows/factory.h"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+#include "techniques.h"
+
+namespace frameplan::render {
+
+std::string ShadowSettings::validate() const {
+  if (shadow_map_size < 16 || shadow_map_size > 4096 ||
+      (shadow_map_size & (shadow_map_size - 1)) != 0) {
+    return "shadow_map_size must be a power of two from 16 to 4096, got " +
+           std::to_string(shadow_map_size);
+  }
+  if (!(bias >= 0.0f) || !(slope_bias >= 0.0f)) return "bias and slope_bias must be 0 or more";
+  if (!(ambiguity_texels > 0.0f) || !(ambiguity_distance >= 0.0f)) {
+    return "ambiguity_texels must be positive and ambiguity_distance 0 or more";
+  }
+  if (mccool_map_size < 16 || mccool_map_size > 256 || (mccool_map_size & (mccool_map_size - 1)) != 0) {
+    return "mccool_map_size must be a power of two from 16 to 256, got " + std::to_string(mccool_map_size);
+  }
+  if (!(mccool_edge_slope > 0.0f)) return "mccool_edge_slope must be positive";
+  if (octree_leaf_triangles < 1) return "octree_leaf_triangles must be at least 1";
+  if (octree_max_depth < 0 || octree_max_depth > 12) return "octree_max_depth must be 0..12";
+  return "ok";
+}
+
+namespace {
+constexpr std::array<std::string_view, 5> kImplemented = {"depth_fail", "shadow_map", "mccool",
+                                                          "chan_durand", "octree_sse"};
+}
+
+std::span<const std::string_view> implemented_shadow_variants() { return kImplemented; }
+
+std::unique_ptr<ShadowTechnique> make_shadow_technique(std::string_view variant_id,
+                                                       const ShadowSettings& settings) {
+  if (variant_id == "none") return nullptr;
+  const std::string why = settings.validate();
+  if (why != "ok") throw std::invalid_argument("shadow settings: " + why);
+  if (variant_id == "depth_fail") return shadows::make_depth_fail(settings);
+  if (variant_id == "shadow_map") return shadows::make_shadow_map(settings);
+  if (variant_id == "mccool") return shadows::make_mccool(settings);
+  if (variant_id == "chan_durand") return shadows::make_chan_durand(settings);
+  if (variant_id == "octree_sse") return shadows::make_octree_sse(settings);
+  std::string known;
+  for (std::string_view id : kImplemented) known += std::string(known.empty() ? "" : ", ") + std::string(id);
+  throw std::invalid_argument("shadow technique \"" + std::string(variant_id) +
+                              "\": not a shadow variant this build renders (expected none, " +
+                              known + ")");
+}
+
+}  // namespace frameplan::render

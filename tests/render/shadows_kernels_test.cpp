@@ -1,0 +1,217 @@
+// The shadow algorithms' CPU kernels: SSE2 silhouettes give exactly the scalar result,
+// the octree's frustum query returns every triangle that can be seen, the reference ray
+// caster agrees with brute force, the factory's contract.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <set>
+
+#include <glm/ext/matrix_clip_space.hpp>
+#include <glm/ext/matrix_transform.hpp>
+
+#include "frameplan/render/edge_adjacency.h"
+#include "frameplan/render/mesh.h"
+#include "frameplan/render/shadows/depth_edges.h"
+#include "frameplan/render/shadows/factory.h"
+#include "frameplan/render/shadows/octree.h"
+#include "frameplan/render/shadows/reference_raycast.h"
+#include "frameplan/render/shadows/silhouette.h"
+
+namespace frameplan::render {
+namespace {
+
+std::uint64_t splitmix(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+float uniform(std::uint64_t& s, float lo, float hi) {
+  return lo + (hi - lo) * static_cast<float>(splitmix(s) >> 40) / 16777216.0f;
+}
+
+TEST(ShadowKernels, Sse2SilhouetteIsExactlyScalar) {
+  for (const auto& builtin : scene::kBuiltinMeshes) {
+    Mesh mesh = make_builtin_mesh(builtin.name);
+    fit_mesh_to_room(mesh, 100.0f);
+    const EdgeAdjacency adjacency = build_edge_adjacency(mesh);
+    const FacePlanes planes = make_face_planes(mesh.positions, mesh.triangles);
+    const SilhouetteEdges edges = make_silhouette_edges(mesh, adjacency);
+    std::uint64_t seed = 42;
+    for (int trial = 0; trial < 200; ++trial) {
+      // Lights far and near, some on a face's plane (exact ties must agree too).
+      glm::vec3 light(uniform(seed, -30, 30), uniform(seed, -30, 30), uniform(seed, -30, 30));
+      if (trial % 10 == 0) light = mesh.positions[static_cast<std::size_t>(trial) % mesh.positions.size()];
+      for (bool two_sided : {false, true}) {
+        std::vector<std::uint8_t> lit_a, lit_b;
+        std::vector<SilhouetteEdge> a, b;
+        extract_silhouette(SilhouetteKernel::kScalar, planes, edges, light, two_sided, lit_a, a);
+        extract_silhouette(SilhouetteKernel::kSse2, planes, edges, light, two_sided, lit_b, b);
+        ASSERT_EQ(lit_a, lit_b) << builtin.name << " trial " << trial;
+        ASSERT_EQ(a, b) << builtin.name << " trial " << trial;
+        if (!two_sided && adjacency.closed_and_oriented()) {
+          // A closed mesh seen from outside has a silhouette, each edge once.
+          for (const SilhouetteEdge& e : a) ASSERT_EQ(std::abs(e.multiplicity), 1);
+        }
+      }
+    }
+  }
+}
+
+TEST(ShadowKernels, OpenMeshBoundaryEdgesAreAlwaysSilhouettes) {
+  Mesh mesh = make_builtin_mesh("tiger");
+  const EdgeAdjacency adjacency = build_edge_adjacency(mesh);
+  ASSERT_GT(adjacency.boundary_edges, 0);
+  const FacePlanes planes = make_face_planes(mesh.positions, mesh.triangles);
+  const SilhouetteEdges edges = make_silhouette_edges(mesh, adjacency);
+  std::vector<std::uint8_t> lit;
+  std::vector<SilhouetteEdge> out;
+  extract_silhouette(SilhouetteKernel::kSse2, planes, edges, glm::vec3(3, 20, -7), true, lit, out);
+  std::set<std::uint32_t> found;
+  for (const SilhouetteEdge& e : out) found.insert(e.edge);
+  for (std::size_t i = 0; i < adjacency.edges.size(); ++i) {
+    if (adjacency.edges[i].face1 == EdgeAdjacency::kNoFace) {
+      EXPECT_TRUE(found.count(static_cast<std::uint32_t>(i))) << "boundary edge " << i;
+    }
+  }
+}
+
+TEST(ShadowKernels, OctreeQueryKeepsEveryTriangleInTheFrustum) {
+  std::uint64_t seed = 7;
+  std::vector<glm::vec4> vertices;
+  for (int t = 0; t < 3000; ++t) {
+    const glm::vec3 c(uniform(seed, -50, 50), uniform(seed, -50, 50), uniform(seed, -50, 50));
+    for (int k = 0; k < 3; ++k) {
+      vertices.emplace_back(c + glm::vec3(uniform(seed, -3, 3), uniform(seed, -3, 3), uniform(seed, -3, 3)), 1.0f);
+    }
+  }
+  TriangleOctree octree;
+  std::vector<glm::vec4> sorted;
+  octree.build(vertices, 16, 6, sorted);
+  ASSERT_EQ(sorted.size(), vertices.size());
+  EXPECT_GT(octree.nodes().size(), 50u);
+  const glm::mat4 view_proj = glm::perspective(glm::radians(50.0f), 16.0f / 9.0f, 0.05f, 200.0f) *
+                              glm::lookAt(glm::vec3(0, 0, 60), glm::vec3(0, 0, 0), glm::vec3(0, 1, 0));
+  const auto planes = frustum_side_planes(view_proj);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+  octree.query(planes, ranges);
+  std::vector<std::uint8_t> drawn(sorted.size() / 3, 0);
+  std::size_t drawn_count = 0;
+  for (auto [first, count] : ranges) {
+    ASSERT_EQ(first % 3, 0u);
+    for (std::uint32_t v = first; v < first + count; v += 3) {
+      drawn[v / 3] = 1;
+      ++drawn_count;
+    }
+  }
+  // Every triangle with a vertex strictly inside the frustum (in front of the eye) is drawn.
+  std::size_t visible = 0;
+  for (std::size_t t = 0; t < drawn.size(); ++t) {
+    bool inside = false;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec4 clip = view_proj * sorted[3 * t + k];
+      if (clip.w > 0 && std::abs(clip.x) < clip.w && std::abs(clip.y) < clip.w) inside = true;
+    }
+    if (inside) {
+      ++visible;
+      EXPECT_TRUE(drawn[t]) << "triangle " << t;
+    }
+  }
+  EXPECT_GT(visible, 100u);
+  EXPECT_LT(drawn_count, drawn.size());  // and some are culled
+}
+
+TEST(ShadowKernels, RaycasterAgreesWithBruteForce) {
+  Mesh mesh = make_builtin_mesh("shapes");
+  fit_mesh_to_room(mesh, 100.0f);
+  std::vector<ObjectInstance> objects(2);
+  objects[1].world_from_object = glm::translate(glm::mat4(1.0f), glm::vec3(9, 0, 0));
+  const ReferenceRaycaster bvh(mesh, objects);
+  ASSERT_EQ(bvh.triangle_count(), 2 * mesh.triangles.size());
+  std::uint64_t seed = 3;
+  int blocked = 0;
+  for (int i = 0; i < 200; ++i) {
+    const glm::vec3 from(uniform(seed, -15, 25), uniform(seed, -10, 10), uniform(seed, -10, 10));
+    const glm::vec3 to(uniform(seed, -15, 25), uniform(seed, -10, 10), uniform(seed, -10, 10));
+    ReferenceRaycaster one_by_one;
+    bool brute = false;
+    for (const ObjectInstance& o : objects) {
+      for (const auto& t : mesh.triangles) {
+        Mesh single;
+        for (int k = 0; k < 3; ++k) {
+          single.positions.push_back(glm::vec3(o.world_from_object * glm::vec4(mesh.positions[t[k]], 1)));
+        }
+        single.triangles.push_back({0, 1, 2});
+        const std::vector<ObjectInstance> identity(1);
+        if (ReferenceRaycaster(single, identity).occluded(from, to, 0.01f)) brute = true;
+        if (brute) break;
+      }
+      if (brute) break;
+    }
+    EXPECT_EQ(bvh.occluded(from, to, 0.01f), brute) << i;
+    blocked += brute ? 1 : 0;
+  }
+  EXPECT_GT(blocked, 10);
+  EXPECT_LT(blocked, 190);
+}
+
+// McCool's edge detection: a square occluder at one distance in front of a farther
+// plateau with a step; cells are continuous inside each, and the boundary edges run along
+// the occluder's outline, the step and the face border.
+TEST(ShadowKernels, DepthEdgeDetection) {
+  const int size = 16;
+  std::vector<float> face(size * size, kNoOccluder);
+  for (int j = 4; j < 12; ++j) {
+    for (int i = 4; i < 12; ++i) face[static_cast<std::size_t>(j) * size + i] = 10.0f;
+  }
+  std::vector<std::uint8_t> cells;
+  const std::int64_t edges = detect_depth_edges(face, size, 4.0f, cells);
+  ASSERT_EQ(cells.size(), 15u * 15u);
+  int continuous = 0;
+  for (std::uint8_t c : cells) continuous += c;
+  EXPECT_EQ(continuous, 7 * 7);  // the 8x8 texels' 7x7 cells
+  EXPECT_EQ(edges, 4 * 7);       // their outline
+  // A depth step inside the square splits it: cells across the step are not continuous.
+  for (int j = 4; j < 12; ++j) {
+    for (int i = 8; i < 12; ++i) face[static_cast<std::size_t>(j) * size + i] = 20.0f;
+  }
+  const std::int64_t split = detect_depth_edges(face, size, 4.0f, cells);
+  continuous = 0;
+  for (std::uint8_t c : cells) continuous += c;
+  EXPECT_EQ(continuous, 2 * 7 * 3);  // 3 cell columns on each side, 7 rows
+  EXPECT_EQ(split, 2 * (2 * 7 + 2 * 3));
+  // A gentle slope (well under the tolerance) stays continuous.
+  for (int j = 4; j < 12; ++j) {
+    for (int i = 4; i < 12; ++i) face[static_cast<std::size_t>(j) * size + i] = 10.0f + 0.1f * static_cast<float>(i);
+  }
+  detect_depth_edges(face, size, 4.0f, cells);
+  continuous = 0;
+  for (std::uint8_t c : cells) continuous += c;
+  EXPECT_EQ(continuous, 49);
+}
+
+TEST(ShadowFactory, NoneIsNullAndUnknownIsNamed) {
+  EXPECT_EQ(make_shadow_technique("none"), nullptr);
+  for (std::string_view v : implemented_shadow_variants()) {
+    auto t = make_shadow_technique(v);
+    ASSERT_NE(t, nullptr);
+    EXPECT_EQ(t->variant_id(), v);
+  }
+  try {
+    make_shadow_technique("thakur");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    // thakur is in the catalog but not built yet: the error names it.
+    EXPECT_NE(std::string(e.what()).find("thakur"), std::string::npos);
+  }
+  ShadowSettings bad;
+  bad.shadow_map_size = 300;
+  EXPECT_NE(bad.validate(), "ok");
+  EXPECT_THROW(make_shadow_technique("shadow_map", bad), std::invalid_argument);
+  EXPECT_EQ(ShadowSettings{}.validate(), "ok");
+  EXPECT_EQ(ShadowSettings{}.shadow_map_size, 512);
+}
+
+}  // namespace
+}  // namespace frameplan::render
