@@ -1,8 +1,12 @@
 // frameplan bench --sweep SWEEP.json --db FILE.sqlite [--resume] [--shard i/n] [--quick]
 // Runs a sweep through the frame harness into the performance database.
+#include <sched.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "command.h"
 #include "frameplan/measure/bench.h"
@@ -12,11 +16,51 @@ namespace frameplan::cli {
 namespace {
 
 struct BenchCliOptions {
-  std::string sweep, db, shard = "0/1", platform = "osmesa", command_line;
+  std::string sweep, db, shard = "0/1", platform = "osmesa", command_line, pin;
+  int lp_threads = 0;
   bool resume = false, quick = false, json = false;
 };
 
+// "0-1,3" -> CPU set; throws std::invalid_argument naming the bad part.
+cpu_set_t parse_cpu_list(const std::string& text) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    int lo = -1, hi = -1;
+    char dash = 0;
+    std::istringstream p(part);
+    if (!(p >> lo) || lo < 0)
+      throw std::invalid_argument("--pin \"" + text + "\": expected CPU numbers like 0-1,3");
+    hi = lo;
+    if (p >> dash) {
+      if (dash != '-' || !(p >> hi) || hi < lo) {
+        throw std::invalid_argument("--pin \"" + text + "\": expected CPU numbers like 0-1,3");
+      }
+    }
+    if (hi >= CPU_SETSIZE)
+      throw std::invalid_argument("--pin \"" + text + "\": CPU number too large");
+    for (int c = lo; c <= hi; ++c) CPU_SET(c, &set);
+  }
+  if (CPU_COUNT(&set) == 0) throw std::invalid_argument("--pin \"" + text + "\": no CPU named");
+  return set;
+}
+
+// DESIGN.md decision 2: split the cores between the "GPU" (llvmpipe's rasterizer threads)
+// and the rest, before the first GL context exists; the machine row records both.
+void apply_core_split(const BenchCliOptions& o) {
+  if (o.lp_threads > 0) setenv("LP_NUM_THREADS", std::to_string(o.lp_threads).c_str(), 1);
+  if (!o.pin.empty()) {
+    const cpu_set_t set = parse_cpu_list(o.pin);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+      throw std::invalid_argument("--pin \"" + o.pin + "\": this machine refuses that CPU set");
+    }
+  }
+}
+
 int run_bench_command(const BenchCliOptions& o) {
+  apply_core_split(o);
   const measure::Sweep sweep = measure::load_sweep(o.sweep, o.quick);
   measure::BenchOptions b;
   b.db_path = o.db;
@@ -62,6 +106,10 @@ void add_bench_command(CLI::App& app, Action& action, const std::string& command
   cmd->add_option("--platform", o->platform, "GL platform")
       ->check(CLI::IsMember({"osmesa", "egl"}))
       ->capture_default_str();
+  cmd->add_option("--lp-threads", o->lp_threads,
+                  "llvmpipe rasterizer threads (sets LP_NUM_THREADS; recorded with the rows)")
+      ->check(CLI::Range(1, 64));
+  cmd->add_option("--pin", o->pin, "Pin the process to these CPUs, e.g. 0-1 or 1 (recorded)");
   cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
   cmd->callback([o, &action] { action = [o] { return run_bench_command(*o); }; });
 }

@@ -64,13 +64,21 @@ TEST(BenchResume, KilledSweepResumesWithNothingLostOrTwice) {
     "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 12}})";
   const std::vector<std::string> args = {"bench", "--sweep", sweep, "--db", db, "--resume"};
 
+  // Kill runs early (5-150 ms: each finishes at most a few configurations) until four were
+  // killed mid-sweep or one finished by itself; then let one run to the end.
   std::mt19937 rng(1234);
-  std::uniform_int_distribution<int> delay(5, 400);
+  std::uniform_int_distribution<int> delay(5, 150);
   int killed = 0;
-  for (int attempt = 0; attempt < 6; ++attempt) {
+  std::string statuses;
+  for (int attempt = 0; attempt < 30 && killed < 4; ++attempt) {
     const int status = run_frameplan(args, delay(rng));
-    if (status == -SIGKILL) ++killed;
-    ASSERT_TRUE(status == -SIGKILL || status == 0) << "status " << status;
+    statuses += std::to_string(status) + " ";
+    if (status == -SIGKILL) {
+      ++killed;
+    } else {
+      ASSERT_EQ(status, 0) << "statuses so far: " << statuses;
+      break;  // the sweep completed before the kill
+    }
   }
   ASSERT_EQ(run_frameplan(args, -1), 0);
 
@@ -91,7 +99,7 @@ TEST(BenchResume, KilledSweepResumesWithNothingLostOrTwice) {
   EXPECT_EQ(unique.size(), 16u) << "configurations lost";
   EXPECT_EQ(keys.size(), 16u) << "configurations recorded twice";
   // The test means something only if some runs were killed mid-sweep.
-  EXPECT_GE(killed, 3);
+  EXPECT_GE(killed, 3) << "statuses: " << statuses;
   fs::remove_all(dir);
 }
 

@@ -342,3 +342,21 @@ TEST(AccuracyCli, ThakurIsNotBuiltAndSaysSo) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("thakur"), std::string::npos) << r.err;
 }
+
+TEST_F(DbCli, BenchRecordsTheCoreSplit) {
+  std::ofstream(p("sweep.json")) << R"({"name": "split", "axes": {"lights": [1],
+    "mesh": ["car"], "resolution": [[64, 36]]},
+    "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
+  const Result r = run("bench --sweep " + p("sweep.json") + " --db " + p("s.sqlite") +
+                       " --lp-threads 1 --pin 0 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(run("db export " + p("s.sqlite") + " --csv " + p("s.csv")).status, 0);
+  std::ifstream in(p("s.csv"));
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  // lp_num_threads and core_pinning columns: ...,1,0,<run key>...
+  EXPECT_NE(row.find(",1,0,"), std::string::npos) << row;
+  EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("t.sqlite") + " --pin x").status,
+            2);
+}

@@ -27,6 +27,7 @@ std::string fps(double frame_ms) {
 }
 
 std::string or_none(const std::string& s) { return s.empty() ? "(no rule fired)" : s; }
+std::string or_nothing_fits(const std::string& s) { return s.empty() ? "(none within budget)" : s; }
 
 std::string html_escape(const std::string& s) {
   std::string out;
@@ -156,9 +157,10 @@ std::string report_markdown(const ReplayReport& report, const std::vector<RuleAn
          << " | " << r.expected << " | " << or_none(r.thesis_selection) << " | "
          << (r.thesis_match ? "yes" : "**NO**") << " | "
          << (r.model.available ? or_none(r.model.selection) : "-") << " | "
-         << (r.model.available ? or_none(r.model.best_that_fits) : "-") << " | "
+         << (r.model.available ? or_nothing_fits(r.model.best_that_fits) : "-") << " | "
          << (r.real.available ? or_none(r.real.selection) : "-") << " | "
-         << (r.real.available ? or_none(r.real.best_that_fits) : "-") << " | " << alts << " |\n";
+         << (r.real.available ? or_nothing_fits(r.real.best_that_fits) : "-") << " | " << alts
+         << " |\n";
     }
     md << "\n";
   }
