@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "frameplan/measure/perf_db.h"
+#include "perf_rows.h"
 #include "sqlite_util.h"
 
 namespace frameplan::measure {
@@ -152,31 +153,11 @@ int PerfDb::import_benchmark_json(const std::string& json_path, const std::strin
     c.config_key = name;
     c.variant = p.variant;
     c.features_json = Json{{"source", "google-benchmark"}, {"context", context}}.dump();
-    // Nested transactions are not allowed: write the rows directly inside this one.
-    sql::Statement ins(db_, path_,
-                       "INSERT INTO configurations(run_id, config_key, variant, lights, "
-                       "dynamic_lights, polygons, objects, particles, pixels, features_json) "
-                       "VALUES (?, ?, ?, 0, 0, 0, 0, 0, 0, ?)");
-    ins.bind(1, run_id).bind(2, c.config_key).bind(3, c.variant).bind(4, c.features_json).run();
-    const std::int64_t config_id = sqlite3_last_insert_rowid(db_);
-    sql::Statement sample(db_, path_,
-                          "INSERT INTO samples(configuration_id, seq, frame_ms, passes_json, "
-                          "counters_json) VALUES (?, ?, ?, '{}', ?)");
-    for (const SampleRow& s : p.samples) {
-      sample.bind(1, config_id).bind(2, s.seq).bind(3, s.frame_ms).bind(4, s.counters_json).run();
-      sample.reset();
-    }
-    sql::Statement sum(db_, path_,
-                       "INSERT INTO summaries(configuration_id, metric, count, median, mad, min, "
-                       "max, ci_low, ci_high, coverage, noisy) "
-                       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 0)");
-    for (const SummaryRow& r : {wall, cpu}) {
-      const Summary& s = r.stats;
-      sum.bind(1, config_id).bind(2, r.metric).bind(3, static_cast<std::int64_t>(s.count));
-      sum.bind(4, s.median).bind(5, s.mad).bind(6, s.min).bind(7, s.max).bind(8, s.ci_low);
-      sum.bind(9, s.ci_high).bind(10, s.coverage).run();
-      sum.reset();
-    }
+    // Inside this file's one transaction (nested transactions are not allowed).
+    const std::int64_t config_id = rows::insert_configuration(db_, path_, run_id, c);
+    rows::insert_samples(db_, path_, config_id, p.samples);
+    const SummaryRow summaries[] = {wall, cpu};
+    rows::insert_summaries(db_, path_, config_id, summaries);
   }
   t.commit();
   return static_cast<int>(order.size());

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "frameplan/measure/perf_db.h"
+#include "perf_rows.h"
 #include "sqlite_util.h"
 
 namespace frameplan::measure {
@@ -275,38 +276,16 @@ int PerfDb::import_csv(const std::string& csv_path) {
     r.noisy = noisy == 1;
 
     // Rows of one configuration (one per metric) follow each other.
-    std::int64_t config_id = -1;
-    if (run.run_key == last_run_key && c.config_key == last_config_key) {
-      config_id = last_config_id;
-    } else {
-      sql::Statement find(db_, path_,
-                          "SELECT id FROM configurations WHERE run_id = ? AND config_key = ?");
-      find.bind(1, run_id).bind(2, c.config_key);
-      if (find.step()) {
-        config_id = find.int64(0);
-      } else {
-        sql::Statement ins(db_, path_,
-                           "INSERT INTO configurations(run_id, config_key, variant, lights, "
-                           "dynamic_lights, polygons, objects, particles, pixels, "
-                           "features_json) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-        ins.bind(1, run_id).bind(2, c.config_key).bind(3, c.variant).bind(4, c.lights);
-        ins.bind(5, c.dynamic_lights).bind(6, c.polygons).bind(7, c.objects);
-        ins.bind(8, c.particles).bind(9, c.pixels).bind(10, c.features_json).run();
-        config_id = sqlite3_last_insert_rowid(db_);
-      }
+    std::int64_t config_id = last_config_id;
+    if (run.run_key != last_run_key || c.config_key != last_config_key) {
+      config_id = rows::find_configuration(db_, path_, run_id, c.config_key);
+      if (config_id < 0) config_id = rows::insert_configuration(db_, path_, run_id, c);
     }
     last_run_key = run.run_key;
     last_config_key = c.config_key;
     last_config_id = config_id;
-    sql::Statement ins(db_, path_,
-                       "INSERT OR IGNORE INTO summaries(configuration_id, metric, count, median, "
-                       "mad, min, max, ci_low, ci_high, coverage, noisy) "
-                       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    ins.bind(1, config_id).bind(2, r.metric).bind(3, static_cast<std::int64_t>(r.stats.count));
-    ins.bind(4, r.stats.median).bind(5, r.stats.mad).bind(6, r.stats.min).bind(7, r.stats.max);
-    ins.bind(8, r.stats.ci_low).bind(9, r.stats.ci_high).bind(10, r.stats.coverage);
-    ins.bind(11, r.noisy ? 1 : 0).run();
-    imported += sqlite3_changes(db_) > 0 ? 1 : 0;
+    imported += rows::insert_summaries(db_, path_, config_id, std::span(&r, 1),
+                                       /*skip_existing=*/true);
   }
   t.commit();
   return imported;

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "perf_rows.h"
 #include "sqlite_util.h"
 
 namespace frameplan::measure {
@@ -303,7 +304,7 @@ std::int64_t PerfDb::add_run(std::int64_t machine_id, const RunInfo& run) {
   return sqlite3_last_insert_rowid(db_);
 }
 
-namespace {
+namespace rows {
 
 std::int64_t insert_configuration(sqlite3* db, const std::string& path, std::int64_t run_id,
                                   const ConfigurationRow& c) {
@@ -329,26 +330,46 @@ void insert_samples(sqlite3* db, const std::string& path, std::int64_t config_id
   }
 }
 
-void insert_summaries(sqlite3* db, const std::string& path, std::int64_t config_id,
-                      std::span<const SummaryRow> summaries) {
+int insert_summaries(sqlite3* db, const std::string& path, std::int64_t config_id,
+                     std::span<const SummaryRow> summaries, bool skip_existing) {
   sql::Statement insert(db, path,
-                        "INSERT INTO summaries(configuration_id, metric, count, median, mad, "
-                        "min, max, ci_low, ci_high, coverage, noisy) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                        skip_existing
+                            ? "INSERT OR IGNORE INTO summaries(configuration_id, metric, count, "
+                              "median, mad, min, max, ci_low, ci_high, coverage, noisy) "
+                              "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+                            : "INSERT INTO summaries(configuration_id, metric, count, median, "
+                              "mad, min, max, ci_low, ci_high, coverage, noisy) "
+                              "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  int inserted = 0;
   for (const SummaryRow& r : summaries) {
     const Summary& s = r.stats;
     insert.bind(1, config_id).bind(2, r.metric).bind(3, static_cast<std::int64_t>(s.count));
     insert.bind(4, s.median).bind(5, s.mad).bind(6, s.min).bind(7, s.max).bind(8, s.ci_low);
     insert.bind(9, s.ci_high).bind(10, s.coverage).bind(11, r.noisy ? 1 : 0).run();
+    inserted += sqlite3_changes(db) > 0 ? 1 : 0;
     insert.reset();
   }
+  return inserted;
 }
+
+std::int64_t find_configuration(sqlite3* db, const std::string& path, std::int64_t run_id,
+                                const std::string& config_key) {
+  sql::Statement s(db, path, "SELECT id FROM configurations WHERE run_id = ? AND config_key = ?");
+  s.bind(1, run_id).bind(2, config_key);
+  return s.step() ? s.int64(0) : -1;
+}
+
+}  // namespace rows
+
+namespace {
+
+using rows::insert_configuration;
+using rows::insert_samples;
+using rows::insert_summaries;
 
 bool configuration_exists(sqlite3* db, const std::string& path, std::int64_t run_id,
                           const std::string& config_key) {
-  sql::Statement s(db, path, "SELECT 1 FROM configurations WHERE run_id = ? AND config_key = ?");
-  s.bind(1, run_id).bind(2, config_key);
-  return s.step();
+  return rows::find_configuration(db, path, run_id, config_key) >= 0;
 }
 
 }  // namespace
