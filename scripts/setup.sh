@@ -17,7 +17,7 @@ packages=(
   # peers, in tests and benchmarks only
   libfuzzylite-dev libbullet-dev
   # fuzz targets (libFuzzer comes with clang's runtime)
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libomp-14-dev   # libomp: OpenMP (sim/) when clang builds the tree
 )
 
 missing=()
