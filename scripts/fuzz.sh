@@ -25,12 +25,13 @@ if ! command -v clang++ > /dev/null; then
   exit 2
 fi
 
+mkdir -p "$build"
 cmake -S "$root" -B "$build" -G Ninja \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++ \
   -DFRAMEPLAN_BUILD_FUZZERS=ON \
-  -DFRAMEPLAN_BUILD_BENCHMARKS=OFF > "$build.configure.log" 2>&1 || {
-  cat "$build.configure.log" >&2
+  -DFRAMEPLAN_BUILD_BENCHMARKS=OFF > "$build/configure.log" 2>&1 || {
+  cat "$build/configure.log" >&2
   exit 2
 }
 ninja -C "$build" -j2 frameplan_fcl_reader_fuzzer
