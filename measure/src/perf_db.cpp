@@ -125,6 +125,23 @@ MachineInfo read_machine(sql::Statement& s, int first_col) {
   return m;
 }
 
+// A summary from the columns metric, count, median, mad, min, max, ci_low, ci_high,
+// coverage, noisy starting at `first_col`.
+SummaryRow read_summary(sql::Statement& s, int first_col) {
+  SummaryRow r;
+  r.metric = s.text(first_col);
+  r.stats.count = static_cast<std::size_t>(s.int64(first_col + 1));
+  r.stats.median = s.real(first_col + 2);
+  r.stats.mad = s.real(first_col + 3);
+  r.stats.min = s.real(first_col + 4);
+  r.stats.max = s.real(first_col + 5);
+  r.stats.ci_low = s.real(first_col + 6);
+  r.stats.ci_high = s.real(first_col + 7);
+  r.stats.coverage = s.real(first_col + 8);
+  r.noisy = s.int64(first_col + 9) != 0;
+  return r;
+}
+
 }  // namespace
 
 std::string MachineInfo::key() const {
@@ -436,17 +453,7 @@ std::vector<FlatSummary> PerfDb::summaries() const {
     c.particles = static_cast<int>(s.int64(18));
     c.pixels = s.int64(19);
     c.features_json = s.text(20);
-    SummaryRow& r = f.summary;
-    r.metric = s.text(21);
-    r.stats.count = static_cast<std::size_t>(s.int64(22));
-    r.stats.median = s.real(23);
-    r.stats.mad = s.real(24);
-    r.stats.min = s.real(25);
-    r.stats.max = s.real(26);
-    r.stats.ci_low = s.real(27);
-    r.stats.ci_high = s.real(28);
-    r.stats.coverage = s.real(29);
-    r.noisy = s.int64(30) != 0;
+    f.summary = read_summary(s, 21);
     out.push_back(std::move(f));
   }
   return out;
@@ -508,20 +515,7 @@ MergeReport PerfDb::merge_from(const PerfDb& other) {
     std::vector<SummaryRow> summary_rows;
     sums.reset();
     sums.bind(1, configs.int64(0));
-    while (sums.step()) {
-      SummaryRow r;
-      r.metric = sums.text(0);
-      r.stats.count = static_cast<std::size_t>(sums.int64(1));
-      r.stats.median = sums.real(2);
-      r.stats.mad = sums.real(3);
-      r.stats.min = sums.real(4);
-      r.stats.max = sums.real(5);
-      r.stats.ci_low = sums.real(6);
-      r.stats.ci_high = sums.real(7);
-      r.stats.coverage = sums.real(8);
-      r.noisy = sums.int64(9) != 0;
-      summary_rows.push_back(r);
-    }
+    while (sums.step()) summary_rows.push_back(read_summary(sums, 0));
     const std::int64_t id = insert_configuration(db_, path_, run_id, c);
     insert_samples(db_, path_, id, sample_rows);
     insert_summaries(db_, path_, id, summary_rows);
