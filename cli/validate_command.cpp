@@ -61,8 +61,22 @@ int run_validate(const ValidateOptions& o) {
   }
   const auto scenarios = validate::load_scenarios(o.scenarios);
   const validate::ReplayReport report = validate::replay(scenarios, r);
-  validate::ReportContext context{models.machine.empty() ? "this machine" : models.machine, o.mode,
-                                  r.models ? o.models : "", FRAMEPLAN_GIT_REVISION};
+  validate::ReportContext context{models.machine.empty() ? "this machine" : models.machine,
+                                  o.mode,
+                                  r.models ? o.models : "",
+                                  FRAMEPLAN_GIT_REVISION,
+                                  nullptr,
+                                  ""};
+  validate::CrossoverTable crossovers;
+  if (r.models != nullptr) {
+    // The scenarios' base scene: the thesis's room with the battleship, at their resolution.
+    scene::SceneSpec base = scenarios.front().steps.front().spec;
+    base.mesh = "battleship";
+    crossovers = validate::shadow_crossovers(models, base);
+    context.crossovers = &crossovers;
+    context.crossover_scene =
+        "battleship, " + std::to_string(base.width) + "x" + std::to_string(base.height);
+  }
   std::vector<std::string> subsystems;
   for (scene::Subsystem s : scene::kAllSubsystems)
     subsystems.emplace_back(scene::subsystem_name(s));

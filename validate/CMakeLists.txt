@@ -4,7 +4,8 @@ add_library(frameplan_validate
   src/scenario.cpp
   src/replay.cpp
   src/report.cpp
-  src/rule_analysis.cpp)
+  src/rule_analysis.cpp
+  src/crossovers.cpp)
 target_include_directories(frameplan_validate PUBLIC include)
 target_link_libraries(frameplan_validate
   PUBLIC frameplan_scene frameplan_fuzzy frameplan_model frameplan_harness

@@ -6,7 +6,9 @@
 #include <set>
 #include <sstream>
 
+#include "frameplan/model/models_file.h"
 #include "frameplan/scene/scene_json.h"
+#include "frameplan/validate/crossovers.h"
 #include "frameplan/validate/replay.h"
 #include "frameplan/validate/report.h"
 #include "frameplan/validate/rule_analysis.h"
@@ -135,7 +137,8 @@ TEST_F(TempDir, ReportIsWrittenAsMarkdownAndHtml) {
   o.kb_dir = kData + "/knowledge";
   o.models = &models;
   const ReplayReport r = replay(scenarios, o);
-  write_report(r, {}, {"test machine", "model", "models.json", "rev"}, (dir_ / "out").string());
+  write_report(r, {}, {"test machine", "model", "models.json", "rev", nullptr, ""},
+               (dir_ / "out").string());
   std::ifstream md(dir_ / "out/report.md"), html(dir_ / "out/index.html");
   std::stringstream a, b;
   a << md.rdbuf();
@@ -161,6 +164,24 @@ TEST(RuleAnalysis, FindsTheThesisGapsAndItsOwnNonMonotonicShadowRule) {
   bool gap_example = false;
   for (const auto& f : shading.examples) gap_example |= f.kind == "gap";
   EXPECT_TRUE(gap_example);
+}
+
+TEST(Crossovers, FromTheShippedModels) {
+  const model::ModelsFile m = model::read_models_file(kData + "/models/default.json");
+  scene::SceneSpec base;
+  base.width = 640;
+  base.height = 360;
+  const CrossoverTable t = shadow_crossovers(m, base, 20);
+  ASSERT_GE(t.variants.size(), 2u);
+  ASSERT_EQ(t.frame_ms.size(), 20u);
+  for (const auto& row : t.frame_ms) {
+    for (double ms : row) EXPECT_GT(ms, 0);
+  }
+  // Every crossover is a real change of order between consecutive light counts.
+  for (const Crossover& x : t.crossovers) {
+    ASSERT_GE(x.lights, 2);
+    EXPECT_NE(x.slower_before, x.faster_after);
+  }
 }
 
 TEST(LoadFacts, ThresholdsFollowDecisionEight) {

@@ -164,6 +164,40 @@ std::string report_markdown(const ReplayReport& report, const std::vector<RuleAn
     }
     md << "\n";
   }
+  if (c.crossovers != nullptr && !c.crossovers->variants.empty()) {
+    const CrossoverTable& t = *c.crossovers;
+    md << "## Crossovers on this machine\n\n";
+    md << "Predicted FPS of each shadow algorithm by dynamic light count (" << c.crossover_scene
+       << ", from the models). The thesis's thresholds: Chan & Durand up to 8 lights with "
+          "near casters, shadow mapping from 3 to 13 with far casters, Chan & Durand from 14 "
+          "(T4.2; C3-C6).\n\n";
+    md << "| lights |";
+    for (const std::string& v : t.variants) md << " " << v << " |";
+    md << " fastest |\n|---|";
+    for (std::size_t i = 0; i <= t.variants.size(); ++i) md << "---|";
+    md << "\n";
+    for (std::size_t l = 0; l < t.frame_ms.size(); ++l) {
+      md << "| " << l + 1 << " |";
+      std::size_t best = 0;
+      for (std::size_t v = 0; v < t.variants.size(); ++v) {
+        md << " " << fps(t.frame_ms[l][v]) << " |";
+        if (t.frame_ms[l][v] < t.frame_ms[l][best]) best = v;
+      }
+      md << " " << t.variants[best] << " |\n";
+    }
+    md << "\n";
+    if (t.crossovers.empty()) {
+      md << "No crossover between 1 and " << t.frame_ms.size()
+         << " lights: the order of the algorithms does not change with the light count "
+            "here.\n\n";
+    } else {
+      for (const Crossover& x : t.crossovers) {
+        md << "- " << x.faster_after << " overtakes " << x.slower_before << " at " << x.lights
+           << " lights.\n";
+      }
+      md << "\n";
+    }
+  }
   if (!rules.empty()) {
     md << "## Rule-base analysis\n\n";
     md << "Each knowledge base evaluated over a grid of its input space: where no rule fires "

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "frameplan/validate/crossovers.h"
 #include "frameplan/validate/replay.h"
 #include "frameplan/validate/rule_analysis.h"
 
@@ -14,6 +15,9 @@ struct ReportContext {
   std::string mode;         // "model", "real", "both"
   std::string models_file;  // where the predictions came from
   std::string git_revision;
+  // Where shadow variants overtake each other on this machine (models); may be null.
+  const CrossoverTable* crossovers = nullptr;
+  std::string crossover_scene;  // what the table was computed for
 };
 
 // Writes DIR/report.md and DIR/index.html (creating DIR), each through a temporary file
