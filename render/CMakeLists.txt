@@ -30,7 +30,8 @@ add_library(frameplan_render
   src/shadows/reference_raycast.cpp
   src/shadows/shadow_map.cpp
   src/shadows/shadow_volume.cpp
-  src/shadows/silhouette.cpp)
+  src/shadows/silhouette.cpp
+  src/shadows/thakur.cpp)
 target_include_directories(frameplan_render
   PUBLIC include
   PRIVATE src)

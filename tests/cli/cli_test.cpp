@@ -336,11 +336,16 @@ TEST(AccuracyCli, PhysicsLevelsTradeErrorForTime) {
   EXPECT_GT(levels[0]["error"].get<double>(), levels[3]["error"].get<double>());
 }
 
-TEST(AccuracyCli, ThakurIsNotBuiltAndSaysSo) {
-  const Result r = run("accuracy --scene " + kData +
+TEST(AccuracyCli, ThakurIsBuiltAndMeasured) {
+  const Result r = run("accuracy --json --scene " + kData +
                        "/scenes/reference_room.json --resolution 96x54 --variants thakur");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("thakur"), std::string::npos) << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["algorithms"].size(), 1u) << r.out;
+  const auto& v = doc["algorithms"][0];
+  // thakur: within its pinned 0.5% (tests/render/shadows_accuracy_test.cpp); measured 0.02%.
+  EXPECT_LT(v["mismatch_share"].get<double>(), 0.005) << v.dump();
+  EXPECT_GT(v["frame_ms"].get<double>(), 0) << v.dump();
 }
 
 TEST_F(DbCli, BenchRecordsTheCoreSplit) {

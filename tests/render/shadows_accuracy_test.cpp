@@ -5,7 +5,9 @@
 // (OSMesa, llvmpipe): depth_fail, octree_sse and chan_durand 0.04-0.26% per light,
 // shadow_map 0.07-0.22% (its misses are at the shadow's edge, a texel's width), mccool
 // 0.4-1.6% (128^2 depth map; the reconstructed volume runs through texel centres, so its
-// shadows come out up to half a texel small: its misses are all false lit).
+// shadows come out up to half a texel small: its misses are all false lit), thakur
+// 0.14-0.29% per light (256^2 angular table; pinned at 0.5%, the volumes' bound: its misses
+// are within half a table cell of the shadow's edge, false lit and false shadowed alike).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -56,7 +58,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"octree_sse", "tiger", 0.005}, Case{"chan_durand", "car", 0.005},
                       Case{"chan_durand", "tiger", 0.005}, Case{"shadow_map", "car", 0.005}, Case{"mccool", "car", 0.02},
                       Case{"mccool", "tiger", 0.02},
-                      Case{"shadow_map", "tiger", 0.005}),
+                      Case{"shadow_map", "tiger", 0.005}, Case{"thakur", "car", 0.005},
+                      Case{"thakur", "tiger", 0.005}),
     [](const ::testing::TestParamInfo<Case>& info) {
       return std::string(info.param.variant) + "_" + info.param.mesh;
     });

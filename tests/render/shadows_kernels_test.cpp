@@ -198,11 +198,23 @@ TEST(ShadowFactory, NoneIsNullAndUnknownIsNamed) {
     ASSERT_NE(t, nullptr);
     EXPECT_EQ(t->variant_id(), v);
   }
+  // thakur (the sixth algorithm) is built now, with its angular table size validated.
+  {
+    auto t = make_shadow_technique("thakur");
+    ASSERT_NE(t, nullptr);
+    EXPECT_EQ(t->variant_id(), "thakur");
+    ShadowSettings small;
+    small.thakur_table_size = 8;
+    EXPECT_NE(small.validate(), "ok");
+    EXPECT_THROW(make_shadow_technique("thakur", small), std::invalid_argument);
+    EXPECT_EQ(ShadowSettings{}.thakur_table_size, 256);
+  }
   try {
-    make_shadow_technique("thakur");
+    make_shadow_technique("heidmann");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    // thakur is in the catalog but not built yet: the error names it.
+    // An unknown id is named, with the ids that are built (thakur among them).
+    EXPECT_NE(std::string(e.what()).find("heidmann"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("thakur"), std::string::npos);
   }
   ShadowSettings bad;

@@ -63,7 +63,7 @@ TEST_P(ShadowGolden, MatchesWithinTolerance) {
 
 INSTANTIATE_TEST_SUITE_P(Shadows, ShadowGolden,
                          ::testing::Values("depth_fail", "shadow_map", "mccool", "chan_durand",
-                                           "octree_sse"),
+                                           "octree_sse", "thakur"),
                          [](const ::testing::TestParamInfo<const char*>& info) {
                            return std::string(info.param);
                          });

@@ -24,12 +24,15 @@ std::string ShadowSettings::validate() const {
   if (!(mccool_edge_slope > 0.0f)) return "mccool_edge_slope must be positive";
   if (octree_leaf_triangles < 1) return "octree_leaf_triangles must be at least 1";
   if (octree_max_depth < 0 || octree_max_depth > 12) return "octree_max_depth must be 0..12";
+  if (thakur_table_size < 16 || thakur_table_size > 1024) {
+    return "thakur_table_size must be 16 to 1024, got " + std::to_string(thakur_table_size);
+  }
   return "ok";
 }
 
 namespace {
-constexpr std::array<std::string_view, 5> kImplemented = {"depth_fail", "shadow_map", "mccool",
-                                                          "chan_durand", "octree_sse"};
+constexpr std::array<std::string_view, 6> kImplemented = {"depth_fail", "shadow_map", "mccool",
+                                                          "chan_durand", "octree_sse", "thakur"};
 }
 
 std::span<const std::string_view> implemented_shadow_variants() { return kImplemented; }
@@ -44,6 +47,7 @@ std::unique_ptr<ShadowTechnique> make_shadow_technique(std::string_view variant_
   if (variant_id == "mccool") return shadows::make_mccool(settings);
   if (variant_id == "chan_durand") return shadows::make_chan_durand(settings);
   if (variant_id == "octree_sse") return shadows::make_octree_sse(settings);
+  if (variant_id == "thakur") return shadows::make_thakur(settings);
   std::string known;
   for (std::string_view id : kImplemented) known += std::string(known.empty() ? "" : ", ") + std::string(id);
   throw std::invalid_argument("shadow technique \"" + std::string(variant_id) +

@@ -13,5 +13,6 @@ std::unique_ptr<ShadowTechnique> make_shadow_map(const ShadowSettings& settings)
 std::unique_ptr<ShadowTechnique> make_mccool(const ShadowSettings& settings);
 std::unique_ptr<ShadowTechnique> make_chan_durand(const ShadowSettings& settings);
 std::unique_ptr<ShadowTechnique> make_octree_sse(const ShadowSettings& settings);
+std::unique_ptr<ShadowTechnique> make_thakur(const ShadowSettings& settings);
 
 }  // namespace frameplan::render::shadows

@@ -6,6 +6,8 @@
 //   chan_durand  Chan & Durand 2004 hybrid: map decides, volumes only where ambiguous
 //   octree_sse   Rautenbach et al 2008: precomputed volumes per static light in an
 //                octree, frustum-culled per frame, SSE2 silhouettes (C1, C2)
+//   thakur       Thakur, Cheng & Miura 2003: ridge-edge loops rasterised into a
+//                light-centred angular table, shadow by table lookup
 #pragma once
 
 #include <memory>

@@ -33,6 +33,10 @@ struct ShadowSettings {
   int octree_max_depth = 6;
   // octree_sse: use the SSE2 silhouette kernel (false: the scalar one, for comparison).
   bool sse2 = true;
+  // thakur: cells per edge of each of the six faces of the light-centred angular table
+  // (16 to 1024; 256 by default, about 0.35 degrees per cell at a face centre). Shadow
+  // edges are placed to within half a cell; see render/src/shadows/thakur.cpp.
+  int thakur_table_size = 256;
 
   // "ok" or what is wrong.
   std::string validate() const;
