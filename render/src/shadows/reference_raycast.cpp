@@ -18,28 +18,6 @@ struct Prim {
 
 }  // namespace
 
-Mesh make_room_mesh(float room_size) {
-  // The same walls as the renderer's room (renderer.cpp): 6 quads, 12 triangles.
-  Mesh room;
-  room.name = "room";
-  const float h = 0.5f * room_size;
-  const glm::vec3 normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (const glm::vec3& n : normals) {
-    const glm::vec3 a = std::fabs(n.y) > 0.5f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-    const glm::vec3 b = glm::cross(n, a);
-    const glm::vec3 centre = -n * h;
-    const auto base = static_cast<std::uint32_t>(room.positions.size());
-    room.positions.push_back(centre - a * h - b * h);
-    room.positions.push_back(centre + a * h - b * h);
-    room.positions.push_back(centre + a * h + b * h);
-    room.positions.push_back(centre - a * h + b * h);
-    for (int k = 0; k < 4; ++k) room.normals.push_back(n);
-    room.triangles.push_back({base, base + 1, base + 2});
-    room.triangles.push_back({base, base + 2, base + 3});
-  }
-  return room;
-}
-
 ReferenceRaycaster::ReferenceRaycaster(const Mesh& mesh, std::span<const ObjectInstance> objects,
                                        const Mesh* extra) {
   auto add = [this](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {

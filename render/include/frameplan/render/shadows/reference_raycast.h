@@ -40,7 +40,4 @@ class ReferenceRaycaster {
   std::vector<Node> nodes_;
 };
 
-// The room the renderer draws (walls of a cube of edge room_size, centred on the origin).
-Mesh make_room_mesh(float room_size);
-
 }  // namespace frameplan::render
