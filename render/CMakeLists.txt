@@ -19,6 +19,7 @@ add_library(frameplan_render
   src/scene_script.cpp
   # Shadow algorithms (issue 4; CLAIMS.md SH): one file per catalog variant id.
   src/shadows/accuracy.cpp
+  src/shadows/angular_table.cpp
   src/shadows/chan_durand.cpp
   src/shadows/cube_map.cpp
   src/shadows/depth_fail.cpp

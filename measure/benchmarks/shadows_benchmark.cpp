@@ -1,11 +1,13 @@
 // Shadow algorithm microbenchmarks (issue 4; CLAIMS.md SH, C1-C6): whole frames with each
 // algorithm over lights, meshes, resolutions and static/dynamic lights, and the CPU
-// kernels alone (silhouettes scalar vs SSE2, octree build and query, McCool edge detection).
+// kernels alone (silhouettes scalar vs SSE2, octree build and query, McCool edge detection,
+// Thakur's angular-table build).
 //
 // Frames are timed by the renderer (wall clock, glFinish at both edges; DESIGN.md 3) and
 // reported as manual time, with FPS as a counter. Names are filter friendly:
 //   shadow_frame/<variant>/lights:L/mesh:M/res:R/dynamic:D   (variants: factory.h)
-//   silhouette/{scalar,sse2}/mesh:M, octree/{build,query}/mesh:M, mccool/edges/size:S
+//   silhouette/{scalar,sse2}/mesh:M, octree/{build,query}/mesh:M, mccool/edges/size:S,
+//   thakur/table/mesh:M/size:S (one light, one caster: clear + ridge edges + spans)
 //     M: 0 tiger (599, open), 1 car (1628), 2 shapes (4136), 3 battleship (9664)
 //     R: 0 320x180, 1 640x360;  D: 0 all lights static, 1 all dynamic
 // The full product is long; e.g. the C1 comparison at 320x180:
@@ -25,6 +27,7 @@
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/platform.h"
 #include "frameplan/render/renderer.h"
+#include "frameplan/render/shadows/angular_table.h"
 #include "frameplan/render/scene_script.h"
 #include "frameplan/render/shadows/depth_edges.h"
 #include "frameplan/render/shadows/factory.h"
@@ -184,6 +187,26 @@ void mccool_edges(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * size * size);
 }
 
+// Thakur's light-centred angular table for one light and one caster: clearing the six
+// faces, the ridge edges, and rasterising the lit faces' spans (what mark_shadow does per
+// light and object before the upload).
+void thakur_table(benchmark::State& state) {
+  const KernelInput& in = kernel_input(static_cast<int>(state.range(0)));
+  AngularTable table(in.mesh, in.adjacency, static_cast<int>(state.range(1)));
+  const glm::mat4 world(1.0f);
+  float t = 0;
+  std::int64_t spans = 0;
+  for (auto _ : state) {
+    const glm::vec3 light(30.0f * std::cos(t), 20.0f, 30.0f * std::sin(t));
+    t += 0.01f;
+    table.clear();
+    benchmark::DoNotOptimize(table.add_caster(world, light));
+    spans += table.spans();
+  }
+  state.counters["spans"] = benchmark::Counter(static_cast<double>(spans), benchmark::Counter::kAvgIterations);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(in.mesh.triangles.size()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -205,6 +228,8 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("mccool/edges", mccool_edges)->RangeMultiplier(2)->Range(64, 512)
       ->ArgName("size")->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("thakur/table", thakur_table)->ArgsProduct({{0, 1, 2, 3}, {128, 256, 512}})
+      ->ArgNames({"mesh", "size"})->Unit(benchmark::kMicrosecond);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -43,6 +43,15 @@ void expect_volumes_exact(const scene::SceneSpec& spec, double bound = kVolumeBo
   }
 }
 
+// thakur's angular table is a lookup from the light: where the eye is does not matter,
+// but its spans place shadow edges to within half a table cell (angular_table.h), so its
+// bound is its own, pinned per case at about 1.5x what it measured.
+void expect_table_within(const scene::SceneSpec& spec, double bound, const ShadowSettings& settings = {}) {
+  const ShadowAccuracy a = measure(spec, "thakur", settings);
+  std::printf("thakur: worst light %.4f%% mismatched (bound %.2f%%)\n", 100 * a.max_light_share, 100 * bound);
+  EXPECT_LE(a.max_light_share, bound) << "thakur";
+}
+
 // The eye sits under the caster, inside light 0's shadow volume: z-pass counting would
 // invert the whole screen; depth-fail does not care where the eye is.
 TEST(ShadowHardCases, EyeInsideShadowVolume) {
@@ -53,6 +62,7 @@ TEST(ShadowHardCases, EyeInsideShadowVolume) {
   // The eye really is in shadow: a good part of what it sees is too.
   ASSERT_GT(none.lights[0].reference_shadowed, 1500);
   expect_volumes_exact(spec);
+  expect_table_within(spec, 0.005);  // measured 0.24%
 }
 
 // The near plane cuts through the side of a shadow volume (the eye on its boundary).
@@ -65,6 +75,7 @@ TEST(ShadowHardCases, NearPlaneCrossesAVolume) {
   ASSERT_GT(none.lights[0].reference_shadowed, 500);
   ASSERT_LT(none.lights[0].reference_shadowed, 160 * 90 - 500);
   expect_volumes_exact(spec);
+  expect_table_within(spec, 0.005);  // measured 0.15%
 }
 
 // A light inside the caster's bounding box, very close to its surface (a bounding-box
@@ -86,6 +97,7 @@ TEST(ShadowHardCases, LightInsideCasterBoundingBox) {
   ASSERT_GT(none.lights[0].reference_shadowed, 500);
   ASSERT_LT(none.lights[0].reference_shadowed, 160 * 90 - 500);
   expect_volumes_exact(spec);
+  expect_table_within(spec, 0.005);  // measured 0.15%
 }
 
 // Grazing light: the eye close to the caster, the light low at its side, so most of
@@ -108,6 +120,7 @@ TEST(ShadowHardCases, GrazingLightAcneWithAndWithoutBias) {
   EXPECT_LE(biased.lights[0].false_shadowed, 10);
   EXPECT_LT(biased.mismatch_share, 0.005);
   expect_volumes_exact(spec);  // the volumes have no bias to tune
+  expect_table_within(spec, 0.005);  // measured 0.35%
 }
 
 // The open 599-face tiger: every boundary edge is a silhouette edge (two-sided volumes).
@@ -127,6 +140,7 @@ TEST(ShadowHardCases, OpenMeshBoundaryEdgesAreSilhouettes) {
     EXPECT_GE(stats.counters.silhouette_edges, 2 * spec.objects * r.adjacency().boundary_edges);
     p->make_current();
   }
+  expect_table_within(spec, 0.005);  // two-sided spans; measured 0.15%
 }
 
 // The room's walls meet coplanar-edged at the corners: the eye looks into a corner where
@@ -140,6 +154,7 @@ TEST(ShadowHardCases, CoplanarRoomWallsInACorner) {
   ASSERT_GT(none.lights[0].reference_shadowed, 100);
   expect_volumes_exact(spec);
   EXPECT_LE(measure(spec, "shadow_map").max_light_share, 0.01);
+  expect_table_within(spec, 0.005);  // measured 0.10%
 }
 
 // No lights: every technique draws nothing and the image is the ambient pass.
@@ -180,6 +195,8 @@ TEST(ShadowHardCases, SixtyFourLights) {
   const ShadowAccuracy sm = measure(spec, "shadow_map", small_maps);
   ASSERT_EQ(sm.lights.size(), 64u);
   EXPECT_LE(sm.mismatch_share, 0.02);  // 64^2 maps: blocky shadow edges
+  // 96x54 (one pixel 0.02%) with 64 lights, some near the casters: measured 1.10% worst.
+  expect_table_within(spec, 0.015);
 }
 
 // A mesh with a zero-area triangle (distinct, collinear corners) and one with a
@@ -197,6 +214,9 @@ TEST(ShadowHardCases, DegenerateTriangleInTheMesh) {
   scene::SceneSpec spec = shadow_scene(path, 1, 1);
   expect_volumes_exact(spec);
   EXPECT_LE(measure(spec, "shadow_map").max_light_share, 0.005);
+  // The cube's faces are large: a span stores its far corner's distance, so the floor in
+  // contact with the cube is lit (angular_table.h); measured 1.57% worst (false lit).
+  expect_table_within(spec, 0.025);
 }
 
 }  // namespace

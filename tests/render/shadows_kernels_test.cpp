@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <set>
 
@@ -12,6 +13,7 @@
 
 #include "frameplan/render/edge_adjacency.h"
 #include "frameplan/render/mesh.h"
+#include "frameplan/render/shadows/angular_table.h"
 #include "frameplan/render/shadows/depth_edges.h"
 #include "frameplan/render/shadows/factory.h"
 #include "frameplan/render/shadows/octree.h"
@@ -189,6 +191,61 @@ TEST(ShadowKernels, DepthEdgeDetection) {
   continuous = 0;
   for (std::uint8_t c : cells) continuous += c;
   EXPECT_EQ(continuous, 49);
+}
+
+// A closed, outward-oriented cube of edge 2 centred on the origin.
+Mesh unit_cube() {
+  Mesh m;
+  m.name = "cube";
+  for (int i = 0; i < 8; ++i) {
+    const glm::vec3 p((i & 1) ? 1.0f : -1.0f, (i & 2) ? 1.0f : -1.0f, (i & 4) ? 1.0f : -1.0f);
+    m.positions.push_back(p);
+    m.normals.push_back(glm::normalize(p));
+  }
+  // Two triangles per face, counter-clockwise seen from outside.
+  m.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                 {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  return m;
+}
+
+// Thakur's angular table: a cube 10 units down +z from the light covers the cells around
+// +z with its near face's far corners (sqrt(83)), and nothing else; directions just
+// inside and outside its angular extent (atan(1/9) = 6.3 degrees) land on either side.
+TEST(ShadowKernels, ThakurAngularTableCoversExactlyTheCastersSpans) {
+  const Mesh cube = unit_cube();
+  const EdgeAdjacency adjacency = build_edge_adjacency(cube);
+  ASSERT_TRUE(adjacency.closed_and_oriented());
+  AngularTable table(cube, adjacency, 256);
+  const glm::mat4 at_z10 = glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 10));
+  const glm::vec3 light(0.0f);
+  EXPECT_EQ(table.add_caster(at_z10, light), 4);  // the ridge: the near face's 4 edges
+  EXPECT_EQ(table.spans(), 2);                    // the near face's two triangles
+  EXPECT_NEAR(table.lookup({0, 0, 1}), std::sqrt(83.0f), 1e-4f);
+  const float inside = std::tan(glm::radians(5.5f)), outside = std::tan(glm::radians(7.0f));
+  EXPECT_LT(table.lookup({inside, 0, 1}), AngularTable::kEmpty);
+  EXPECT_LT(table.lookup({0, -inside, 1}), AngularTable::kEmpty);
+  EXPECT_EQ(table.lookup({outside, 0, 1}), AngularTable::kEmpty);
+  EXPECT_EQ(table.lookup({0, 0, -1}), AngularTable::kEmpty);
+  EXPECT_EQ(table.lookup({1, 0, 0}), AngularTable::kEmpty);
+  // Only the +Z face (index 4) holds spans.
+  for (int f = 0; f < 6; ++f) {
+    const auto& cells = table.face(f);
+    const bool any = std::any_of(cells.begin(), cells.end(), [](float c) { return c < AngularTable::kEmpty; });
+    EXPECT_EQ(any, f == 4) << "face " << f;
+  }
+  // A second caster nearer the light wins its cells; clear() empties everything.
+  EXPECT_EQ(table.add_caster(glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 5)), light), 4);
+  EXPECT_NEAR(table.lookup({0, 0, 1}), std::sqrt(18.0f), 1e-4f);
+  table.clear();
+  EXPECT_EQ(table.spans(), 0);
+  EXPECT_EQ(table.lookup({0, 0, 1}), AngularTable::kEmpty);
+  // Each cube face lands on its GL face: a caster down -x fills face 1 only.
+  table.add_caster(glm::translate(glm::mat4(1.0f), glm::vec3(-10, 0, 0)), light);
+  for (int f = 0; f < 6; ++f) {
+    const auto& cells = table.face(f);
+    EXPECT_EQ(std::any_of(cells.begin(), cells.end(), [](float c) { return c < AngularTable::kEmpty; }), f == 1);
+  }
+  EXPECT_THROW(AngularTable(cube, adjacency, 8), std::invalid_argument);
 }
 
 TEST(ShadowFactory, NoneIsNullAndUnknownIsNamed) {

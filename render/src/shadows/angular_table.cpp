@@ -1,0 +1,117 @@
+#include "frameplan/render/shadows/angular_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+
+namespace frameplan::render {
+
+void cube_face_coords(int face, glm::vec3 d, float& ma, float& sc, float& tc) {
+  switch (face) {
+    case 0: ma = d.x; sc = -d.z; tc = -d.y; break;
+    case 1: ma = -d.x; sc = d.z; tc = -d.y; break;
+    case 2: ma = d.y; sc = d.x; tc = d.z; break;
+    case 3: ma = -d.y; sc = d.x; tc = -d.z; break;
+    case 4: ma = d.z; sc = d.x; tc = -d.y; break;
+    default: ma = -d.z; sc = -d.x; tc = -d.y; break;
+  }
+}
+
+AngularTable::AngularTable(const Mesh& mesh, const EdgeAdjacency& adjacency, int size)
+    : mesh_(&mesh), size_(size) {
+  if (size < 16 || size > 1024) {
+    throw std::invalid_argument("angular table size must be 16 to 1024, got " + std::to_string(size));
+  }
+  const std::size_t cells = static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_);
+  for (auto& face : table_) face.assign(cells, kEmpty);
+  planes_ = make_face_planes(mesh.positions, mesh.triangles);
+  edges_ = make_silhouette_edges(mesh, adjacency);
+  two_sided_ = !adjacency.closed_and_oriented();
+  world_.resize(mesh.positions.size());
+  silhouette_.reserve(adjacency.edges.size());
+  lit_.reserve(planes_.nx.size());
+}
+
+void AngularTable::clear() {
+  for (auto& face : table_) std::fill(face.begin(), face.end(), kEmpty);
+  spans_ = 0;
+}
+
+std::int64_t AngularTable::add_caster(const glm::mat4& world_from_object, glm::vec3 light) {
+  const Mesh& mesh = *mesh_;
+  const glm::vec3 local = glm::vec3(glm::inverse(world_from_object) * glm::vec4(light, 1.0f));
+  const auto ridge = static_cast<std::int64_t>(
+      extract_silhouette(SilhouetteKernel::kSse2, planes_, edges_, local, two_sided_, lit_, silhouette_));
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    world_[v] = glm::vec3(world_from_object * glm::vec4(mesh.positions[v], 1.0f)) - light;
+  }
+  // The spans inside the ridge-edge loops: the lit faces (every face in two-sided mode,
+  // where an unlit face casts from its other side).
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    if (!two_sided_ && lit_[f] == 0) continue;
+    const auto& t = mesh.triangles[f];
+    const glm::vec3 a = world_[t[0]], b = world_[t[1]], c = world_[t[2]];
+    const float far = std::max({glm::length(a), glm::length(b), glm::length(c)});
+    for (int face = 0; face < 6; ++face) rasterise(face, a, b, c, far);
+    ++spans_;
+  }
+  return ridge;
+}
+
+float AngularTable::lookup(glm::vec3 d) const {
+  const glm::vec3 a = glm::abs(d);
+  const int face = (a.x >= a.y && a.x >= a.z) ? (d.x >= 0 ? 0 : 1)
+                   : (a.y >= a.z)             ? (d.y >= 0 ? 2 : 3)
+                                              : (d.z >= 0 ? 4 : 5);
+  float ma = 0, sc = 0, tc = 0;
+  cube_face_coords(face, d, ma, sc, tc);
+  const float n = static_cast<float>(size_);
+  const int x = std::clamp(static_cast<int>((sc / ma * 0.5f + 0.5f) * n), 0, size_ - 1);
+  const int y = std::clamp(static_cast<int>((tc / ma * 0.5f + 0.5f) * n), 0, size_ - 1);
+  return table_[static_cast<std::size_t>(face)][static_cast<std::size_t>(y) * static_cast<std::size_t>(size_) +
+                                                static_cast<std::size_t>(x)];
+}
+
+void AngularTable::rasterise(int face, glm::vec3 a, glm::vec3 b, glm::vec3 c, float far) {
+  float px[3], py[3];
+  const glm::vec3 p[3] = {a, b, c};
+  const float n = static_cast<float>(size_);
+  for (int k = 0; k < 3; ++k) {
+    float ma = 0, sc = 0, tc = 0;
+    cube_face_coords(face, p[k], ma, sc, tc);
+    if (!(ma > 1.0e-4f)) return;
+    px[k] = (sc / ma * 0.5f + 0.5f) * n;
+    py[k] = (tc / ma * 0.5f + 0.5f) * n;
+  }
+  const float area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
+  if (area == 0.0f) return;
+  const int x0 = std::max(0, static_cast<int>(std::floor(std::min({px[0], px[1], px[2]}))));
+  const int x1 = std::min(size_ - 1, static_cast<int>(std::ceil(std::max({px[0], px[1], px[2]}))));
+  const int y0 = std::max(0, static_cast<int>(std::floor(std::min({py[0], py[1], py[2]}))));
+  const int y1 = std::min(size_ - 1, static_cast<int>(std::ceil(std::max({py[0], py[1], py[2]}))));
+  if (x0 > x1 || y0 > y1) return;
+  const float sign = area > 0.0f ? 1.0f : -1.0f;
+  std::vector<float>& cells = table_[static_cast<std::size_t>(face)];
+  for (int y = y0; y <= y1; ++y) {
+    const float cy = static_cast<float>(y) + 0.5f;
+    for (int x = x0; x <= x1; ++x) {
+      const float cx = static_cast<float>(x) + 0.5f;
+      bool inside = true;
+      for (int k = 0; k < 3 && inside; ++k) {
+        const int j = (k + 1) % 3;
+        const float e = (px[j] - px[k]) * (cy - py[k]) - (py[j] - py[k]) * (cx - px[k]);
+        inside = sign * e >= 0.0f;
+      }
+      if (!inside) continue;
+      float& cell = cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(x)];
+      cell = std::min(cell, far);
+    }
+  }
+}
+
+}  // namespace frameplan::render
