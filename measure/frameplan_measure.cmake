@@ -21,8 +21,9 @@ target_link_libraries(frameplan_measure
 # link OpenGL.
 add_library(frameplan_harness
   ${CMAKE_CURRENT_LIST_DIR}/src/frame_harness.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/bench.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/src/bench.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/sim_harness.cpp)
 target_include_directories(frameplan_harness PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(frameplan_harness
   PUBLIC frameplan_measure frameplan_render
-  PRIVATE nlohmann_json::nlohmann_json frameplan_options)
+  PRIVATE frameplan_sim nlohmann_json::nlohmann_json frameplan_options)

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "frameplan/measure/perf_db.h"
+#include "frameplan/measure/sim_harness.h"
 #include "frameplan/render/platform.h"
 #include "frameplan/scene/features.h"
 #include "frameplan/scene/scene_json.h"
@@ -35,6 +36,86 @@ std::string duration(double seconds) {
 
 SummaryRow summary_of(const std::string& metric, const std::vector<double>& v, bool noisy) {
   return {metric, summarize(v), noisy};
+}
+
+// A frame configuration's rows: per frame the times and counters of the frame harness.
+void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOptions& harness,
+               ConfigurationRow& row, std::vector<SampleRow>& samples,
+               std::vector<SummaryRow>& summaries) {
+  row.features_json = Json{{"spec", Json::parse(scene::to_json_text(c.spec))},
+                           {"platform", render::platform_name(harness.platform)},
+                           {"gl_renderer", m.gl_renderer},
+                           {"gl_version", m.gl_version},
+                           {"converged", m.converged},
+                           {"cpu_utilisation",
+                            {{"min", m.cpu_utilisation_min},
+                             {"max", m.cpu_utilisation_max},
+                             {"avg", m.cpu_utilisation_avg}}}}
+                          .dump();
+  std::vector<double> ambient, shadow, lighting, util;
+  samples.reserve(m.frames.size());
+  for (std::size_t i = 0; i < m.frames.size(); ++i) {
+    const FrameSample& s = m.frames[i];
+    const auto& k = s.counters;
+    samples.push_back({static_cast<int>(i), s.frame_ms,
+                       Json{{"ambient_ms", s.ambient_ms},
+                            {"shadow_ms", s.shadow_ms},
+                            {"lighting_ms", s.lighting_ms},
+                            {"prepare_ms", s.prepare_ms}}
+                           .dump(),
+                       Json{{"draw_calls", k.draw_calls},
+                            {"triangles", k.triangles},
+                            {"fragments", k.fragments},
+                            {"fragments_ambient", k.fragments_ambient},
+                            {"fragments_lighting", k.fragments_lighting},
+                            {"silhouette_edges", k.silhouette_edges},
+                            {"shadow_volume_triangles", k.shadow_volume_triangles},
+                            {"cpu_utilisation", s.cpu_utilisation}}
+                           .dump()});
+    ambient.push_back(s.ambient_ms);
+    shadow.push_back(s.shadow_ms);
+    lighting.push_back(s.lighting_ms);
+    util.push_back(s.cpu_utilisation);
+  }
+  summaries = {
+      {"frame_ms", m.frame_ms, m.noisy},          summary_of("ambient_ms", ambient, false),
+      summary_of("shadow_ms", shadow, false),     summary_of("lighting_ms", lighting, false),
+      summary_of("cpu_utilisation", util, false),
+  };
+}
+
+// A simulation configuration's rows: per step its time (as frame_ms: the cost the
+// subsystem adds to a frame at one step per frame; sim_harness.h) and its work.
+void simulation_row(const SweepConfig& c, const SimMeasurement& m, ConfigurationRow& row,
+                    std::vector<SampleRow>& samples, std::vector<SummaryRow>& summaries) {
+  row.features_json = Json{{"spec", Json::parse(scene::to_json_text(c.spec))},
+                           {"harness", "simulation"},
+                           {"device", m.device},
+                           {"level", m.level},
+                           {"threads", m.threads},
+                           {"step_s", 1.0 / c.spec.budget_fps},
+                           {"converged", m.converged},
+                           {"cpu_utilisation",
+                            {{"min", m.cpu_utilisation_min},
+                             {"max", m.cpu_utilisation_max},
+                             {"avg", m.cpu_utilisation_avg}}}}
+                          .dump();
+  std::vector<double> util, work;
+  samples.reserve(m.steps.size());
+  for (std::size_t i = 0; i < m.steps.size(); ++i) {
+    const SimStep& s = m.steps[i];
+    samples.push_back({static_cast<int>(i), s.step_ms, Json{{"step_ms", s.step_ms}}.dump(),
+                       Json{{"work", s.work},
+                            {"contacts", s.contacts},
+                            {"live", s.live},
+                            {"cpu_utilisation", s.cpu_utilisation}}
+                           .dump()});
+    util.push_back(s.cpu_utilisation);
+    work.push_back(static_cast<double>(s.work));
+  }
+  summaries = {{"frame_ms", m.step_ms, m.noisy},
+               summary_of("cpu_utilisation", util, false),
+               summary_of("work", work, false)};
 }
 
 }  // namespace
@@ -73,15 +154,6 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    ConfigMeasurement m;
-    try {
-      m = measure_configuration(c.spec, harness);
-    } catch (const std::invalid_argument& e) {
-      ++report.failed;
-      progress << "[" << done << "/" << report.total << "] " << c.key << ": skipped: " << e.what()
-               << "\n";
-      continue;
-    }
     const scene::Features f = scene::features(c.spec);
     ConfigurationRow row;
     row.config_key = c.key;
@@ -92,59 +164,39 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
     row.objects = f.objects;
     row.particles = f.particles;
     row.pixels = f.pixels;
-    row.features_json = Json{{"spec", Json::parse(scene::to_json_text(c.spec))},
-                             {"platform", render::platform_name(harness.platform)},
-                             {"gl_renderer", m.gl_renderer},
-                             {"gl_version", m.gl_version},
-                             {"converged", m.converged},
-                             {"cpu_utilisation",
-                              {{"min", m.cpu_utilisation_min},
-                               {"max", m.cpu_utilisation_max},
-                               {"avg", m.cpu_utilisation_avg}}}}
-                            .dump();
     std::vector<SampleRow> samples;
-    std::vector<double> frame, ambient, shadow, lighting, util;
-    samples.reserve(m.frames.size());
-    for (std::size_t i = 0; i < m.frames.size(); ++i) {
-      const FrameSample& s = m.frames[i];
-      const auto& k = s.counters;
-      samples.push_back({static_cast<int>(i), s.frame_ms,
-                         Json{{"ambient_ms", s.ambient_ms},
-                              {"shadow_ms", s.shadow_ms},
-                              {"lighting_ms", s.lighting_ms},
-                              {"prepare_ms", s.prepare_ms}}
-                             .dump(),
-                         Json{{"draw_calls", k.draw_calls},
-                              {"triangles", k.triangles},
-                              {"fragments", k.fragments},
-                              {"fragments_ambient", k.fragments_ambient},
-                              {"fragments_lighting", k.fragments_lighting},
-                              {"silhouette_edges", k.silhouette_edges},
-                              {"shadow_volume_triangles", k.shadow_volume_triangles},
-                              {"cpu_utilisation", s.cpu_utilisation}}
-                             .dump()});
-      frame.push_back(s.frame_ms);
-      ambient.push_back(s.ambient_ms);
-      shadow.push_back(s.shadow_ms);
-      lighting.push_back(s.lighting_ms);
-      util.push_back(s.cpu_utilisation);
+    std::vector<SummaryRow> summaries;
+    Summary timed;
+    bool noisy = false;
+    try {
+      if (is_simulation_subsystem(c.subsystem)) {
+        const SimMeasurement m = measure_simulation(c.spec, c.variant, sweep.repetition);
+        simulation_row(c, m, row, samples, summaries);
+        timed = m.step_ms;
+        noisy = m.noisy;
+      } else {
+        const ConfigMeasurement m = measure_configuration(c.spec, harness);
+        frame_row(c, m, harness, row, samples, summaries);
+        timed = m.frame_ms;
+        noisy = m.noisy;
+      }
+    } catch (const std::invalid_argument& e) {
+      ++report.failed;
+      progress << "[" << done << "/" << report.total << "] " << c.key << ": skipped: " << e.what()
+               << "\n";
+      continue;
     }
-    const std::vector<SummaryRow> summaries = {
-        {"frame_ms", m.frame_ms, m.noisy},          summary_of("ambient_ms", ambient, false),
-        summary_of("shadow_ms", shadow, false),     summary_of("lighting_ms", lighting, false),
-        summary_of("cpu_utilisation", util, false),
-    };
     db.record_configuration(run_id, row, samples, summaries);
     ++report.measured;
-    report.noisy += m.noisy ? 1 : 0;
+    report.noisy += noisy ? 1 : 0;
     measuring_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = report.measured / std::max(measuring_seconds, 1e-9);
     const int left = report.total - done;
     char line[256];
-    std::snprintf(line, sizeof line, "%.3f ms +-%.1f%% (%zu frames%s)", m.frame_ms.median,
-                  100 * m.frame_ms.relative_half_width(), m.frames.size(),
-                  m.noisy ? ", noisy" : "");
+    std::snprintf(line, sizeof line, "%.3f ms +-%.1f%% (%zu %s%s)", timed.median,
+                  100 * timed.relative_half_width(), samples.size(),
+                  is_simulation_subsystem(c.subsystem) ? "steps" : "frames", noisy ? ", noisy" : "");
     progress << "[" << done << "/" << report.total << "] " << c.key << ": " << line << "  " << rate
              << " configs/s, ETA " << duration(left / std::max(rate, 1e-9)) << "\n";
     progress.flush();

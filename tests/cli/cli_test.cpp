@@ -365,3 +365,36 @@ TEST_F(DbCli, BenchRecordsTheCoreSplit) {
   EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("t.sqlite") + " --pin x").status,
             2);
 }
+
+// Physics and particle variants in a sweep are measured by stepping the real simulation
+// (measure/sim_harness.h): per step a time and its work; GPU variants refused by name.
+TEST_F(DbCli, BenchMeasuresSimulationVariantsByStepping) {
+  std::ofstream(p("sim.json")) << R"({"name": "sim", "base": {"budget_fps": 60},
+    "axes": {"variant": ["physics.cpu.low", "physics.cpu.very_high", "physics.gpu.high"],
+             "objects": [25, 200]},
+    "repetition": {"warmup_frames": 2, "min_frames": 8, "max_frames": 8}})";
+  const Result r = run("bench --sweep " + p("sim.json") + " --db " + p("sim.sqlite"));
+  // Four CPU configurations measured; the two GPU ones failed (exit 1) with the variant named.
+  ASSERT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.out.find("4 measured"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("physics.gpu.high: the simulation harness measures the CPU path only"),
+            std::string::npos) << r.err;
+  ASSERT_EQ(run("db export " + p("sim.sqlite") + " --csv " + p("sim.csv")).status, 0);
+  std::ifstream in(p("sim.csv"));
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    if (line.find("physics.cpu.") != std::string::npos && line.find(",frame_ms,") != std::string::npos) {
+      ++rows;
+    }
+  }
+  EXPECT_EQ(rows, 4);  // one frame_ms summary per configuration (plus cpu_utilisation, work)
+
+  std::ofstream(p("particles.json")) << R"({"name": "pa", "base": {"budget_fps": 30},
+    "axes": {"variant": ["particles.cpu.low", "particles.cpu.very_high"], "particles": [4000]},
+    "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
+  const Result pa = run("bench --sweep " + p("particles.json") + " --db " + p("pa.sqlite") + " --json");
+  ASSERT_EQ(pa.status, 0) << pa.err;
+  EXPECT_EQ(nlohmann::json::parse(pa.out)["measured"].get<int>(), 2) << pa.out;
+}

@@ -1,0 +1,56 @@
+// The simulation harness: measures a physics or particles configuration of a sweep
+// (variants physics.cpu.* / particles.cpu.*) by stepping the real simulation, as the frame
+// harness measures frames (thesis 4.3.5-4.3.6, claims PH, PA, C10, C11; issue 7).
+//
+// One sample is one simulation step of 1 / budget_fps seconds (one step per frame: the
+// physics or particle cost the subsystem adds to a frame), timed on the wall clock.
+//   physics:   the N-spheres-in-a-box scene (sim/physics/scenes.h), N = spec.objects,
+//              seeded with spec.seed, at the variant's level.
+//   particles: one emitter holding spec.particles particles at very_high (a burst, living
+//              for ever, so the count is steady while timing); the level keeps
+//              (1 - reduction) of them (sim/particles/settings.h).
+// Warm-up steps are dropped; steps are then taken in batches of min_frames until the
+// median's 95% interval is within target_relative_ci or max_frames is reached, like the
+// frame harness. GPU variants are measured by the GPU path when this build has it;
+// otherwise they are refused by name (std::invalid_argument), never measured as the CPU.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "frameplan/measure/stats.h"
+#include "frameplan/measure/sweep.h"
+#include "frameplan/scene/scene_spec.h"
+
+namespace frameplan::measure {
+
+struct SimStep {
+  double step_ms = 0;
+  double cpu_utilisation = 0;   // share of all cores busy in this process during the step
+  std::int64_t work = 0;        // physics: contact solves; particles: particle updates
+  std::int64_t contacts = 0;    // physics only
+  std::int64_t live = 0;        // bodies or live particles
+};
+
+struct SimMeasurement {
+  std::string subsystem;        // "physics" or "particles"
+  std::string device;           // "cpu" or "gpu"
+  std::string level;            // "high", ...
+  int threads = 0;              // OpenMP threads the CPU path ran with
+  std::vector<SimStep> steps;   // the timed steps (warm-up dropped)
+  Summary step_ms;
+  bool converged = false;
+  bool noisy = false;
+  double cpu_utilisation_min = 0, cpu_utilisation_max = 0, cpu_utilisation_avg = 0;
+};
+
+// True for the subsystems this harness measures.
+bool is_simulation_subsystem(const std::string& subsystem);
+
+// `variant` is "physics.cpu.high" or the like. Throws std::invalid_argument for a variant
+// it cannot measure (named) or a spec with nothing to simulate's bad values.
+SimMeasurement measure_simulation(const scene::SceneSpec& spec, const std::string& variant,
+                                  const RepetitionPolicy& repetition);
+
+}  // namespace frameplan::measure

@@ -1,0 +1,162 @@
+#include "frameplan/measure/sim_harness.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "frameplan/sim/particles/particle_system.h"
+#include "frameplan/sim/physics/scenes.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace frameplan::measure {
+namespace {
+
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+int omp_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+// Steps `step` (which fills a SimStep's work fields) through the repetition policy.
+template <typename StepFn>
+void repeat(const RepetitionPolicy& rep, SimMeasurement& out, StepFn&& step) {
+  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  SimStep scratch;
+  for (int i = 0; i < rep.warmup_frames; ++i) step(scratch);
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(rep.max_frames));
+  out.steps.reserve(static_cast<std::size_t>(rep.max_frames));
+  while (static_cast<int>(out.steps.size()) < rep.max_frames) {
+    const int batch = std::min(rep.min_frames, rep.max_frames - static_cast<int>(out.steps.size()));
+    for (int i = 0; i < batch; ++i) {
+      SimStep s;
+      const double cpu0 = process_cpu_seconds();
+      const auto t0 = std::chrono::steady_clock::now();
+      step(s);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      s.step_ms = wall * 1e3;
+      s.cpu_utilisation = wall > 0 ? std::clamp((process_cpu_seconds() - cpu0) / (wall * cores), 0.0, 1.0) : 0.0;
+      out.steps.push_back(s);
+      times.push_back(s.step_ms);
+    }
+    out.step_ms = summarize(times);
+    if (static_cast<int>(out.steps.size()) >= rep.min_frames &&
+        out.step_ms.relative_half_width() <= rep.target_relative_ci) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.noisy = out.step_ms.relative_half_width() > rep.noisy_relative_ci;
+  double lo = 1, hi = 0, sum = 0;
+  for (const SimStep& s : out.steps) {
+    lo = std::min(lo, s.cpu_utilisation);
+    hi = std::max(hi, s.cpu_utilisation);
+    sum += s.cpu_utilisation;
+  }
+  if (!out.steps.empty()) {
+    out.cpu_utilisation_min = lo;
+    out.cpu_utilisation_max = hi;
+    out.cpu_utilisation_avg = sum / static_cast<double>(out.steps.size());
+  }
+}
+
+void measure_physics(const scene::SceneSpec& spec, const RepetitionPolicy& rep, double dt,
+                     SimMeasurement& out) {
+  sim::physics::SphereRoomScene scene;
+  scene.bodies = spec.objects;
+  scene.seed = spec.seed;
+  sim::physics::PhysicsSettings settings;
+  settings.level = sim::physics::parse_physics_level(out.level);
+  sim::physics::World world = sim::physics::make_sphere_room(scene, settings);
+  out.threads = omp_threads();
+  repeat(rep, out, [&](SimStep& s) {
+    world.reset_counters();
+    world.step(dt);
+    s.work = static_cast<std::int64_t>(world.counters().contact_solves);
+    s.contacts = static_cast<std::int64_t>(world.contact_count());
+    s.live = static_cast<std::int64_t>(world.body_count());
+  });
+}
+
+void measure_particles(const scene::SceneSpec& spec, const RepetitionPolicy& rep, double dt,
+                       SimMeasurement& out) {
+  sim::particles::ParticleSettings settings;
+  settings.level = sim::particles::parse_particle_level(out.level);
+  settings.seed = spec.seed;
+  sim::particles::ParticleSystem system(settings);
+  if (spec.particles > 0) {
+    sim::particles::EmitterSettings e;
+    e.name = "sweep";
+    e.rate_per_s = 0;
+    e.burst = spec.particles;
+    e.max_particles = spec.particles;
+    e.time_to_live_min_s = e.time_to_live_max_s = 1e9;
+    e.velocity.kind = sim::particles::VelocityKind::kSphere;
+    e.velocity.speed_min_mps = 1;
+    e.velocity.speed_max_mps = 5;
+    e.collide_with_room = true;
+    system.add_emitter(e);
+  }
+  system.step(dt);  // the burst
+  out.threads = omp_threads();
+  repeat(rep, out, [&](SimStep& s) {
+    const std::uint64_t before = system.counters().updated;
+    system.step(dt);
+    s.work = static_cast<std::int64_t>(system.counters().updated - before);
+    s.live = static_cast<std::int64_t>(system.count());
+  });
+}
+
+}  // namespace
+
+bool is_simulation_subsystem(const std::string& subsystem) {
+  return subsystem == "physics" || subsystem == "particles";
+}
+
+SimMeasurement measure_simulation(const scene::SceneSpec& spec, const std::string& variant,
+                                  const RepetitionPolicy& repetition) {
+  if (const std::string problem = repetition.validate(); !problem.empty()) {
+    throw std::invalid_argument("repetition: " + problem);
+  }
+  SimMeasurement out;
+  const std::size_t a = variant.find('.');
+  const std::size_t b = a == std::string::npos ? a : variant.find('.', a + 1);
+  if (b == std::string::npos) {
+    throw std::invalid_argument(variant + ": expected subsystem.device.level, e.g. physics.cpu.high");
+  }
+  out.subsystem = variant.substr(0, a);
+  out.device = variant.substr(a + 1, b - a - 1);
+  out.level = variant.substr(b + 1);
+  if (!is_simulation_subsystem(out.subsystem)) {
+    throw std::invalid_argument(variant + ": not a physics or particles variant");
+  }
+  if (out.device != "cpu") {
+    throw std::invalid_argument(variant + ": the simulation harness measures the CPU path only "
+                                          "(GPU physics and particles are not in this build's harness)");
+  }
+  if (!(spec.budget_fps > 0)) throw std::invalid_argument(variant + ": budget_fps must be positive");
+  const double dt = 1.0 / spec.budget_fps;
+  if (out.subsystem == "physics") {
+    measure_physics(spec, repetition, dt, out);
+  } else {
+    measure_particles(spec, repetition, dt, out);
+  }
+  return out;
+}
+
+}  // namespace frameplan::measure
