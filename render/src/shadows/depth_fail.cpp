@@ -33,13 +33,7 @@ class DepthFail final : public ShadowTechnique {
     counters_.silhouette_edges += builder_.build(
         frame.lights[static_cast<std::size_t>(light_index)].position, SilhouetteKernel::kScalar,
         0.0f, vertices_);
-    rasterizer_.upload(vertices_);
-    rasterizer_.begin_depth_fail();
-    rasterizer_.draw(0, vertices_.size());
-    rasterizer_.end();
-    counters_.draw_calls += 1;
-    counters_.triangles += static_cast<std::int64_t>(vertices_.size() / 3);
-    counters_.shadow_volume_triangles += static_cast<std::int64_t>(vertices_.size() / 3);
+    rasterizer_.count_depth_fail(vertices_, vertices_.size(), counters_);
     return {ShadowMarkKind::kStencil, 0, 0};
   }
 

@@ -154,13 +154,7 @@ class McCool final : public ShadowTechnique {
       }
     }
     gl.BindTexture(GL_TEXTURE_CUBE_MAP, 0);
-    rasterizer_.upload(vertices_);
-    rasterizer_.begin_depth_fail();
-    rasterizer_.draw(0, std::min(vertices_.size(), max_vertices_));
-    rasterizer_.end();
-    counters_.draw_calls += 1;
-    counters_.triangles += static_cast<std::int64_t>(vertices_.size() / 3);
-    counters_.shadow_volume_triangles += static_cast<std::int64_t>(vertices_.size() / 3);
+    rasterizer_.count_depth_fail(vertices_, max_vertices_, counters_);
     return {ShadowMarkKind::kStencil, 0, 0};
   }
 

@@ -144,4 +144,15 @@ void VolumeRasterizer::end() {
   gl.BindVertexArray(0);
 }
 
+void VolumeRasterizer::count_depth_fail(const std::vector<glm::vec4>& vertices,
+                                        std::size_t max_count, ShadowCounters& counters) {
+  upload(vertices);
+  begin_depth_fail();
+  draw(0, std::min(vertices.size(), max_count));
+  end();
+  counters.draw_calls += 1;
+  counters.triangles += static_cast<std::int64_t>(vertices.size() / 3);
+  counters.shadow_volume_triangles += static_cast<std::int64_t>(vertices.size() / 3);
+}
+
 }  // namespace frameplan::render::shadows

@@ -65,6 +65,10 @@ class VolumeRasterizer {
                         GLuint write_mask = 0xff);
   void draw(std::size_t first, std::size_t count);
   void end();
+  // upload + begin_depth_fail + draw (the first `max_count` vertices at most) + end: one
+  // light's volumes counted into the stencil; adds the draw call and the triangles.
+  void count_depth_fail(const std::vector<glm::vec4>& vertices, std::size_t max_count,
+                        ShadowCounters& counters);
 
  private:
   const gl::Functions* gl_ = nullptr;

@@ -25,15 +25,7 @@ class Thakur final : public ShadowTechnique {
     setup_ = setup;
     gl_ = setup.gl;
     const gl::Functions& gl = *gl_;
-    gl.GenTextures(1, &texture_);
-    gl.BindTexture(GL_TEXTURE_CUBE_MAP, texture_);
-    gl.TexStorage2D(GL_TEXTURE_CUBE_MAP, 1, GL_R32F, size_, size_);
-    gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-    gl.BindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    texture_ = make_distance_cube_texture(gl, size_);
     if (setup.geometry.mesh != nullptr && setup.geometry.adjacency != nullptr) {
       table_ = std::make_unique<AngularTable>(*setup.geometry.mesh, *setup.geometry.adjacency, size_);
     } else {
