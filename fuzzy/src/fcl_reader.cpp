@@ -381,29 +381,53 @@ class Parser {
     }
   }
 
+  // The variable a FUZZIFY (input) or DEFUZZIFY (output) block names: declared on that
+  // side, and given one block only.
+  const Token& expect_block_variable(bool input) {
+    const Token& name = expect_ident(input ? "an input variable name" : "an output variable name");
+    const auto& mine = input ? declared_inputs_ : declared_outputs_;
+    const auto& other = input ? declared_outputs_ : declared_inputs_;
+    if (!mine.count(name.text)) {
+      if (other.count(name.text)) {
+        fail(name, "'" + name.text +
+                       (input ? "' is an output (VAR_OUTPUT); FUZZIFY is for inputs"
+                              : "' is an input (VAR_INPUT); DEFUZZIFY is for outputs"));
+      }
+      fail(name, "undefined variable '" + name.text +
+                     (input ? "' (not declared in VAR_INPUT)" : "' (not declared in VAR_OUTPUT)"));
+    }
+    if (!defined_.insert(name.text).second) {
+      fail(name, std::string("duplicate ") + (input ? "FUZZIFY" : "DEFUZZIFY") + " block for '" + name.text + "'");
+    }
+    return name;
+  }
+
+  // A RANGE or TERM line of a variable block; false (nothing read) for anything else.
+  template <typename Variable>
+  bool parse_range_or_term(Variable& v, bool& has_range) {
+    if (peek_word("RANGE")) {
+      v.location = peek().at;
+      parse_range(v.minimum, v.maximum);
+      has_range = true;
+      return true;
+    }
+    if (peek_word("TERM")) {
+      Term term = parse_term();
+      check_term_name(v.terms, term, v.name);
+      v.terms.push_back(std::move(term));
+      return true;
+    }
+    return false;
+  }
+
   void parse_fuzzify() {
     const Token& kw = next();
-    const Token& name = expect_ident("an input variable name");
-    if (!declared_inputs_.count(name.text)) {
-      if (declared_outputs_.count(name.text))
-        fail(name, "'" + name.text + "' is an output (VAR_OUTPUT); FUZZIFY is for inputs");
-      fail(name, "undefined variable '" + name.text + "' (not declared in VAR_INPUT)");
-    }
-    if (!defined_.insert(name.text).second) fail(name, "duplicate FUZZIFY block for '" + name.text + "'");
     InputVariable v;
-    v.name = name.text;
+    v.name = expect_block_variable(true).text;
     v.location = kw.at;
     bool has_range = false;
     while (!peek_word("END_FUZZIFY")) {
-      if (peek_word("RANGE")) {
-        v.location = peek().at;
-        parse_range(v.minimum, v.maximum);
-        has_range = true;
-      } else if (peek_word("TERM")) {
-        Term term = parse_term();
-        check_term_name(v.terms, term, v.name);
-        v.terms.push_back(std::move(term));
-      } else {
+      if (!parse_range_or_term(v, has_range)) {
         fail(peek(), "expected RANGE, TERM or END_FUZZIFY, found " + describe(peek()));
       }
     }
@@ -455,26 +479,13 @@ class Parser {
 
   void parse_defuzzify() {
     const Token& kw = next();
-    const Token& name = expect_ident("an output variable name");
-    if (!declared_outputs_.count(name.text)) {
-      if (declared_inputs_.count(name.text))
-        fail(name, "'" + name.text + "' is an input (VAR_INPUT); DEFUZZIFY is for outputs");
-      fail(name, "undefined variable '" + name.text + "' (not declared in VAR_OUTPUT)");
-    }
-    if (!defined_.insert(name.text).second) fail(name, "duplicate DEFUZZIFY block for '" + name.text + "'");
     OutputVariable v;
-    v.name = name.text;
+    v.name = expect_block_variable(false).text;
     v.location = kw.at;
     bool has_range = false;
     while (!peek_word("END_DEFUZZIFY")) {
-      if (peek_word("RANGE")) {
-        v.location = peek().at;
-        parse_range(v.minimum, v.maximum);
-        has_range = true;
-      } else if (peek_word("TERM")) {
-        Term term = parse_term();
-        check_term_name(v.terms, term, v.name);
-        v.terms.push_back(std::move(term));
+      if (parse_range_or_term(v, has_range)) {
+        continue;
       } else if (peek_word("METHOD")) {
         next();
         expect_symbol(":");

@@ -38,6 +38,12 @@ SummaryRow summary_of(const std::string& metric, const std::vector<double>& v, b
   return {metric, summarize(v), noisy};
 }
 
+// The process's CPU utilisation over the configuration's window (thesis F8).
+template <typename Measurement>
+Json utilisation_json(const Measurement& m) {
+  return {{"min", m.cpu_utilisation_min}, {"max", m.cpu_utilisation_max}, {"avg", m.cpu_utilisation_avg}};
+}
+
 // A frame configuration's rows: per frame the times and counters of the frame harness.
 void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOptions& harness,
                ConfigurationRow& row, std::vector<SampleRow>& samples,
@@ -47,10 +53,7 @@ void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOp
                            {"gl_renderer", m.gl_renderer},
                            {"gl_version", m.gl_version},
                            {"converged", m.converged},
-                           {"cpu_utilisation",
-                            {{"min", m.cpu_utilisation_min},
-                             {"max", m.cpu_utilisation_max},
-                             {"avg", m.cpu_utilisation_avg}}}}
+                           {"cpu_utilisation", utilisation_json(m)}}
                           .dump();
   std::vector<double> ambient, shadow, lighting, util;
   samples.reserve(m.frames.size());
@@ -95,10 +98,7 @@ void simulation_row(const SweepConfig& c, const SimMeasurement& m, Configuration
                            {"threads", m.threads},
                            {"step_s", 1.0 / c.spec.budget_fps},
                            {"converged", m.converged},
-                           {"cpu_utilisation",
-                            {{"min", m.cpu_utilisation_min},
-                             {"max", m.cpu_utilisation_max},
-                             {"avg", m.cpu_utilisation_avg}}}}
+                           {"cpu_utilisation", utilisation_json(m)}}
                           .dump();
   std::vector<double> util, work;
   samples.reserve(m.steps.size());
