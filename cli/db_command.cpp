@@ -1,5 +1,6 @@
 // frameplan db ...: the performance database's housekeeping: merge shards, export and
 // import the comma-delimited summaries, import Google Benchmark JSON, describe a file.
+#include <algorithm>
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -59,20 +60,29 @@ int run_info(const DbOptions& o) {
   const PerfDb db = PerfDb::open(o.db, PerfDb::Mode::kReadOnly);
   const auto rows = db.summaries();
   int noisy = 0;
-  for (const auto& r : rows) noisy += r.summary.noisy ? 1 : 0;
+  std::vector<std::string> machines;  // keys, in the order they first appear
+  for (const auto& r : rows) {
+    noisy += r.summary.noisy ? 1 : 0;
+    if (std::find(machines.begin(), machines.end(), r.machine_key) == machines.end()) {
+      machines.push_back(r.machine_key);
+    }
+  }
   if (o.json) {
     std::cout << nlohmann::json{{"file", o.db},
                                 {"schema_version", db.schema_version()},
                                 {"configurations", db.count_configurations()},
                                 {"samples", db.count_samples()},
                                 {"summaries", rows.size()},
-                                {"noisy_summaries", noisy}}
+                                {"noisy_summaries", noisy},
+                                {"machines", machines}}
                      .dump(2)
               << "\n";
   } else {
     std::cout << o.db << ": schema " << db.schema_version() << ", " << db.count_configurations()
               << " configurations, " << db.count_samples() << " samples, " << rows.size()
-              << " summaries (" << noisy << " noisy)\n";
+              << " summaries (" << noisy << " noisy)";
+    for (const std::string& m : machines) std::cout << (m == machines.front() ? "; machines " : ", ") << m;
+    std::cout << "\n";
   }
   return kExitOk;
 }

@@ -46,35 +46,123 @@ model::Scaling scaling_of(const ModelOptions& o) {
   return s;
 }
 
+Json held_out_json(double median, double p95, double coverage, int n) {
+  return {{"median_abs_rel_error", median},
+          {"p95_abs_rel_error", p95},
+          {"coverage90", coverage},
+          {"predictions", n}};
+}
+
+Json held_out_json(const model::HeldOut& h) {
+  Json j = held_out_json(h.median_abs_rel_error, h.p95_abs_rel_error, h.coverage90, h.predictions);
+  j["clean_predictions"] = h.clean_predictions;
+  j["clean_median_abs_rel_error"] = h.clean_median_abs_rel_error;
+  j["clean_p95_abs_rel_error"] = h.clean_p95_abs_rel_error;
+  return j;
+}
+
+Json noise_json(const model::NoiseFloor& n) {
+  Json j = {{"rows", n.rows},
+            {"noisy_rows", n.noisy_rows},
+            {"spread_median", n.spread_median},
+            {"ci_half_median", n.ci_half_median}};
+  if (n.twin_pairs > 0) {
+    j["twin_pairs"] = n.twin_pairs;
+    j["twin_median"] = n.twin_median;
+    j["twin_p95"] = n.twin_p95;
+  }
+  return j;
+}
+
+std::string held_out_text(double median, double p95, double coverage) {
+  return "median " + percent(median) + ", p95 " + percent(p95) + ", 90% interval covers " +
+         percent(coverage);
+}
+
+std::string noise_text(const model::NoiseFloor& n) {
+  std::string s = "noise floor: MAD/median " + percent(n.spread_median) +
+                  ", median's 95% half-width " + percent(n.ci_half_median) + ", " +
+                  std::to_string(n.noisy_rows) + " of " + std::to_string(n.rows) +
+                  " rows flagged noisy";
+  if (n.twin_pairs > 0) {
+    s += "; repeatability from " + std::to_string(n.twin_pairs) +
+         " twin rows (same work measured twice) median " + percent(n.twin_median) + ", p95 " +
+         percent(n.twin_p95);
+  }
+  return s;
+}
+
 int run_fit(const ModelOptions& o) {
   const measure::PerfDb db = measure::PerfDb::open(o.db, measure::PerfDb::Mode::kReadOnly);
   model::ModelsFile models = model::fit_models(db.summaries(), o.db, o.machine_key);
   model::write_models_file(models, o.out);
-  Json doc = {{"out", o.out}, {"source_rows", models.source_rows}, {"variants", Json::object()}};
-  std::cout << o.out << ": " << models.variants.size() << " variant models from "
-            << models.source_rows << " summaries (" << models.machine << ")\n";
-  for (const auto& [name, m] : models.variants) {
-    doc["variants"][name] = {{"form", m.form},
-                             {"brief", m.fit.brief()},
-                             {"heldout_lights_median", m.cv_lights.median_abs_rel_error},
-                             {"heldout_lights_p95", m.cv_lights.p95_abs_rel_error},
-                             {"heldout_meshes_median", m.cv_meshes.median_abs_rel_error},
-                             {"heldout_meshes_p95", m.cv_meshes.p95_abs_rel_error},
-                             {"coverage90_lights", m.cv_lights.coverage90},
-                             {"coverage90_meshes", m.cv_meshes.coverage90}};
+  Json doc = {{"out", o.out},
+              {"source_rows", models.source_rows},
+              {"targets", {{"median", 0.05}, {"p95", 0.15}, {"composed_median", 0.08}}},
+              {"composition", models.composition},
+              {"composition_evidence", models.composition_evidence},
+              {"subsystems", Json::object()},
+              {"variants", Json::object()}};
+  if (!o.json) {
+    std::cout << o.out << ": " << models.variants.size() << " variant models from "
+              << models.source_rows << " summaries (" << models.machine << ")\n"
+              << "held-out errors (whole light counts, then whole meshes, held out; a "
+                 "variant's are of the composed frame, base + increment), target median <= "
+                 "5%, p95 <= 15%, composed <= 8% median\n";
+  }
+  for (const auto& [name, a] : models.subsystems) {
+    doc["subsystems"][name] = {{"variants", a.variants},
+                               {"heldout_errors_of", name == "frame" ? "frame" : "composed frame"},
+                               {"heldout_lights", held_out_json(a.lights)},
+                               {"heldout_meshes", held_out_json(a.meshes)},
+                               {"noise_floor", noise_json(a.noise)}};
     if (o.json) continue;
-    std::cout << "  " << name << " [" << m.form << "]: held out by light count median "
-              << percent(m.cv_lights.median_abs_rel_error) << ", p95 "
-              << percent(m.cv_lights.p95_abs_rel_error) << ", 90% interval covers "
-              << percent(m.cv_lights.coverage90) << "; by mesh median "
-              << percent(m.cv_meshes.median_abs_rel_error) << ", p95 "
-              << percent(m.cv_meshes.p95_abs_rel_error) << "\n    " << m.fit.brief() << "\n";
+    std::cout << "subsystem " << name << " (" << a.variants.size() << " variant"
+              << (a.variants.size() == 1 ? "" : "s") << ", " << a.lights.predictions
+              << (name == "frame" ? " rows" : " composed full frames") << "): by light count "
+              << held_out_text(a.lights.median_abs_rel_error, a.lights.p95_abs_rel_error,
+                               a.lights.coverage90)
+              << "; by mesh "
+              << held_out_text(a.meshes.median_abs_rel_error, a.meshes.p95_abs_rel_error,
+                               a.meshes.coverage90)
+              << "\n  on the " << a.lights.clean_predictions
+              << " rows not flagged noisy: by light count median "
+              << percent(a.lights.clean_median_abs_rel_error) << ", p95 "
+              << percent(a.lights.clean_p95_abs_rel_error) << "; by mesh median "
+              << percent(a.meshes.clean_median_abs_rel_error) << ", p95 "
+              << percent(a.meshes.clean_p95_abs_rel_error) << "\n  " << noise_text(a.noise) << "\n";
+  }
+  for (const auto& [name, m] : models.variants) {
+    doc["variants"][name] = {
+        {"form", m.form},
+        {"brief", m.fit.brief()},
+        {"heldout_errors_of", m.on_base ? "composed frame" : "frame"},
+        {"heldout_lights",
+         held_out_json(m.cv_lights.median_abs_rel_error, m.cv_lights.p95_abs_rel_error,
+                       m.cv_lights.coverage90, m.cv_lights.predictions)},
+        {"heldout_meshes",
+         held_out_json(m.cv_meshes.median_abs_rel_error, m.cv_meshes.p95_abs_rel_error,
+                       m.cv_meshes.coverage90, m.cv_meshes.predictions)},
+        {"noise_floor", noise_json(m.noise)},
+        {"worst_heldout", m.worst}};
+    if (o.json) continue;
+    std::cout << "  " << name << " [" << m.form << "]" << (m.on_base ? " composed" : "")
+              << ": by light count "
+              << held_out_text(m.cv_lights.median_abs_rel_error, m.cv_lights.p95_abs_rel_error,
+                               m.cv_lights.coverage90)
+              << "; by mesh "
+              << held_out_text(m.cv_meshes.median_abs_rel_error, m.cv_meshes.p95_abs_rel_error,
+                               m.cv_meshes.coverage90)
+              << "\n    " << noise_text(m.noise) << "\n    " << m.fit.brief() << "\n";
+    for (const std::string& w : m.worst) std::cout << "    worst " << w << "\n";
   }
   if (o.json) {
     doc["anchors"] = kAnchors;
     std::cout << doc.dump(2) << "\n";
   } else {
-    std::cout << "  " << kAnchors << "\n";
+    std::cout << "composition: " << models.composition << " (" << models.composition_evidence
+              << ")\n"
+              << kAnchors << "\n";
   }
   return kExitOk;
 }

@@ -64,6 +64,13 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
     variants.push_back(scene::qualified_name(s, id));
   }
   double gpu = 0, cpu = 0, var_gpu = 0, var_cpu = 0;
+  // Increments were fitted over the base frame's prediction (models_file.h): their
+  // residual scatter is relative to the whole frame, so they see the base as offset.
+  Observation over_base = x;
+  if (auto b = models.variants.find("frame.base");
+      b != models.variants.end() && b->second.fit.usable()) {
+    over_base.offset_ms = predict(b->second.fit, x).frame_ms;
+  }
   for (const std::string& v : variants) {
     PartPrediction part;
     part.variant = v;
@@ -75,7 +82,7 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
       continue;
     }
     part.modelled = true;
-    Prediction p = predict(it->second.fit, x);
+    Prediction p = predict(it->second.fit, it->second.on_base ? over_base : x);
     const double speed = part.cpu_side ? scaling.cpu_speed : scaling.gpu_speed;
     p.frame_ms /= speed;
     p.low_ms /= speed;

@@ -7,6 +7,27 @@
 namespace frameplan::model {
 namespace {
 
+void finish(CvResult& out) {
+  if (out.predictions == 0) return;
+  int inside = 0;
+  for (bool b : out.inside90) inside += b ? 1 : 0;
+  out.median_abs_rel_error = quantile(out.abs_rel_errors, 0.5);
+  out.p95_abs_rel_error = quantile(out.abs_rel_errors, 0.95);
+  out.coverage90 = inside / static_cast<double>(out.predictions);
+}
+
+void record(CvResult& out, std::size_t index, double measured, double predicted, double low,
+            double high) {
+  out.abs_rel_errors.push_back(std::fabs(predicted - measured) / measured);
+  out.row_index.push_back(index);
+  out.inside90.push_back(low <= measured && measured <= high);
+  ++out.predictions;
+}
+
+bool measured(const Observation& r) { return r.frame_ms > 0 && std::isfinite(r.frame_ms); }
+
+}  // namespace
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -16,15 +37,12 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-}  // namespace
-
 CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows,
                         const FitOptions& options) {
   CvResult out;
   std::set<std::string> groups;
   for (const Observation& r : rows) groups.insert(r.group);
   if (groups.size() < 2) return out;
-  int inside = 0;
   std::vector<Observation> train;
   train.reserve(rows.size());
   for (const std::string& g : groups) {
@@ -35,19 +53,56 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
     const FitResult model = fit(form, train, options);
     if (!model.usable()) continue;
     ++out.folds;
-    for (const Observation& r : rows) {
-      if (r.group != g || !(r.frame_ms > 0) || !std::isfinite(r.frame_ms)) continue;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Observation& r = rows[i];
+      if (r.group != g || !measured(r)) continue;
       const Prediction p = predict(model, r);
-      out.abs_rel_errors.push_back(std::fabs(p.frame_ms - r.frame_ms) / r.frame_ms);
-      inside += (p.low_ms <= r.frame_ms && r.frame_ms <= p.high_ms) ? 1 : 0;
-      ++out.predictions;
+      record(out, i, r.frame_ms, r.offset_ms + p.frame_ms, r.offset_ms + p.low_ms,
+             r.offset_ms + p.high_ms);
     }
   }
-  if (out.predictions > 0) {
-    out.median_abs_rel_error = quantile(out.abs_rel_errors, 0.5);
-    out.p95_abs_rel_error = quantile(out.abs_rel_errors, 0.95);
-    out.coverage90 = inside / static_cast<double>(out.predictions);
+  finish(out);
+  return out;
+}
+
+CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observation> rows,
+                                const ModelForm& base_form, std::span<const Observation> base_rows,
+                                const FitOptions& options) {
+  CvResult out;
+  std::set<std::string> groups;
+  for (const Observation& r : rows) groups.insert(r.group);
+  if (groups.size() < 2) return out;
+  std::vector<Observation> base_train, train;
+  for (const std::string& g : groups) {
+    base_train.clear();
+    for (const Observation& r : base_rows) {
+      if (r.group != g) base_train.push_back(r);
+    }
+    const FitResult base = fit(base_form, base_train, options);
+    if (!base.usable()) continue;
+    train.clear();
+    for (const Observation& r : rows) {
+      if (r.group == g) continue;
+      Observation o = r;
+      o.offset_ms = predict(base, r).frame_ms;
+      train.push_back(o);
+    }
+    const FitResult model = fit(form, train, options);
+    if (!model.usable()) continue;
+    ++out.folds;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].group != g || !measured(rows[i])) continue;
+      Observation o = rows[i];
+      const Prediction b = predict(base, o);
+      o.offset_ms = b.frame_ms;
+      const Prediction p = predict(model, o);
+      const double frame = b.frame_ms + p.frame_ms;
+      const double hb = 0.5 * (b.high_ms - b.low_ms), hp = 0.5 * (p.high_ms - p.low_ms);
+      const double half = std::sqrt(hb * hb + hp * hp);
+      record(out, i, o.frame_ms, frame, std::max(0.0, frame - half), frame + half);
+    }
   }
+  finish(out);
   return out;
 }
 

@@ -86,7 +86,8 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows, const Fi
   std::vector<const Observation*> used;
   int non_finite = 0, non_positive = 0;
   for (const Observation& r : rows) {
-    bool finite = std::isfinite(r.frame_ms) && std::isfinite(r.sigma_ms) && r.sigma_ms >= 0;
+    bool finite = std::isfinite(r.frame_ms) && std::isfinite(r.sigma_ms) && r.sigma_ms >= 0 &&
+                  std::isfinite(r.offset_ms) && r.offset_ms >= 0;
     for (double f : r.features) finite = finite && std::isfinite(f) && f >= 0;
     if (!finite) {
       ++non_finite;
@@ -112,11 +113,11 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows, const Fi
   // 2. Scaled, weighted design matrix.
   const int p_all = static_cast<int>(form.terms.size());
   Eigen::MatrixXd x(n, p_all);
-  Eigen::VectorXd y(n), s(n);
+  Eigen::VectorXd y(n), s(n);  // y: what the terms must explain (the frame less its offset)
   for (int i = 0; i < n; ++i) {
     const Observation& r = *used[i];
     for (int j = 0; j < p_all; ++j) x(i, j) = form.terms[j].evaluate(r);
-    y(i) = r.frame_ms;
+    y(i) = r.frame_ms - r.offset_ms;
     const double floor = options.relative_floor * r.frame_ms;
     s(i) = std::sqrt(r.sigma_ms * r.sigma_ms + floor * floor);
   }
@@ -167,7 +168,10 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows, const Fi
   for (int k = 0; k < p; ++k) {
     if (!std::isfinite(start(k)) || start(k) < 0) start(k) = 0;
   }
-  if (start.maxCoeff() <= 0) start.setConstant(b.mean() / std::max(1.0, a.mean() * p));
+  if (start.maxCoeff() <= 0) {
+    // b can be negative where the offset alone overshoots the frame: start at the bound.
+    start.setConstant(std::max(b.mean(), 0.0) / std::max(1.0, a.mean() * p));
+  }
   std::vector<double> theta(start.data(), start.data() + p);
   {
     ceres::Problem::Options po;
@@ -288,7 +292,8 @@ Prediction predict(const FitResult& model, const Observation& x, double level) {
       variance += basis[u] * model.covariance[u * p + v] * basis[v];
     }
   }
-  const double noise = model.residual_scale * model.relative_floor * mean;
+  const double whole = mean + (std::isfinite(x.offset_ms) ? std::max(x.offset_ms, 0.0) : 0.0);
+  const double noise = model.residual_scale * model.relative_floor * whole;
   variance = std::max(variance, 0.0) + noise * noise;
   const double half = student_t_quantile(level, model.degrees_of_freedom) * std::sqrt(variance);
   out.frame_ms = std::isfinite(mean) ? std::max(mean, 0.0) : 0.0;

@@ -36,6 +36,20 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
         form("texels only", {"1", "lights", "lights*pixels"}, "map clears and lookups"),
     };
   }
+  if (variant == "shadows.octree_sse") {
+    return {
+        form("volumes+overhead", {"1", "lights", "lights*polygons", "lights*pixels"},
+             "per light: a fixed pass cost, silhouettes over the mesh's edges, stencil fill"),
+        form("kept static volumes", {"1", "lights", "dynamic_lights*polygons", "lights*pixels"},
+             "volumes of static lights are kept: silhouettes only for dynamic lights, fill "
+             "and a fixed pass cost for every light"),
+        form("kept static volumes, static fill",
+             {"1", "lights", "dynamic_lights*polygons", "static_lights*polygons", "lights*pixels"},
+             "as kept static volumes, with the kept volumes' redraw per static light"),
+        form("volumes", {"1", "lights*polygons", "lights*pixels"},
+             "per light: silhouettes over the mesh's edges and stencil fill of the volumes"),
+    };
+  }
   if (starts_with(variant, "shadows.")) {
     return {
         form("volumes", {"1", "lights*polygons", "lights*pixels"},

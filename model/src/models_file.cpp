@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -16,18 +18,56 @@ namespace {
 
 using Json = nlohmann::json;
 
-using FeatureKey = std::tuple<int, int, std::int64_t, int, int, std::int64_t>;
-
-FeatureKey key_of(const measure::ConfigurationRow& c) {
-  return {c.lights, c.dynamic_lights, c.polygons, c.objects, c.particles, c.pixels};
-}
-
 Json cv_json(const CvResult& r) {
   return {{"folds", r.folds},
           {"predictions", r.predictions},
           {"median_abs_rel_error", r.median_abs_rel_error},
           {"p95_abs_rel_error", r.p95_abs_rel_error},
           {"coverage90", r.coverage90}};
+}
+
+Json noise_json(const NoiseFloor& n) {
+  return {{"rows", n.rows},
+          {"noisy_rows", n.noisy_rows},
+          {"spread_median", n.spread_median},
+          {"ci_half_median", n.ci_half_median},
+          {"twin_pairs", n.twin_pairs},
+          {"twin_median", n.twin_median},
+          {"twin_p95", n.twin_p95}};
+}
+
+NoiseFloor noise_from(const Json& j) {
+  NoiseFloor n;
+  n.rows = j.at("rows").get<int>();
+  n.noisy_rows = j.at("noisy_rows").get<int>();
+  n.spread_median = j.at("spread_median").get<double>();
+  n.ci_half_median = j.at("ci_half_median").get<double>();
+  n.twin_pairs = j.value("twin_pairs", 0);
+  n.twin_median = j.value("twin_median", 0.0);
+  n.twin_p95 = j.value("twin_p95", 0.0);
+  return n;
+}
+
+Json held_out_json(const HeldOut& h) {
+  return {{"predictions", h.predictions},
+          {"median_abs_rel_error", h.median_abs_rel_error},
+          {"p95_abs_rel_error", h.p95_abs_rel_error},
+          {"coverage90", h.coverage90},
+          {"clean_predictions", h.clean_predictions},
+          {"clean_median_abs_rel_error", h.clean_median_abs_rel_error},
+          {"clean_p95_abs_rel_error", h.clean_p95_abs_rel_error}};
+}
+
+HeldOut held_out_from(const Json& j) {
+  HeldOut h;
+  h.predictions = j.at("predictions").get<int>();
+  h.median_abs_rel_error = j.at("median_abs_rel_error").get<double>();
+  h.p95_abs_rel_error = j.at("p95_abs_rel_error").get<double>();
+  h.coverage90 = j.at("coverage90").get<double>();
+  h.clean_predictions = j.value("clean_predictions", 0);
+  h.clean_median_abs_rel_error = j.value("clean_median_abs_rel_error", 0.0);
+  h.clean_p95_abs_rel_error = j.value("clean_p95_abs_rel_error", 0.0);
+  return h;
 }
 
 CvResult cv_from(const Json& j) {
@@ -54,6 +94,92 @@ Observation observation_of(const measure::ConfigurationRow& c) {
   return o;
 }
 
+namespace {
+
+std::string subsystem_of(const std::string& variant) {
+  const std::size_t dot = variant.find('.');
+  return dot == std::string::npos ? variant : variant.substr(0, dot);
+}
+
+std::string describe(const measure::FlatSummary& r) {
+  const auto& c = r.configuration;
+  std::string s =
+      "lights=" + std::to_string(c.lights) + " dynamic=" + std::to_string(c.dynamic_lights) +
+      " polygons=" + std::to_string(c.polygons) + " pixels=" + std::to_string(c.pixels) +
+      " measured " + std::to_string(r.summary.stats.median) + " ms";
+  if (r.summary.noisy) s += " (flagged noisy)";
+  return s;
+}
+
+NoiseFloor noise_floor(const std::vector<const measure::FlatSummary*>& list, bool twins) {
+  NoiseFloor n;
+  std::vector<double> spread, half;
+  std::map<std::tuple<int, std::int64_t, int, int, std::int64_t>, std::vector<double>> by_work;
+  for (const measure::FlatSummary* r : list) {
+    const measure::Summary& st = r->summary.stats;
+    if (!(st.median > 0)) continue;
+    ++n.rows;
+    n.noisy_rows += r->summary.noisy ? 1 : 0;
+    spread.push_back(st.mad / st.median);
+    half.push_back(0.5 * (st.ci_high - st.ci_low) / st.median);
+    const auto& c = r->configuration;
+    by_work[{c.lights, c.polygons, c.objects, c.particles, c.pixels}].push_back(st.median);
+  }
+  n.spread_median = quantile(spread, 0.5);
+  n.ci_half_median = quantile(half, 0.5);
+  if (twins) {
+    std::vector<double> diffs;
+    for (const auto& [key, v] : by_work) {
+      if (v.size() != 2) continue;
+      diffs.push_back(std::fabs(v[0] - v[1]) / (0.5 * (v[0] + v[1])) / std::sqrt(2.0));
+    }
+    n.twin_pairs = static_cast<int>(diffs.size());
+    n.twin_median = quantile(diffs, 0.5);
+    n.twin_p95 = quantile(diffs, 0.95);
+  }
+  return n;
+}
+
+// How far a form's held-out errors are from the targets (median 5%, p95 15%): the worse
+// of the two ratios, averaged over the hold-outs that could be made.
+double distance_to_target(const CvResult& a, const CvResult& b) {
+  double sum = 0;
+  int parts = 0;
+  for (const CvResult* r : {&a, &b}) {
+    if (r->predictions == 0) continue;
+    sum += std::max(r->median_abs_rel_error / 0.05, r->p95_abs_rel_error / 0.15);
+    ++parts;
+  }
+  return parts == 0 ? 1e300 : sum / parts;
+}
+
+// Pools held-out results; `lists` gives each result's rows (for the noisy flags).
+HeldOut pool(const std::vector<const CvResult*>& results,
+             const std::vector<const std::vector<const measure::FlatSummary*>*>& lists) {
+  HeldOut h;
+  std::vector<double> errors, clean;
+  int inside = 0;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const CvResult& r = *results[k];
+    errors.insert(errors.end(), r.abs_rel_errors.begin(), r.abs_rel_errors.end());
+    for (bool b : r.inside90) inside += b ? 1 : 0;
+    for (std::size_t i = 0; i < r.abs_rel_errors.size(); ++i) {
+      if (!(*lists[k])[r.row_index[i]]->summary.noisy) clean.push_back(r.abs_rel_errors[i]);
+    }
+  }
+  h.predictions = static_cast<int>(errors.size());
+  if (h.predictions == 0) return h;
+  h.median_abs_rel_error = quantile(errors, 0.5);
+  h.p95_abs_rel_error = quantile(errors, 0.95);
+  h.coverage90 = inside / static_cast<double>(h.predictions);
+  h.clean_predictions = static_cast<int>(clean.size());
+  h.clean_median_abs_rel_error = quantile(clean, 0.5);
+  h.clean_p95_abs_rel_error = quantile(clean, 0.95);
+  return h;
+}
+
+}  // namespace
+
 ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::string& source,
                       const std::string& machine_key, const FitOptions& options) {
   ModelsFile out;
@@ -69,88 +195,186 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
   }
   out.machine_key = machine_key.empty() ? *machines.begin() : machine_key;
 
-  // The base frame per feature combination (the median over repeated runs' medians).
-  std::map<FeatureKey, std::vector<double>> base;
   std::map<std::string, std::vector<const measure::FlatSummary*>> by_variant;
+  std::string renderer;
+  int cores = 0, timed_passes = 0;
   for (const auto& r : rows) {
-    if (r.summary.metric != "frame_ms" || r.machine_key != out.machine_key) continue;
+    if (r.machine_key != out.machine_key) continue;
+    if ((r.summary.metric == "ambient_ms" || r.summary.metric == "lighting_ms" ||
+         r.summary.metric == "shadow_ms") &&
+        r.summary.stats.median > 0) {
+      ++timed_passes;
+    }
+    if (r.summary.metric != "frame_ms") continue;
     if (out.machine.empty()) {
       out.machine = r.machine.cpu_model + ", " + std::to_string(r.machine.cores) + " cores, " +
                     (r.machine.renderer.empty() ? "no GL" : r.machine.renderer);
       out.git_revision = r.run.git_revision;
+      renderer = r.machine.renderer;
+      cores = r.machine.cores;
     }
     ++out.source_rows;
     by_variant[r.configuration.variant].push_back(&r);
-    if (r.configuration.variant == "frame.base") {
-      base[key_of(r.configuration)].push_back(r.summary.stats.median);
-    }
   }
-  if (base.empty()) {
+  if (by_variant.count("frame.base") == 0) {
     throw std::invalid_argument(source +
                                 ": no frame.base rows; the base frame is what every "
                                 "variant's increment is measured against");
   }
-  auto base_at = [&](const FeatureKey& k) -> double {
-    auto it = base.find(k);
-    if (it == base.end()) return NAN;
-    std::vector<double> v = it->second;
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
 
-  for (const auto& [variant, list] : by_variant) {
+  // Observations of a variant's rows, grouped by light count and by mesh (triangles per
+  // object), and the measured spread as each row's sigma.
+  auto observations = [](const std::vector<const measure::FlatSummary*>& list, bool by_mesh) {
     std::vector<Observation> obs;
     for (const measure::FlatSummary* r : list) {
-      Observation o = observation_of(r->configuration);
-      const double sigma =
-          1.4826 * r->summary.stats.mad /
-          std::sqrt(std::max<double>(1, static_cast<double>(r->summary.stats.count)));
-      if (variant == "frame.base") {
-        o.frame_ms = r->summary.stats.median;
-        o.sigma_ms = sigma;
-      } else {
-        // The increment; the base's own noise adds in quadrature (taken equal to ours).
-        o.frame_ms = r->summary.stats.median - base_at(key_of(r->configuration));
-        o.sigma_ms = sigma * std::sqrt(2.0);
-      }
-      o.group = "lights=" + std::to_string(r->configuration.lights);
+      const auto& c = r->configuration;
+      Observation o = observation_of(c);
+      o.frame_ms = r->summary.stats.median;
+      // The standard error of a median: 1.2533 sigma / sqrt(n), sigma = 1.4826 MAD.
+      o.sigma_ms = 1.2533 * 1.4826 * r->summary.stats.mad /
+                   std::sqrt(std::max<double>(1, static_cast<double>(r->summary.stats.count)));
+      o.group = by_mesh ? "mesh=" + std::to_string(c.objects > 0 ? c.polygons / c.objects : 0)
+                        : "lights=" + std::to_string(c.lights);
       obs.push_back(o);
     }
-    const std::vector<ModelForm> candidates = candidate_forms(variant);
-    // Cross-validate by light count and by mesh (polygons per object), choose by the mean
-    // of the two held-out medians.
-    std::vector<Observation> by_mesh = obs;
-    for (std::size_t i = 0; i < by_mesh.size(); ++i) {
-      const auto& c = list[i]->configuration;
-      by_mesh[i].group = "mesh=" + std::to_string(c.objects > 0 ? c.polygons / c.objects : 0);
+    return obs;
+  };
+  auto worst_rows = [](const std::vector<const measure::FlatSummary*>& list, const CvResult& cv,
+                       const char* how) {
+    std::vector<std::size_t> order(cv.abs_rel_errors.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return cv.abs_rel_errors[a] > cv.abs_rel_errors[b];
+    });
+    std::vector<std::string> lines;
+    for (std::size_t k = 0; k < std::min<std::size_t>(3, order.size()); ++k) {
+      char pct[32];
+      std::snprintf(pct, sizeof pct, "%.1f%%", 100 * cv.abs_rel_errors[order[k]]);
+      lines.push_back(std::string(how) + " " + pct + ": " +
+                      describe(*list[cv.row_index[order[k]]]));
     }
+    return lines;
+  };
+
+  // 1. The base frame.
+  const auto& base_list = by_variant.at("frame.base");
+  const std::vector<Observation> base_lights = observations(base_list, false);
+  const std::vector<Observation> base_meshes = observations(base_list, true);
+  const std::vector<ModelForm> base_candidates = candidate_forms("frame.base");
+  std::size_t base_best = 0;
+  double best_score = 0;
+  std::vector<CvResult> base_cv_l, base_cv_m;
+  for (std::size_t k = 0; k < base_candidates.size(); ++k) {
+    base_cv_l.push_back(cross_validate(base_candidates[k], base_lights, options));
+    base_cv_m.push_back(cross_validate(base_candidates[k], base_meshes, options));
+    const double score = distance_to_target(base_cv_l.back(), base_cv_m.back());
+    if (k == 0 || score < best_score - 1e-12) {
+      base_best = k;
+      best_score = score;
+    }
+  }
+  const ModelForm& base_form = base_candidates[base_best];
+  {
+    VariantModel m;
+    m.variant = "frame.base";
+    m.form = base_form.name;
+    m.rationale = base_form.rationale;
+    m.fit = fit(base_form, base_lights, options);
+    m.cv_lights = base_cv_l[base_best];
+    m.cv_meshes = base_cv_m[base_best];
+    m.candidates = static_cast<int>(base_candidates.size());
+    m.noise = noise_floor(base_list, true);
+    m.worst = worst_rows(base_list, m.cv_lights, "by lights");
+    for (auto& w : worst_rows(base_list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
+    out.variants["frame.base"] = m;
+  }
+  const FitResult& base_fit = out.variants.at("frame.base").fit;
+
+  // 2. Every other variant: the increment over the base, judged by the composed frame.
+  for (const auto& [variant, list] : by_variant) {
+    if (variant == "frame.base") continue;
+    std::vector<Observation> obs = observations(list, false);
+    const std::vector<Observation> by_mesh = observations(list, true);
+    const std::vector<ModelForm> candidates = candidate_forms(variant);
     int best = -1;
-    double best_score = 0;
+    double best_variant_score = 0;
     CvResult best_lights, best_meshes;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
-      const CvResult a = cross_validate(candidates[k], obs, options);
-      const CvResult b = cross_validate(candidates[k], by_mesh, options);
-      const int parts = (a.predictions > 0) + (b.predictions > 0);
-      const double score = parts == 0 ? 1e300
-                                      : ((a.predictions > 0 ? a.median_abs_rel_error : 0) +
-                                         (b.predictions > 0 ? b.median_abs_rel_error : 0)) /
-                                            parts;
-      if (best < 0 || score < best_score - 1e-12) {
+      CvResult a = cross_validate_on_base(candidates[k], obs, base_form, base_lights, options);
+      CvResult b = cross_validate_on_base(candidates[k], by_mesh, base_form, base_meshes, options);
+      const double score = distance_to_target(a, b);
+      if (best < 0 || score < best_variant_score - 1e-12) {
         best = static_cast<int>(k);
-        best_score = score;
-        best_lights = a;
-        best_meshes = b;
+        best_variant_score = score;
+        best_lights = std::move(a);
+        best_meshes = std::move(b);
       }
     }
+    for (Observation& o : obs) o.offset_ms = predict(base_fit, o).frame_ms;
     VariantModel m;
     m.variant = variant;
     m.form = candidates[static_cast<std::size_t>(best)].name;
     m.rationale = candidates[static_cast<std::size_t>(best)].rationale;
     m.fit = fit(candidates[static_cast<std::size_t>(best)], obs, options);
-    m.cv_lights = best_lights;
-    m.cv_meshes = best_meshes;
+    m.cv_lights = std::move(best_lights);
+    m.cv_meshes = std::move(best_meshes);
     m.candidates = static_cast<int>(candidates.size());
-    out.variants[variant] = m;
+    m.on_base = true;
+    m.noise = noise_floor(list, false);
+    m.worst = worst_rows(list, m.cv_lights, "by lights");
+    for (auto& w : worst_rows(list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
+    out.variants[variant] = std::move(m);
+  }
+
+  // 3. Per subsystem, pooled over its variants.
+  std::map<std::string, std::vector<const VariantModel*>> by_subsystem;
+  for (const auto& [name, m] : out.variants) by_subsystem[subsystem_of(name)].push_back(&m);
+  for (const auto& [subsystem, models] : by_subsystem) {
+    SubsystemAccuracy a;
+    a.subsystem = subsystem;
+    std::vector<const CvResult*> lights, meshes;
+    std::vector<const std::vector<const measure::FlatSummary*>*> lists;
+    std::vector<const measure::FlatSummary*> list;
+    for (const VariantModel* m : models) {
+      a.variants.push_back(m->variant);
+      lights.push_back(&m->cv_lights);
+      meshes.push_back(&m->cv_meshes);
+      const auto& l = by_variant.at(m->variant);
+      lists.push_back(&l);
+      list.insert(list.end(), l.begin(), l.end());
+    }
+    a.lights = pool(lights, lists);
+    a.meshes = pool(meshes, lists);
+    a.noise = noise_floor(list, subsystem == "frame");
+    out.subsystems[subsystem] = std::move(a);
+  }
+
+  // 4. Composition. A software rasteriser (llvmpipe, softpipe) runs the "GPU" side on the
+  // same cores as the CPU side, so nothing overlaps: parts add up. Elsewhere a pipelined
+  // maximum is possible, and only separate pass timings could tell.
+  const bool software = renderer.find("llvmpipe") != std::string::npos ||
+                        renderer.find("softpipe") != std::string::npos || renderer.empty();
+  out.composition = software ? "sum" : "sum (assumed)";
+  {
+    std::vector<const CvResult*> composed;
+    std::vector<const std::vector<const measure::FlatSummary*>*> lists;
+    for (const auto& [name, m] : out.variants) {
+      if (!m.on_base) continue;
+      composed.push_back(&m.cv_lights);
+      lists.push_back(&by_variant.at(name));
+    }
+    const HeldOut h = pool(composed, lists);
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "%s on %d cores: %s; composed frames (base + increment, summed) predict %d "
+                  "held-out full-frame rows with median %.1f%%, p95 %.1f%%; %d per-pass "
+                  "timings in the data%s",
+                  renderer.empty() ? "no GL" : renderer.c_str(), cores,
+                  software ? "GL runs on the CPU cores, nothing overlaps, parts add up"
+                           : "a separate GPU could overlap the CPU side (not measured)",
+                  h.predictions, 100 * h.median_abs_rel_error, 100 * h.p95_abs_rel_error,
+                  timed_passes, timed_passes == 0 ? " (no measured split)" : "");
+    out.composition_evidence = buf;
   }
   out.created_at = measure::utc_now_iso8601();
   return out;
@@ -179,7 +403,18 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
         {"candidates", m.candidates},
         {"cv_lights", cv_json(m.cv_lights)},
         {"cv_meshes", cv_json(m.cv_meshes)},
+        {"heldout_errors_of", m.on_base ? "composed frame (frame.base + increment)" : "frame"},
+        {"on_base", m.on_base},
+        {"noise_floor", noise_json(m.noise)},
+        {"worst_heldout", m.worst},
     };
+  }
+  Json subsystems = Json::object();
+  for (const auto& [name, a] : models.subsystems) {
+    subsystems[name] = {{"variants", a.variants},
+                        {"heldout_lights", held_out_json(a.lights)},
+                        {"heldout_meshes", held_out_json(a.meshes)},
+                        {"noise_floor", noise_json(a.noise)}};
   }
   const Json doc = {{"format", "frameplan-models"},
                     {"version", 1},
@@ -189,6 +424,16 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
                     {"source_rows", models.source_rows},
                     {"created_at", models.created_at},
                     {"git_revision", models.git_revision},
+                    {"targets",
+                     {{"median_abs_rel_error", 0.05},
+                      {"p95_abs_rel_error", 0.15},
+                      {"composed_median_abs_rel_error", 0.08}}},
+                    {"anchors",
+                     {{"gamorra_mean_abs_rel_error", 0.0945},
+                      {"random_forest_rasterizer_counters_out_of_sample", 0.14}}},
+                    {"composition", models.composition},
+                    {"composition_evidence", models.composition_evidence},
+                    {"subsystems", subsystems},
                     {"variants", variants}};
   const std::string tmp = path + ".partial-" + std::to_string(::getpid());
   {
@@ -259,7 +504,24 @@ ModelsFile read_models_file(const std::string& path) {
       vm.candidates = v.value("candidates", 0);
       if (v.contains("cv_lights")) vm.cv_lights = cv_from(v["cv_lights"]);
       if (v.contains("cv_meshes")) vm.cv_meshes = cv_from(v["cv_meshes"]);
+      vm.on_base = v.value("on_base", false);
+      if (v.contains("noise_floor")) vm.noise = noise_from(v["noise_floor"]);
+      vm.worst = v.value("worst_heldout", std::vector<std::string>{});
       m.variants[name] = std::move(vm);
+    }
+    m.composition = doc.value("composition", "sum");
+    m.composition_evidence = doc.value("composition_evidence", "");
+    if (doc.contains("subsystems")) {
+      for (const auto& [name, a] : doc["subsystems"].items()) {
+        where = "subsystems." + name;
+        SubsystemAccuracy s;
+        s.subsystem = name;
+        s.variants = a.at("variants").get<std::vector<std::string>>();
+        s.lights = held_out_from(a.at("heldout_lights"));
+        s.meshes = held_out_from(a.at("heldout_meshes"));
+        s.noise = noise_from(a.at("noise_floor"));
+        m.subsystems[name] = std::move(s);
+      }
     }
   } catch (const std::exception& e) {
     throw std::invalid_argument(path + ": " + where + ": " + e.what());

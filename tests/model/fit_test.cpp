@@ -249,6 +249,88 @@ TEST(Fit, NinetyPercentIntervalsAreCalibrated) {
   EXPECT_LE(coverage, 0.93);
 }
 
+// An increment fitted over a known offset (the base frame): the terms explain only the
+// remainder, and the interval's scatter is relative to the whole frame.
+TEST(FitOffset, FitsTheRemainderOverTheOffset) {
+  std::vector<Observation> rows;
+  for (int l = 1; l <= 16; ++l) {
+    for (double px : {57600.0, 230400.0}) {
+      Observation o = obs(l, px, 0);
+      o.offset_ms = 0.5 + 4e-6 * l * px;  // the base
+      o.frame_ms = o.offset_ms + 0.1 * l + 1e-6 * l * px;
+      rows.push_back(o);
+    }
+  }
+  const FitResult r = fit(form_of({"1", "lights", "lights*pixels"}), rows);
+  ASSERT_TRUE(r.usable()) << r.brief();
+  EXPECT_NEAR(theta_of(r, "1"), 0, 1e-6);
+  EXPECT_NEAR(theta_of(r, "lights"), 0.1, 1e-6);
+  EXPECT_NEAR(theta_of(r, "lights*pixels"), 1e-6, 1e-11);
+  Observation q = obs(6, 100000, 0);
+  const Prediction alone = predict(r, q);
+  q.offset_ms = 100;  // a large base widens the scatter, not the cost
+  const Prediction over = predict(r, q);
+  EXPECT_NEAR(alone.frame_ms, 0.6 + 0.6, 1e-6);
+  EXPECT_NEAR(over.frame_ms, alone.frame_ms, 1e-12);
+  EXPECT_GT(over.high_ms - over.low_ms, alone.high_ms - alone.low_ms);
+}
+
+// Where the offset alone exceeds every frame, the increment is zero, never negative.
+TEST(FitOffset, OffsetAboveTheFrameGivesAZeroIncrementNotANegativeOne) {
+  std::vector<Observation> rows;
+  for (int l = 1; l <= 8; ++l) {
+    Observation o = obs(l, 57600, 1.0 + 0.1 * l);
+    o.offset_ms = 2.0 + 0.2 * l;
+    rows.push_back(o);
+  }
+  const FitResult r = fit(form_of({"1", "lights"}), rows);
+  ASSERT_TRUE(r.usable()) << r.brief();
+  for (double t : r.theta) {
+    EXPECT_TRUE(std::isfinite(t));
+    EXPECT_GE(t, 0);
+  }
+  const Prediction p = predict(r, rows[3]);
+  EXPECT_GE(p.frame_ms, 0);
+  EXPECT_LE(p.frame_ms, 1e-9);
+  EXPECT_GE(p.low_ms, 0);
+  EXPECT_FALSE(std::isnan(p.high_ms));
+}
+
+TEST(FitOffset, NegativeOrNanOffsetRowsAreDroppedAndSaid) {
+  auto rows = volumes_truth();
+  rows[0].offset_ms = -1;
+  rows[1].offset_ms = NAN;
+  const FitResult r = fit(form_of({"1", "lights", "lights*pixels"}), rows);
+  EXPECT_EQ(r.rows_used, 46);
+  EXPECT_TRUE(has_note(r, "2 rows with NaN, infinite or negative values dropped")) << r.brief();
+}
+
+// A composed hold-out: each fold refits the base too, and judges the whole frame.
+TEST(CrossValidation, OnBaseJudgesTheComposedFrame) {
+  std::vector<Observation> base, variant;
+  for (int l : {1, 2, 4, 8, 16}) {
+    for (double px : {57600.0, 230400.0}) {
+      Observation b = obs(l, px, 0.5 + 4e-6 * l * px);
+      b.group = "lights=" + std::to_string(l);
+      base.push_back(b);
+      Observation v = b;
+      v.frame_ms = b.frame_ms + 0.2 * l;
+      variant.push_back(v);
+    }
+  }
+  const CvResult cv = cross_validate_on_base(form_of({"1", "lights"}), variant,
+                                             form_of({"1", "lights*pixels"}), base);
+  EXPECT_EQ(cv.folds, 5);
+  EXPECT_EQ(cv.predictions, 10);
+  EXPECT_LT(cv.p95_abs_rel_error, 1e-6);
+  ASSERT_EQ(cv.row_index.size(), 10u);
+  ASSERT_EQ(cv.inside90.size(), 10u);
+  // A base that cannot follow the lights leaves the composed frame wrong, and it shows.
+  const CvResult bad =
+      cross_validate_on_base(form_of({"1", "lights"}), variant, form_of({"1"}), base);
+  EXPECT_GT(bad.median_abs_rel_error, 0.05);
+}
+
 TEST(StudentT, KnownQuantiles) {
   // Two-sided 95%: t(1) = 12.7062, t(10) = 2.2281; 90%: t(5) = 2.0150; large dof -> 1.96.
   EXPECT_NEAR(student_t_quantile(0.95, 1), 12.7062, 1e-4);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -91,6 +92,22 @@ TEST(Models, FileRoundTrip) {
     for (std::size_t k = 0; k < v.fit.theta.size(); ++k) EXPECT_EQ(b.fit.theta[k], v.fit.theta[k]);
     EXPECT_EQ(b.fit.covariance, v.fit.covariance);
     EXPECT_EQ(b.form, v.form);
+    EXPECT_EQ(b.on_base, v.on_base);
+    EXPECT_EQ(b.noise.rows, v.noise.rows);
+    EXPECT_EQ(b.noise.spread_median, v.noise.spread_median);
+    EXPECT_EQ(b.worst, v.worst);
+    EXPECT_EQ(b.cv_lights.coverage90, v.cv_lights.coverage90);
+  }
+  EXPECT_EQ(back.composition, m.composition);
+  EXPECT_EQ(back.composition_evidence, m.composition_evidence);
+  ASSERT_EQ(back.subsystems.size(), m.subsystems.size());
+  for (const auto& [name, a] : m.subsystems) {
+    const SubsystemAccuracy& b = back.subsystems.at(name);
+    EXPECT_EQ(b.variants, a.variants);
+    EXPECT_EQ(b.lights.predictions, a.lights.predictions);
+    EXPECT_EQ(b.lights.median_abs_rel_error, a.lights.median_abs_rel_error);
+    EXPECT_EQ(b.meshes.p95_abs_rel_error, a.meshes.p95_abs_rel_error);
+    EXPECT_EQ(b.lights.clean_predictions, a.lights.clean_predictions);
   }
 }
 
@@ -116,6 +133,42 @@ TEST(Models, NoBaseRowsIsAClearError) {
   auto rows = dataset();
   std::erase_if(rows, [](const auto& r) { return r.configuration.variant == "frame.base"; });
   EXPECT_THROW(fit_models(rows, "synthetic"), std::invalid_argument);
+}
+
+// A variant measured at one configuration only, and one measured faster than the base
+// frame everywhere (a negative increment): both fit, say what they did, and predict a
+// finite, non-negative cost; there is nothing to hold out for the single point.
+TEST(Models, OnePointVariantAndNegativeIncrementsStayFiniteAndNonNegative) {
+  auto rows = dataset();
+  rows.push_back(row("shadows.mccool", 4, 640 * 360, 1628, base_ms(4, 640 * 360, 1628) + 3));
+  for (int lights : {1, 4, 16}) {
+    rows.push_back(
+        row("shadows.depth_fail", lights, 320 * 180, 599, 0.8 * base_ms(lights, 320 * 180, 599)));
+  }
+  const ModelsFile m = fit_models(rows, "synthetic");
+  const VariantModel& one = m.variants.at("shadows.mccool");
+  ASSERT_TRUE(one.fit.usable()) << one.fit.brief();
+  EXPECT_EQ(one.fit.rows_used, 1);
+  EXPECT_FALSE(one.fit.notes.empty());
+  EXPECT_EQ(one.cv_lights.folds, 0);
+  EXPECT_EQ(one.cv_meshes.folds, 0);
+  const VariantModel& neg = m.variants.at("shadows.depth_fail");
+  ASSERT_TRUE(neg.fit.usable()) << neg.fit.brief();
+  for (double t : neg.fit.theta) EXPECT_GE(t, 0);
+  scene::SceneSpec spec;
+  spec.width = 320;
+  spec.height = 180;
+  spec.mesh = "tiger";
+  spec.dynamic_lights = 4;
+  for (const char* v : {"mccool", "depth_fail"}) {
+    spec.effects[scene::Subsystem::kShadows] = {false, v};
+    const FramePrediction p = predict_frame(m, spec);
+    ASSERT_EQ(p.parts.size(), 2u);
+    EXPECT_TRUE(std::isfinite(p.frame_ms) && std::isfinite(p.low_ms) && std::isfinite(p.high_ms));
+    EXPECT_GE(p.parts[1].cost.frame_ms, 0) << v;
+    EXPECT_GE(p.parts[1].cost.low_ms, 0) << v;
+    EXPECT_GE(p.frame_ms, p.parts[0].cost.frame_ms) << v;
+  }
 }
 
 TEST(Plan, PicksWhatFitsAndFindsCapacity) {

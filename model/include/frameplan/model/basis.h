@@ -33,7 +33,11 @@ struct Observation {
   std::array<double, kFeatureCount> features{};
   double frame_ms = 0;  // the measured median
   double sigma_ms = 0;  // its standard error (0: unknown)
-  std::string group;    // for grouped cross-validation, e.g. "lights=8" or "mesh=car"
+  // The part of frame_ms another model already accounts for: under a variant, the base
+  // frame's predicted time. The form fits frame_ms - offset_ms, but each row's error is
+  // weighed relative to the whole frame_ms, the frame time the accuracy targets are about.
+  double offset_ms = 0;
+  std::string group;  // for grouped cross-validation, e.g. "lights=8" or "mesh=car"
 
   double& operator[](Feature f) { return features[static_cast<int>(f)]; }
   double operator[](Feature f) const { return features[static_cast<int>(f)]; }

@@ -1,11 +1,13 @@
 // Fitting a cost model's non-negative coefficients to measurements, with Ceres.
 //
-// fit() minimises sum_i rho(r_i^2) with r_i = (sum_j theta_j b_j(x_i) - y_i) / s_i over
-// theta >= 0, where rho is a robust loss (Huber by default) so a noisy row cannot drag
-// the fit, and s_i = sqrt(sigma_i^2 + (floor * y_i)^2): the row's measured standard
-// error plus a relative floor (2% by default), so the fit minimises relative error, the
-// measure the accuracy targets are stated in. Columns are scaled to unit maximum before
-// solving, so terms ten orders of magnitude apart are handled alike.
+// fit() minimises sum_i rho(r_i^2) with r_i = (o_i + sum_j theta_j b_j(x_i) - y_i) / s_i
+// over theta >= 0, where o_i is the row's offset_ms (the part another model predicts; 0
+// for a model of the whole frame), rho is a robust loss (Huber by default) so a noisy row
+// cannot drag the fit, and s_i = sqrt(sigma_i^2 + (floor * y_i)^2): the row's measured
+// standard error plus a relative floor (2% by default) of the whole frame y_i, so the fit
+// minimises relative error of the frame time, the measure the accuracy targets are stated
+// in. Columns are scaled to unit maximum before solving, so terms ten orders of magnitude
+// apart are handled alike.
 //
 // The fitter says what it did instead of failing quietly: rows with NaN or non-positive
 // times are dropped and counted; basis terms that are zero on every row, or linearly
@@ -66,7 +68,8 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows,
               const FitOptions& options = {});
 
 // The cost at `x` and its prediction interval at `level` (0.90 by default: the level
-// whose coverage the calibration check measures).
+// whose coverage the calibration check measures). The residual scatter is relative to the
+// whole frame, x.offset_ms plus the cost, as in the fit; the cost alone is returned.
 Prediction predict(const FitResult& model, const Observation& x, double level = 0.90);
 
 // The two-sided Student-t quantile: P(|T| <= t) = level for `dof` degrees of freedom.

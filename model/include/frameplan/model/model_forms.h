@@ -12,8 +12,9 @@
 // - shadow volumes (depth_fail, octree_sse with dynamic lights, mccool, thakur,
 //   chan_durand): per light, silhouette extraction and volume extrusion over the mesh's
 //   edges ("lights*polygons") and stencil fill of the volumes, which cover a share of
-//   the screen ("lights*pixels"). octree_sse with static lights keeps its volumes:
-//   only the fill remains per frame.
+//   the screen ("lights*pixels"); "lights" adds a fixed cost per light pass (state
+//   changes, stencil clear, draw calls). octree_sse with static lights keeps its volumes:
+//   silhouettes are redone for dynamic lights only ("dynamic_lights*polygons").
 // - shadow_map: per light, six cube faces drawing the casters ("lights*polygons") and a
 //   fixed number of map texels to clear and fill ("lights"), plus the lookups in the lit
 //   pass ("lights*pixels").

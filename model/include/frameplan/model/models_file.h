@@ -1,11 +1,20 @@
 // A models file: one fitted cost model per variant, with where its data came from and how
 // well it predicts configurations it did not see (MODELS.json, `frameplan fit`).
 //
-// fit_models() turns the performance database's summaries into models: rows of each
-// variant become observations of its increment over the base frame measured on the same
-// machine with the same features (frame.base), the candidate forms of model_forms.h are
-// compared by cross-validation holding out whole light counts and, separately, whole
-// meshes, and the winner is fitted on every row.
+// fit_models() turns the performance database's summaries into models. The base frame
+// (frame.base) is fitted first. Every other variant's row is a whole frame (base + the
+// variant); its model is the increment over the fitted base, fitted with the base's
+// prediction as each row's offset so its errors are weighed against the whole measured
+// frame. Candidate forms (model_forms.h) are compared by cross-validation holding out
+// whole light counts and, separately, whole meshes; a variant's folds refit the base
+// without the held-out group too, so the held-out errors are those of the composed frame
+// (base + increment), the figure the accuracy targets are stated for. The winner is the
+// form with the smallest distance to the targets (max of median / 5% and p95 / 15%,
+// averaged over the two hold-outs), fitted on every row.
+//
+// Beside each model: the noise floor of its own rows (a model cannot predict a row more
+// closely than the row repeats), and, per subsystem, the held-out errors pooled over its
+// variants.
 #pragma once
 
 #include <map>
@@ -18,6 +27,32 @@
 
 namespace frameplan::model {
 
+// How closely the rows themselves repeat.
+struct NoiseFloor {
+  int rows = 0;
+  int noisy_rows = 0;         // flagged by the sweep: 95% interval of the median wider than 5%
+  double spread_median = 0;   // median over rows of MAD / median (frame-to-frame spread)
+  double ci_half_median = 0;  // median over rows of the median's 95% half-width / median
+  // Pairs of rows that measure the same work twice: frame.base with static and with
+  // dynamic lights at equal features (the base frame draws both kinds alike). The
+  // per-row repeatability is |a - b| / mean(a, b) / sqrt(2).
+  int twin_pairs = 0;
+  double twin_median = 0;
+  double twin_p95 = 0;
+};
+
+// Held-out accuracy pooled over several models' rows (a subsystem's variants).
+struct HeldOut {
+  int predictions = 0;
+  double median_abs_rel_error = 0;
+  double p95_abs_rel_error = 0;
+  double coverage90 = 0;
+  // The same over the rows the sweep did not flag noisy: how much the flagged rows cost.
+  int clean_predictions = 0;
+  double clean_median_abs_rel_error = 0;
+  double clean_p95_abs_rel_error = 0;
+};
+
 struct VariantModel {
   std::string variant;
   std::string form;  // the chosen candidate's name
@@ -26,6 +61,18 @@ struct VariantModel {
   CvResult cv_lights;  // held out by light count
   CvResult cv_meshes;  // held out by mesh
   int candidates = 0;
+  // true: the model is an increment over frame.base and cv_* are errors of the composed
+  // frame (base + increment); false: a whole-frame model (frame.base itself).
+  bool on_base = false;
+  NoiseFloor noise;
+  std::vector<std::string> worst;  // the worst held-out rows, described, worst first
+};
+
+struct SubsystemAccuracy {
+  std::string subsystem;  // "frame" (the base frame), "shadows", ...
+  std::vector<std::string> variants;
+  HeldOut lights, meshes;
+  NoiseFloor noise;  // over the subsystem's rows (twins: frame only)
 };
 
 struct ModelsFile {
@@ -36,6 +83,10 @@ struct ModelsFile {
   std::string created_at;
   std::string git_revision;
   std::map<std::string, VariantModel> variants;  // by "subsystem.variant" and "frame.base"
+  std::map<std::string, SubsystemAccuracy> subsystems;
+  // How a frame's parts combine on this machine (composition.h) and the evidence.
+  std::string composition = "sum";
+  std::string composition_evidence;
 };
 
 // Uses summaries with metric "frame_ms". Throws std::invalid_argument when the rows hold

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Re-measures the reference dataset on this machine (issue 7) and refits the shipped models
+# (issue 8): every sweep in data/sweeps/ that the reference is made of, into one database,
+# exported as CSV summaries under data/perf/<machine-id>/. Run it on a quiet machine: the
+# summaries record their spread, and noisy ones are flagged, not hidden.
+#   scripts/measure_reference.sh [build-dir]     (default build/release; about 10 minutes)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+fp="${1:-build/release}/cli/frameplan"
+db="$(mktemp -d)/reference.sqlite"
+for sweep in reference groupings physics particles; do
+  OMP_WAIT_POLICY=passive "$fp" bench --sweep "data/sweeps/$sweep.json" --db "$db" || status=$?
+  # Exit 1 means some configurations were refused (a variant this build cannot run, named
+  # on stderr); anything else is an error.
+  if [[ "${status:-0}" != 0 && "${status:-0}" != 1 ]]; then exit "$status"; fi
+  unset status
+done
+machine="$("$fp" db info "$db" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["machines"][0])')"
+mkdir -p "data/perf/$machine"
+"$fp" db export "$db" --csv "data/perf/$machine/reference.csv"
+"$fp" fit --db "$db" --out "data/models/$machine.json"
+echo "data/perf/$machine/reference.csv and data/models/$machine.json written from $db"

@@ -1,0 +1,125 @@
+// The committed reference dataset (data/perf/4abc298f86b6d577/reference.csv) and the
+// models file fitted from it (data/models/4abc298f86b6d577.json): the file is the fit of
+// the data, frames on this machine are the sum of their parts, and the held-out errors
+// and noise floor the file reports are the ones the data give.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "frameplan/measure/perf_db.h"
+#include "frameplan/model/composition.h"
+#include "frameplan/model/models_file.h"
+#include "frameplan/scene/scene_json.h"
+
+namespace frameplan::model {
+namespace {
+
+const std::string kData = std::string(FRAMEPLAN_SOURCE_DIR) + "/data";
+const std::string kCsv = kData + "/perf/4abc298f86b6d577/reference.csv";
+const std::string kModels = kData + "/models/4abc298f86b6d577.json";
+
+const std::vector<measure::FlatSummary>& reference_rows() {
+  static const std::vector<measure::FlatSummary> rows = [] {
+    const std::string db_path = (std::filesystem::temp_directory_path() /
+                                 ("frameplan_reference_" + std::to_string(::getpid()) + ".sqlite"))
+                                    .string();
+    std::vector<measure::FlatSummary> out;
+    {
+      measure::PerfDb db = measure::PerfDb::open(db_path, measure::PerfDb::Mode::kCreate);
+      db.import_csv(kCsv);
+      out = db.summaries();
+    }
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db_path + suffix);
+    return out;
+  }();
+  return rows;
+}
+
+double median_of(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+
+TEST(ReferenceDataset, CommittedModelsFileIsTheFitOfTheCommittedDataset) {
+  const ModelsFile fitted = fit_models(reference_rows(), "reference.csv");
+  const ModelsFile committed = read_models_file(kModels);
+  EXPECT_EQ(committed.machine_key, fitted.machine_key);
+  ASSERT_EQ(committed.variants.size(), fitted.variants.size());
+  for (const auto& [name, m] : fitted.variants) {
+    ASSERT_EQ(committed.variants.count(name), 1u) << name;
+    const VariantModel& c = committed.variants.at(name);
+    EXPECT_EQ(c.form, m.form) << name;
+    ASSERT_EQ(c.fit.terms.size(), m.fit.terms.size()) << name;
+    for (std::size_t k = 0; k < m.fit.terms.size(); ++k) {
+      EXPECT_EQ(c.fit.terms[k].name, m.fit.terms[k].name) << name;
+      // Relative 1e-6: the JSON keeps 17 digits; the solver's last bits may differ.
+      EXPECT_NEAR(c.fit.theta[k], m.fit.theta[k], 1e-6 * m.fit.theta[k] + 1e-15) << name;
+    }
+    EXPECT_NEAR(c.cv_lights.median_abs_rel_error, m.cv_lights.median_abs_rel_error, 1e-6);
+    EXPECT_NEAR(c.cv_meshes.p95_abs_rel_error, m.cv_meshes.p95_abs_rel_error, 1e-6);
+  }
+  EXPECT_EQ(committed.subsystems.count("frame"), 1u);
+  EXPECT_EQ(committed.subsystems.count("shadows"), 1u);
+}
+
+// Every shadow row is a whole frame (base + shadows). On llvmpipe the "GPU" runs on the
+// two CPU cores, so nothing overlaps: the frame is the sum of the base and the shadow
+// increment. The alternative, the two overlapping (frame = the larger part), is far off.
+TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
+  const ModelsFile models = read_models_file(kModels);
+  EXPECT_EQ(models.composition, "sum");
+  std::vector<double> sum_errors, max_errors;
+  for (const measure::FlatSummary& r : reference_rows()) {
+    if (r.summary.metric != "frame_ms" || r.configuration.variant == "frame.base") continue;
+    const auto features = nlohmann::json::parse(r.configuration.features_json);
+    const scene::SceneSpec spec = scene::parse_scene(features.at("spec").dump(), "row");
+    ASSERT_TRUE(spec.calls_for(scene::Subsystem::kShadows)) << r.configuration.config_key;
+    const FramePrediction sum = predict_frame(models, spec, {}, Composition::kSum);
+    const FramePrediction pipelined = predict_frame(models, spec, {}, Composition::kPipelined);
+    ASSERT_EQ(sum.parts.size(), 2u);
+    ASSERT_TRUE(sum.unmodelled.empty());
+    // Every part here is GPU-side: the pipelined maximum of CPU and GPU sums is the sum.
+    EXPECT_NEAR(pipelined.frame_ms, sum.frame_ms, 1e-9 * sum.frame_ms);
+    const double measured = r.summary.stats.median;
+    const double overlap = std::max(sum.parts[0].cost.frame_ms, sum.parts[1].cost.frame_ms);
+    sum_errors.push_back(std::fabs(sum.frame_ms - measured) / measured);
+    max_errors.push_back(std::fabs(overlap - measured) / measured);
+  }
+  ASSERT_EQ(sum_errors.size(), 180u);
+  std::printf("composed in-sample over %zu full frames: sum median %.1f%%, overlap median %.1f%%\n",
+              sum_errors.size(), 100 * median_of(sum_errors), 100 * median_of(max_errors));
+  // In-sample (the held-out figures are in the file): the target for composed frames is
+  // 8% median; overlapping parts would miss by a quarter or more.
+  EXPECT_LE(median_of(sum_errors), 0.08);
+  EXPECT_GE(median_of(max_errors), 0.25);
+}
+
+TEST(ReferenceDataset, NoiseFloorAndHeldOutErrorsAreStored) {
+  const ModelsFile m = read_models_file(kModels);
+  const VariantModel& base = m.variants.at("frame.base");
+  // 30 configurations measured with static and with dynamic lights: the same base work.
+  EXPECT_EQ(base.noise.twin_pairs, 30);
+  EXPECT_GT(base.noise.twin_median, 0);
+  EXPECT_LT(base.noise.twin_median, base.noise.twin_p95);
+  EXPECT_EQ(base.noise.rows, 60);
+  for (const auto& [name, v] : m.variants) {
+    EXPECT_EQ(v.cv_lights.folds, 5) << name;  // 1, 2, 4, 8, 16 lights
+    EXPECT_EQ(v.cv_meshes.folds, 3) << name;  // tiger, car, battleship
+    EXPECT_EQ(v.on_base, name != "frame.base") << name;
+    for (const CvResult* cv : {&v.cv_lights, &v.cv_meshes}) {
+      EXPECT_EQ(cv->predictions, v.noise.rows) << name;
+      EXPECT_GE(cv->coverage90, 0) << name;
+      EXPECT_LE(cv->coverage90, 1) << name;
+      EXPECT_LE(cv->median_abs_rel_error, cv->p95_abs_rel_error) << name;
+    }
+    EXPECT_FALSE(v.worst.empty()) << name;
+  }
+  const SubsystemAccuracy& shadows = m.subsystems.at("shadows");
+  EXPECT_EQ(shadows.variants.size(), 5u);
+  EXPECT_EQ(shadows.lights.predictions, 180);
+  EXPECT_EQ(shadows.meshes.predictions, 180);
+}
+
+}  // namespace
+}  // namespace frameplan::model
