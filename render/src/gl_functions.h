@@ -108,7 +108,16 @@ namespace frameplan::render::gl {
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                                 \
   X(PFNGLGETTEXIMAGEPROC, GetTexImage)                                     \
   X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                       \
-  X(PFNGLTEXSUBIMAGE2DPROC, TexSubImage2D)
+  X(PFNGLTEXSUBIMAGE2DPROC, TexSubImage2D)                                 \
+  /* Compute shaders and storage buffers (GPU particles and physics). */   \
+  X(PFNGLDISPATCHCOMPUTEPROC, DispatchCompute)                             \
+  X(PFNGLMEMORYBARRIERPROC, MemoryBarrier)                                 \
+  X(PFNGLGETBUFFERSUBDATAPROC, GetBufferSubData)                           \
+  X(PFNGLCOPYBUFFERSUBDATAPROC, CopyBufferSubData)                         \
+  X(PFNGLCLEARBUFFERDATAPROC, ClearBufferData)                             \
+  X(PFNGLUNIFORM1UIPROC, Uniform1ui)                                       \
+  X(PFNGLUNIFORM3FPROC, Uniform3f)                                         \
+  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)
 
 struct Functions {
 #define FRAMEPLAN_GL_DECLARE(type, name) type name = nullptr;

@@ -27,7 +27,9 @@ void check_time(double dt, double duration, const char* who) {
   if (!out.str().empty()) throw std::invalid_argument(std::string(who) + ": " + out.str());
 }
 
-particles::EmitterSettings default_fountain() {
+}  // namespace
+
+particles::EmitterSettings default_accuracy_fountain() {
   particles::EmitterSettings e;
   e.name = "accuracy_fountain";
   e.position_m = {0, -40, 0};
@@ -45,8 +47,6 @@ particles::EmitterSettings default_fountain() {
   e.max_particles = 9000;
   return e;
 }
-
-}  // namespace
 
 void PhysicsAccuracyOptions::check() const {
   scene.check();
@@ -110,7 +110,7 @@ std::vector<AccuracyRow> physics_accuracy(const PhysicsAccuracyOptions& o) {
 std::vector<AccuracyRow> particles_accuracy(const ParticleAccuracyOptions& o) {
   o.check();
   using particles::ParticleLevel;
-  const particles::EmitterSettings e = o.use_default_emitter ? default_fountain() : o.emitter;
+  const particles::EmitterSettings e = o.use_default_emitter ? default_accuracy_fountain() : o.emitter;
   const std::uint64_t steps = steps_for(o.duration_s, o.dt_s);
   constexpr int kGrid = 8;
 

@@ -29,12 +29,12 @@ int thread_count(int threads) {
 
 ParticleSystem::ParticleSystem(const ParticleSettings& settings) : settings_(settings) { settings.check(); }
 
-std::size_t ParticleSystem::add_emitter(const EmitterSettings& e) {
+ParticlePool make_pool(ParticleLevel level, const EmitterSettings& e) {
   const std::string problems = e.validate();
   if (!problems.empty()) throw std::invalid_argument("particle emitter '" + e.name + "': " + problems);
   ParticlePool pool;
   pool.emitter = e;
-  pool.scale = quality_scale(settings_.level, e.alpha);
+  pool.scale = quality_scale(level, e.alpha);
   pool.rate_per_s = e.rate_per_s * pool.scale.count;
   pool.burst = static_cast<int>(std::lround(e.burst * pool.scale.count));
   if (e.burst > 0) pool.burst = std::max(pool.burst, 1);
@@ -42,9 +42,35 @@ std::size_t ParticleSystem::add_emitter(const EmitterSettings& e) {
   if (e.max_particles > 0) pool.max_particles = std::max<std::size_t>(pool.max_particles, 1);
   pool.size_m = static_cast<float>(e.size_m * pool.scale.size);
   pool.alpha = static_cast<float>(e.alpha * pool.scale.alpha);
-  pools_.push_back(std::move(pool));
+  return pool;
+}
+
+SpawnSample sample_spawn(const EmitterSettings& e, const Vec3& origin, SplitMix64& rng) {
+  const Vec3& h = e.spawn_half_extents_m;
+  const Vec3 pos = origin + Vec3{rng.uniform(-h.x, h.x), rng.uniform(-h.y, h.y), rng.uniform(-h.z, h.z)};
+  Vec3 vel = e.velocity.mean_mps;
+  if (e.velocity.kind == VelocityKind::kBox) {
+    const Vec3& s = e.velocity.spread_mps;
+    vel += Vec3{rng.uniform(-s.x, s.x), rng.uniform(-s.y, s.y), rng.uniform(-s.z, s.z)};
+  } else {
+    // Uniform direction on the sphere (Archimedes: z uniform, azimuth uniform).
+    const double z = rng.uniform(-1.0, 1.0), phi = rng.uniform(0.0, 6.283185307179586);
+    const double rxy = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double speed = rng.uniform(e.velocity.speed_min_mps, e.velocity.speed_max_mps);
+    vel += Vec3{rxy * std::cos(phi), rxy * std::sin(phi), z} * speed;
+  }
+  const double ttl = rng.uniform(e.time_to_live_min_s, e.time_to_live_max_s);
+  return {pos, vel, ttl};
+}
+
+std::uint64_t emitter_seed(std::uint64_t seed, std::size_t index) {
+  return seed * 0x100000001B3ull + index + 1;
+}
+
+std::size_t ParticleSystem::add_emitter(const EmitterSettings& e) {
+  pools_.push_back(make_pool(settings_.level, e));
   emission_carry_.push_back(0.0);
-  rngs_.emplace_back(settings_.seed * 0x100000001B3ull + pools_.size());
+  rngs_.emplace_back(emitter_seed(settings_.seed, pools_.size() - 1));
   return pools_.size() - 1;
 }
 
@@ -64,20 +90,10 @@ void ParticleSystem::spawn(std::size_t k, double dt) {
   for (auto* a : {&p.px, &p.py, &p.pz, &p.vx, &p.vy, &p.vz, &p.age, &p.ttl}) a->resize(old + n);
   p.id.resize(old + n);
   for (std::size_t i = old; i < old + n; ++i) {
-    const Vec3& h = e.spawn_half_extents_m;
-    const Vec3 pos = origin + Vec3{rng.uniform(-h.x, h.x), rng.uniform(-h.y, h.y), rng.uniform(-h.z, h.z)};
-    Vec3 vel = e.velocity.mean_mps;
-    if (e.velocity.kind == VelocityKind::kBox) {
-      const Vec3& s = e.velocity.spread_mps;
-      vel += Vec3{rng.uniform(-s.x, s.x), rng.uniform(-s.y, s.y), rng.uniform(-s.z, s.z)};
-    } else {
-      // Uniform direction on the sphere (Archimedes: z uniform, azimuth uniform).
-      const double z = rng.uniform(-1.0, 1.0), phi = rng.uniform(0.0, 6.283185307179586);
-      const double rxy = std::sqrt(std::max(0.0, 1.0 - z * z));
-      const double speed = rng.uniform(e.velocity.speed_min_mps, e.velocity.speed_max_mps);
-      vel += Vec3{rxy * std::cos(phi), rxy * std::sin(phi), z} * speed;
-    }
-    const double ttl = rng.uniform(e.time_to_live_min_s, e.time_to_live_max_s);
+    const SpawnSample sample = sample_spawn(e, origin, rng);
+    const Vec3& pos = sample.position_m;
+    const Vec3& vel = sample.velocity_mps;
+    const double ttl = sample.ttl_s;
     p.px[i] = static_cast<float>(pos.x); p.py[i] = static_cast<float>(pos.y); p.pz[i] = static_cast<float>(pos.z);
     p.vx[i] = static_cast<float>(vel.x); p.vy[i] = static_cast<float>(vel.y); p.vz[i] = static_cast<float>(vel.z);
     p.age[i] = 0.0f;

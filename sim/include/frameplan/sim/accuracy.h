@@ -54,6 +54,10 @@ struct ParticleAccuracyOptions {
   void check() const;  // throws std::invalid_argument
 };
 
+// The default emitter of ParticleAccuracyOptions (a 6000-particle fountain); the GPU rows
+// (render/gpu_accuracy.h) use it too.
+particles::EmitterSettings default_accuracy_fountain();
+
 // Rows for off, low, high, very_high.
 std::vector<AccuracyRow> physics_accuracy(const PhysicsAccuracyOptions& options);
 // Rows for low, medium, high, very_high.

@@ -46,6 +46,23 @@ struct SpawnRecord {
   double ttl_s;
 };
 
+// The pool an emitter gets at `level` (scaled rate, burst, cap, size, alpha; no particles).
+// Throws std::invalid_argument when emitter.validate() fails. Shared with the GPU path.
+ParticlePool make_pool(ParticleLevel level, const EmitterSettings& emitter);
+
+// One new particle's initial state drawn from `rng` (spawn region around `origin`, the
+// emitter's velocity distribution, time to live): the CPU and GPU paths draw the same
+// sequence, so the same seed gives the same particles on both.
+struct SpawnSample {
+  Vec3 position_m;
+  Vec3 velocity_mps;
+  double ttl_s;
+};
+SpawnSample sample_spawn(const EmitterSettings& emitter, const Vec3& origin, SplitMix64& rng);
+
+// The RNG seed of emitter `index` (0-based) of a system seeded with `seed`.
+std::uint64_t emitter_seed(std::uint64_t seed, std::size_t index);
+
 struct ParticleCounters {
   std::uint64_t steps = 0;
   std::uint64_t spawned = 0;
