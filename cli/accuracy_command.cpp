@@ -1,11 +1,15 @@
-// frameplan accuracy --scene S [--subsystem shadows|physics|particles] [--variants a,b,...]
+// frameplan accuracy --scene S [--subsystem shadows|shading|illumination|reflection|post|
+//                                physics|particles] [--variants a,b,...]
 // [--frame N]
 //                    [--frames N] [--resolution WxH] [--platform osmesa|egl] [--json]
 // Per shadow algorithm: the share of pixels whose lit/shadowed state differs from the CPU
 // ray-cast reference (render/shadows/accuracy.h), the worst light's share and the frame
 // time, so accuracy can be plotted against time (CLAIMS.md SH, C3-C6). --subsystem physics
-// or particles hands over to cli/accuracy_sim.h.
+// or particles hands over to cli/accuracy_sim.h. --subsystem shading, illumination,
+// reflection or post: per quality grouping, PSNR and SSIM against the subsystem's highest
+// grouping beside the median frame time (render/shading/grouping_accuracy.h; issue 6).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -19,6 +23,7 @@
 #include "accuracy_sim.h"
 #include "command.h"
 #include "frameplan/render/platform.h"
+#include "frameplan/render/shading/grouping_accuracy.h"
 #include "frameplan/render/shadows/accuracy.h"
 #include "frameplan/render/shadows/factory.h"
 #include "frameplan/scene/scene_json.h"
@@ -37,17 +42,7 @@ struct AccuracyCommandOptions {
   bool json = false;
 };
 
-int run_accuracy(const AccuracyCommandOptions& opt) {
-  // Physics and particles are measured by their own half (cli/accuracy_sim.h).
-  if (opt.subsystem == "physics" || opt.subsystem == "particles") {
-    return run_sim_accuracy(opt.subsystem, opt.json);
-  }
-  if (opt.subsystem != "shadows") {
-    throw std::invalid_argument("--subsystem " + opt.subsystem +
-                                ": expected shadows, physics or particles");
-  }
-  if (opt.scene.empty()) throw std::invalid_argument("--subsystem shadows needs --scene");
-  scene::SceneSpec spec = scene::load_scene_file(opt.scene);
+void apply_resolution(const AccuracyCommandOptions& opt, scene::SceneSpec& spec) {
   if (!opt.resolution.empty()) {
     int w = 0, h = 0;
     char x = 0, rest = 0;
@@ -60,6 +55,81 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
     spec.width = w;
     spec.height = h;
   }
+}
+
+// The quality groupings: PSNR and SSIM against the highest grouping, and frame time.
+int run_grouping_accuracy(const AccuracyCommandOptions& opt, scene::Subsystem subsystem) {
+  if (opt.scene.empty()) throw std::invalid_argument("--subsystem " + opt.subsystem + " needs --scene");
+  scene::SceneSpec spec = scene::load_scene_file(opt.scene);
+  apply_resolution(opt, spec);
+  render::GroupingAccuracyOptions options;
+  options.platform = *render::parse_platform(opt.platform);
+  options.frame = opt.frame;
+  options.timed_frames = std::max(opt.frames, 1);
+  const std::vector<render::GroupingAccuracy> results =
+      render::measure_grouping_accuracy(spec, subsystem, opt.variants, options);
+  const std::string reference = std::string(scene::levels(subsystem).back());
+  if (opt.json) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const render::GroupingAccuracy& a : results) {
+      rows.push_back({{"variant", opt.subsystem + "." + a.variant},
+                      {"reference", a.reference},
+                      // JSON has no infinity: identical images (the reference) give null.
+                      {"psnr_db", std::isfinite(a.psnr_db) ? nlohmann::json(a.psnr_db)
+                                                           : nlohmann::json(nullptr)},
+                      {"ssim", a.ssim},
+                      {"frame_ms", a.frame_ms.median},
+                      {"frame_ms_mad", a.frame_ms.mad},
+                      {"fps", a.fps}});
+    }
+    const nlohmann::json out = {{"scene", opt.scene},
+                                {"subsystem", opt.subsystem},
+                                {"platform", opt.platform},
+                                {"resolution", {spec.width, spec.height}},
+                                {"lights", spec.lights()},
+                                {"frame", opt.frame},
+                                {"timed_frames", options.timed_frames},
+                                {"reference", opt.subsystem + "." + reference},
+                                {"groupings", rows}};
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << opt.scene << ": " << spec.width << "x" << spec.height << ", " << spec.lights()
+            << " light(s), frame " << opt.frame << ", " << opt.platform << "; " << opt.subsystem
+            << " groupings against " << opt.subsystem << "." << reference << "\n";
+  std::cout << "  grouping       PSNR dB     SSIM   frame ms      FPS\n";
+  for (const render::GroupingAccuracy& a : results) {
+    char line[160];
+    char psnr_text[32];
+    if (std::isfinite(a.psnr_db)) {
+      std::snprintf(psnr_text, sizeof psnr_text, "%8.2f", a.psnr_db);
+    } else {
+      std::snprintf(psnr_text, sizeof psnr_text, "%8s", "inf");
+    }
+    std::snprintf(line, sizeof line, "  %-12s %s  %7.4f  %9.3f  %7.1f\n", a.variant.c_str(), psnr_text,
+                  a.ssim, a.frame_ms.median, a.fps);
+    std::cout << line;
+  }
+  return kExitOk;
+}
+
+int run_accuracy(const AccuracyCommandOptions& opt) {
+  // Physics and particles are measured by their own half (cli/accuracy_sim.h).
+  if (opt.subsystem == "physics" || opt.subsystem == "particles") {
+    return run_sim_accuracy(opt.subsystem, opt.json);
+  }
+  if (opt.subsystem == "shading" || opt.subsystem == "illumination" ||
+      opt.subsystem == "reflection" || opt.subsystem == "post") {
+    return run_grouping_accuracy(opt, *scene::parse_subsystem(opt.subsystem));
+  }
+  if (opt.subsystem != "shadows") {
+    throw std::invalid_argument("--subsystem " + opt.subsystem +
+                                ": expected shadows, shading, illumination, reflection, post, "
+                                "physics or particles");
+  }
+  if (opt.scene.empty()) throw std::invalid_argument("--subsystem shadows needs --scene");
+  scene::SceneSpec spec = scene::load_scene_file(opt.scene);
+  apply_resolution(opt, spec);
   std::vector<std::string> variants = opt.variants;
   if (variants.empty()) {
     for (std::string_view v : render::implemented_shadow_variants()) variants.emplace_back(v);
@@ -123,15 +193,19 @@ void add_accuracy_command(CLI::App& app, Action& action) {
   auto opt = std::make_shared<AccuracyCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "accuracy",
-      "Measure each shadow algorithm against a CPU ray-cast reference: share of pixels "
-      "misclassified (lit vs shadowed) and frame time");
+      "Measure each shadow algorithm against a CPU ray-cast reference (share of pixels "
+      "misclassified, lit vs shadowed), each quality grouping against its subsystem's highest "
+      "(PSNR, SSIM), or the physics and particle levels, beside the frame time");
   cmd->add_option("--scene", opt->scene,
                   "Scene spec JSON file (shadows; physics and particles use their reference "
                   "scenes, sim/accuracy.h)");
   cmd->add_option("--subsystem", opt->subsystem,
-                  "Subsystem to measure: shadows (default), physics or particles");
+                  "Subsystem to measure: shadows (default), shading, illumination, reflection, "
+                  "post (quality groupings: PSNR and SSIM against the highest), physics or "
+                  "particles");
   cmd->add_option("--variants", opt->variants,
-                  "Shadow variants, comma separated (default: every one this build renders)")
+                  "Variants, comma separated (default: every shadow algorithm this build "
+                  "renders, or every grouping of the subsystem)")
       ->delimiter(',');
   cmd->add_option("--resolution", opt->resolution, "Override the spec's resolution, WxH");
   cmd->add_option("--frame", opt->frame, "Frame measured (default 2)")

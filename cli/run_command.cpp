@@ -47,6 +47,19 @@ nlohmann::json counters_json(const render::FrameCounters& c) {
           {"shadow_draw_calls", c.shadow_draw_calls}};
 }
 
+nlohmann::json groupings_json(const render::GroupingCounters& g) {
+  return {{"programs", g.programs},
+          {"textures", g.textures},
+          {"cube_maps_allocated", g.cube_maps_allocated},
+          {"post_targets_allocated", g.post_targets_allocated},
+          {"hdr_targets_allocated", g.hdr_targets_allocated},
+          {"render_target_bytes", g.render_target_bytes},
+          {"passes", g.passes},
+          {"lights_shaded", g.lights_shaded},
+          {"cube_faces_rendered_gpu", g.cube_faces_rendered_gpu},
+          {"cube_faces_uploaded", g.cube_faces_uploaded}};
+}
+
 // Writes beside the target and renames, so a failed write leaves nothing half-written.
 void write_png_atomically(const render::Image& image, const std::string& path) {
   const std::string partial = path + ".partial";
@@ -102,8 +115,11 @@ int run_render(const RunCommandOptions& opt) {
         {"passes",
          {{"ambient_ms", statistic_json(s.ambient_ms)},
           {"shadow_ms", statistic_json(s.shadow_ms)},
-          {"lighting_ms", statistic_json(s.lighting_ms)}}},
+          {"lighting_ms", statistic_json(s.lighting_ms)},
+          {"reflection_ms", statistic_json(s.reflection_ms)},
+          {"post_ms", statistic_json(s.post_ms)}}},
         {"counters", counters_json(s.counters)},
+        {"groupings", groupings_json(s.groupings)},
         {"frame_times_ms", s.frame_times_ms},
         {"png", opt.png.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt.png)}};
     std::cout << out.dump(2) << "\n";
@@ -124,12 +140,25 @@ int run_render(const RunCommandOptions& opt) {
               << "\n"
               << "  lighting   median " << ms(s.lighting_ms.median) << ", MAD "
               << ms(s.lighting_ms.mad) << "\n";
+    if (s.reflection_ms.median > 0) {
+      std::cout << "  reflection median " << ms(s.reflection_ms.median) << ", MAD " << ms(s.reflection_ms.mad) << "\n";
+    }
+    if (s.post_ms.median > 0) {
+      std::cout << "  post       median " << ms(s.post_ms.median) << ", MAD " << ms(s.post_ms.mad) << "\n";
+    }
   }
   const render::FrameCounters& c = s.counters;
   std::cout << "  counters   " << c.draw_calls << " draw calls, " << c.triangles << " triangles, "
             << c.fragments << " fragments (" << c.fragments_ambient << " ambient, "
             << c.fragments_lighting << " lighting)\n";
   if (!s.shadow_note.empty()) std::cout << "  shadows    " << s.shadow_note << "\n";
+  const render::GroupingCounters& g = s.groupings;
+  if (g.programs > 0 || g.passes > 0) {
+    std::cout << "  groupings  " << g.passes << " passes, " << g.lights_shaded << " lights shaded, "
+              << g.cube_maps_allocated << " cube maps (" << g.cube_faces_rendered_gpu << " faces on the GPU, "
+              << g.cube_faces_uploaded << " from the CPU), " << g.post_targets_allocated << " post targets, "
+              << g.render_target_bytes / 1024 << " KiB of targets\n";
+  }
   if (c.silhouette_edges > 0 || c.shadow_volume_triangles > 0 || c.shadow_draw_calls > 0) {
     std::cout << "  shadow     " << c.shadow_draw_calls << " draw calls, " << c.silhouette_edges
               << " silhouette edges, " << c.shadow_volume_triangles << " volume triangles\n";

@@ -9,11 +9,13 @@ add_library(frameplan_render
   src/edge_adjacency.cpp
   src/gl_functions.cpp
   src/image.cpp
+  src/image_metrics.cpp
   src/mesh_builtin.cpp
   src/obj_loader.cpp
   src/platform.cpp
   src/platform_egl.cpp
   src/platform_osmesa.cpp
+  src/reflection/cpu_cube_renderer.cpp
   src/renderer.cpp
   src/run.cpp
   src/scene_script.cpp
@@ -32,10 +34,21 @@ add_library(frameplan_render
   src/shadows/shadow_map.cpp
   src/shadows/shadow_volume.cpp
   src/shadows/silhouette.cpp
-  src/shadows/thakur.cpp)
+  src/shadows/thakur.cpp
+  # Quality groupings (issue 6; CLAIMS.md SQ, LI, RR, PP).
+  src/lighting/illumination.cpp
+  src/post/post_chain.cpp
+  src/post/ssao.cpp
+  src/reflection/reflection_stage.cpp
+  src/shading/grouping_accuracy.cpp
+  src/shading/grouping_plan.cpp
+  src/shading/shading_stage.cpp)
 target_include_directories(frameplan_render
   PUBLIC include
   PRIVATE src)
 target_link_libraries(frameplan_render
   PUBLIC frameplan_scene glm::glm
   PRIVATE PkgConfig::OSMESA PkgConfig::EGL frameplan_options)
+
+# GPU particles and physics (issue 5): compute shaders beside the CPU paths of frameplan_sim.
+include("${CMAKE_CURRENT_SOURCE_DIR}/gpu_sim.cmake")

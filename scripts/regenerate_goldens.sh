@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Rewrites the renderer's golden images, data/golden/render/<name>.png, and the shadow
 # algorithms' ones, data/golden/shadows/<variant>.png (tests/render/shadows_render_test.cpp),
+# the quality groupings' ones, data/golden/groupings/<subsystem>_<variant>.png
+# (tests/render/groupings_golden_test.cpp),
 # from the current
 # renderer, ON PURPOSE: the golden tests (tests/render/golden_test.cpp) only compare and
 # never write. Each image is frame 2 (--warmup 2 --frames 1) of <name>.scene.json on
@@ -16,7 +18,8 @@ if [[ ! -x "$fp" ]]; then
        "or set FRAMEPLAN_BIN" >&2
   exit 2
 fi
-for scene in data/golden/render/*.scene.json data/golden/shadows/*.scene.json; do
+for scene in data/golden/render/*.scene.json data/golden/shadows/*.scene.json \
+             data/golden/groupings/*.scene.json; do
   png=${scene%.scene.json}.png
   "$fp" run --scene "$scene" --warmup 2 --frames 1 --platform osmesa --png "$png" >/dev/null
   echo "wrote $png"

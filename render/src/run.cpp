@@ -75,7 +75,9 @@ RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
 
   FrameStats stats;
   for (int i = 0; i < options.warmup; ++i) renderer.render_frame(i, stats);
-  std::vector<double> ambient, shadow, lighting;
+  std::vector<double> ambient, shadow, lighting, reflection, post;
+  reflection.reserve(static_cast<std::size_t>(options.frames));
+  post.reserve(static_cast<std::size_t>(options.frames));
   summary.frame_times_ms.reserve(static_cast<std::size_t>(options.frames));
   ambient.reserve(static_cast<std::size_t>(options.frames));
   shadow.reserve(static_cast<std::size_t>(options.frames));
@@ -86,13 +88,18 @@ RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
     ambient.push_back(stats.ambient_ms);
     shadow.push_back(stats.shadow_ms);
     lighting.push_back(stats.lighting_ms);
+    reflection.push_back(stats.reflection_ms);
+    post.push_back(stats.post_ms);
   }
   summary.frame_ms = median_and_mad(summary.frame_times_ms);
   summary.ambient_ms = median_and_mad(ambient);
   summary.shadow_ms = median_and_mad(shadow);
   summary.lighting_ms = median_and_mad(lighting);
+  summary.reflection_ms = median_and_mad(reflection);
+  summary.post_ms = median_and_mad(post);
   summary.fps = summary.frame_ms.median > 0 ? 1000.0 / summary.frame_ms.median : 0.0;
   summary.counters = stats.counters;
+  summary.groupings = stats.groupings;
   if (options.keep_image) summary.image = renderer.read_image();
   return summary;
 }

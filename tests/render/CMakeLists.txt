@@ -1,6 +1,12 @@
 # frameplan_render_tests: real GL contexts (OSMesa and EGL on llvmpipe), no mocks.
 add_executable(frameplan_render_tests
+  cpu_cube_renderer_test.cpp
+  image_metrics_test.cpp
   golden_test.cpp
+  groupings_accuracy_test.cpp
+  groupings_counters_test.cpp
+  groupings_golden_test.cpp
+  groupings_hard_cases_test.cpp
   mesh_test.cpp
   platform_test.cpp
   renderer_test.cpp
@@ -17,3 +23,6 @@ target_compile_definitions(frameplan_render_tests PRIVATE
   FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(frameplan_render_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
+# GPU particles and physics against the CPU paths (issue 5): frameplan_gpu_sim_tests.
+include("${CMAKE_CURRENT_SOURCE_DIR}/gpu_sim_tests.cmake")

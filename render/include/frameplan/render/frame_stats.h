@@ -27,6 +27,24 @@ struct FrameCounters {
   std::int64_t shadow_draw_calls = 0;    // included in draw_calls
 };
 
+// What the quality groupings (shading, illumination, reflection, post; renderer.h)
+// built and did. Resources are counted at setup and are the same every frame; a
+// subsystem the spec does not name builds nothing, so they stay 0 (DESIGN.md: simulate
+// only the effects a scene calls for).
+struct GroupingCounters {
+  int programs = 0;                   // GL programs the groupings built
+  int textures = 0;                   // procedural textures and light maps
+  int cube_maps_allocated = 0;        // reflection cube maps
+  int post_targets_allocated = 0;     // post-processing colour targets (incl. its output)
+  int hdr_targets_allocated = 0;      // RGBA16F scene targets
+  std::int64_t render_target_bytes = 0;  // the groupings' colour/depth targets and cube maps
+  // Per frame:
+  int passes = 0;                     // full-screen and cube-face passes
+  int lights_shaded = 0;              // lighting passes (after the illumination selection)
+  int cube_faces_rendered_gpu = 0;
+  int cube_faces_uploaded = 0;        // faces rendered on the CPU and uploaded
+};
+
 struct FrameStats {
   std::int64_t frame = 0;   // the frame index rendered
   double frame_ms = 0;      // whole frame, glFinish at both edges
@@ -34,7 +52,10 @@ struct FrameStats {
   double prepare_ms = 0;    // the shadow technique's prepare step (pass timing only)
   double shadow_ms = 0;     // all lights' shadow steps (pass timing only)
   double lighting_ms = 0;   // all additive light passes (pass timing only)
+  double reflection_ms = 0; // cube map (GPU faces or CPU render + upload) and the reflector
+  double post_ms = 0;       // ambient occlusion, bloom, composite, tone mapping
   FrameCounters counters;
+  GroupingCounters groupings;
   // Per light, in light order (sized once by the renderer).
   std::vector<double> light_shadow_ms;
   std::vector<double> light_lit_ms;

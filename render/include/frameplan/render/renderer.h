@@ -8,18 +8,38 @@
 // technique a frame makes 2 x (1 + lights) draw calls and submits
 // (12 + objects x mesh triangles) x (1 + lights) triangles.
 //
+// Quality groupings (issue 6; CLAIMS.md SQ, LI, RR, PP): when the spec names `shading`,
+// `illumination`, `reflection` or `post` with a fixed variant, the renderer builds that
+// subsystem's passes at construction (programs, procedural textures, light map, cube map,
+// post targets; shading/shading_settings.h, lighting/illumination.h,
+// reflection/reflection_settings.h, post/post_settings.h say what each level does):
+//   base pass (ambient; + light map and directional light with shading) ->
+//   [shading high+: SSAO multiplies the base pass] -> [shadow technique] ->
+//   per selected light: additive lit pass (the shading/illumination model) ->
+//   [reflection: cube map (GPU faces, or CPU render + upload), reflective sphere] ->
+//   [post and/or HDR: bloom, SSAO, displacement, DOF, halos, motion blur, tone map into
+//   the output target].
+// A subsystem the spec does not name (or names `auto`, which the selector resolves, not
+// the renderer) builds nothing: FrameStats::groupings counts what was built. With none
+// named the frame is exactly the pipeline above without the bracketed steps.
+//
 // The frame is a pure function of (spec, frame index): frames can be rendered in any
 // order and give the same pixels on the same platform.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "frameplan/render/frame_stats.h"
 #include "frameplan/render/image.h"
 #include "frameplan/render/mesh.h"
+#include "frameplan/render/lighting/illumination.h"
 #include "frameplan/render/platform.h"
+#include "frameplan/render/post/post_settings.h"
+#include "frameplan/render/reflection/reflection_settings.h"
 #include "frameplan/render/scene_script.h"
+#include "frameplan/render/shading/shading_settings.h"
 #include "frameplan/render/shadow_technique.h"
 #include "frameplan/scene/scene_spec.h"
 
@@ -31,13 +51,20 @@ struct RendererOptions {
   // glGetError after each pass (and framebuffer checks); a GL error throws
   // std::runtime_error naming the pass. Off in measurements.
   bool check_errors = false;
+  // The groupings' settings, used only for the subsystems the spec names. Validated by
+  // the constructor (std::invalid_argument).
+  ShadingSettings shading;
+  IlluminationSettings illumination;
+  ReflectionSettings reflection;
+  PostSettings post;
 };
 
 class Renderer {
  public:
   // The platform must outlive the renderer. `mesh` is the spec's mesh already loaded
   // (load_mesh(spec.mesh)); the renderer scales it as the script says. Throws
-  // std::runtime_error when a GL object cannot be made (shader, FBO).
+  // std::runtime_error when a GL object cannot be made (shader, FBO),
+  // std::invalid_argument for bad grouping settings or an unknown grouping variant.
   Renderer(Platform& platform, const scene::SceneSpec& spec, const Mesh& mesh,
            const RendererOptions& options = {});
   ~Renderer();
@@ -47,12 +74,34 @@ class Renderer {
   // Not owned; nullptr = no shadows. Calls technique->setup() at once.
   void set_shadow_technique(ShadowTechnique* technique);
 
+  // Per-frame replacements for what the script says (the frame harness's timelines,
+  // measure/timeline.h): the camera, and the positions of some lights. Not owned; read
+  // by every render_frame while set; nullptr = the script alone. Lights keep their
+  // colour, range and static/dynamic kind; light_positions[i] replaces light i's position
+  // where light_pinned[i] != 0 (both vectors hold light_count() entries, or are empty).
+  struct FrameOverrides {
+    bool has_camera = false;
+    CameraState camera;  // position, target, fov, view and projection, used as given
+    std::vector<std::uint8_t> light_pinned;
+    std::vector<glm::vec3> light_positions;
+  };
+  // Throws std::invalid_argument when the light vectors are neither empty nor
+  // light_count() long.
+  void set_frame_overrides(const FrameOverrides* overrides);
+
   // Renders frame `frame` and fills `stats` (its vectors are sized on the first call).
   void render_frame(std::int64_t frame, FrameStats& stats);
   FrameStats render_frame(std::int64_t frame);
 
-  // The last frame, upright (top row first).
+  // The last frame, upright (top row first): the output target (post/tone map) when
+  // one is built, else the scene target.
   Image read_image();
+  // The last frame's output as RGBA floats, upright; only with shading very_high and
+  // ShadingSettings::float_output (else throws std::logic_error).
+  std::vector<float> read_float_output();
+  // The scene target before post-processing and tone mapping, RGBA floats, upright
+  // (the RGBA16F HDR values with shading very_high; [0, 1] otherwise).
+  std::vector<float> read_scene_float();
 
   const SceneScript& script() const;
   const Mesh& mesh() const;  // as drawn (scaled)

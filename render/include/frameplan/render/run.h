@@ -56,8 +56,11 @@ struct RunSummary {
   Statistic ambient_ms;
   Statistic shadow_ms;
   Statistic lighting_ms;
+  Statistic reflection_ms;  // 0 unless the spec names reflection
+  Statistic post_ms;        // 0 unless the spec names post
   double fps = 0;  // 1000 / median frame_ms
   FrameCounters counters;  // of the last frame
+  GroupingCounters groupings;  // of the last frame: what the named groupings built and did
   std::vector<double> frame_times_ms;  // every timed frame, in order
   Image image;  // the last frame (empty unless keep_image)
 };
