@@ -1,5 +1,7 @@
 // frameplan bench --sweep SWEEP.json --db FILE.sqlite [--resume] [--shard i/n] [--quick]
-// Runs a sweep through the frame harness into the performance database.
+// frameplan bench --timeline TIMELINE.json --db FILE.sqlite [--time-passes] [--json]
+// Runs a sweep through the frame harness, or a scripted timeline (measure/timeline.h)
+// frame by frame, into the performance database.
 #include <sched.h>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +13,7 @@
 #include "command.h"
 #include "frameplan/measure/bench.h"
 #include "frameplan_version.h"
+#include "timeline_command.h"
 
 namespace frameplan::cli {
 namespace {
@@ -19,6 +22,8 @@ struct BenchCliOptions {
   std::string sweep, db, shard = "0/1", platform = "osmesa", command_line, pin;
   int lp_threads = 0;
   bool resume = false, quick = false, json = false;
+  std::string timeline;
+  bool time_passes = false;
 };
 
 // "0-1,3" -> CPU set; throws std::invalid_argument naming the bad part.
@@ -61,6 +66,14 @@ void apply_core_split(const BenchCliOptions& o) {
 
 int run_bench_command(const BenchCliOptions& o) {
   apply_core_split(o);
+  if (!o.timeline.empty()) {
+    if (o.resume || o.quick || o.shard != "0/1") {
+      throw std::invalid_argument("bench --timeline: --resume, --quick and --shard are for sweeps");
+    }
+    return run_timeline_bench_command({o.timeline, o.db, o.platform, o.command_line, o.time_passes, o.json});
+  }
+  if (o.sweep.empty()) throw std::invalid_argument("bench: expected --sweep SWEEP.json or --timeline TIMELINE.json");
+  if (o.time_passes) throw std::invalid_argument("bench: --time-passes is for --timeline (sweeps time frames only)");
   const measure::Sweep sweep = measure::load_sweep(o.sweep, o.quick);
   measure::BenchOptions b;
   b.db_path = o.db;
@@ -98,7 +111,11 @@ void add_bench_command(CLI::App& app, Action& action, const std::string& command
   o->command_line = command_line;
   CLI::App* cmd = app.add_subcommand(
       "bench", "Measure a sweep's configurations in the real renderer into a database");
-  cmd->add_option("--sweep", o->sweep, "Sweep file (data/sweeps/*.json)")->required();
+  CLI::Option* sweep = cmd->add_option("--sweep", o->sweep, "Sweep file (data/sweeps/*.json)");
+  CLI::Option* timeline =
+      cmd->add_option("--timeline", o->timeline, "Timeline file (data/timelines/*.json): measure every frame of it");
+  sweep->excludes(timeline);
+  cmd->add_flag("--time-passes", o->time_passes, "With --timeline: glFinish per pass for per-pass times");
   cmd->add_option("--db", o->db, "Performance database (created when missing)")->required();
   cmd->add_flag("--resume", o->resume, "Skip configurations this machine already finished");
   cmd->add_option("--shard", o->shard, "Run slice i of n (i/n, 0-based)")->capture_default_str();

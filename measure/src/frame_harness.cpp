@@ -1,12 +1,11 @@
 #include "frameplan/measure/frame_harness.h"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
 
+#include "frameplan/measure/system_monitor.h"
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/renderer.h"
 #include "frameplan/render/shadows/factory.h"
@@ -14,31 +13,34 @@
 namespace frameplan::measure {
 namespace {
 
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+// The process's CPU time, user + system, all threads (system_monitor.h).
+double cpu_seconds() { return read_cpu_clock().process_cpu_s; }
 
-// The shadow technique the spec calls for (nullptr for none). Subsystems this build cannot
-// render yet are refused by name rather than measured as something else.
-std::unique_ptr<render::ShadowTechnique> technique_for(const scene::SceneSpec& spec) {
+}  // namespace
+
+std::unique_ptr<render::ShadowTechnique> shadow_technique_for(const scene::SceneSpec& spec) {
   std::unique_ptr<render::ShadowTechnique> technique;
   for (const auto& [s, choice] : spec.effects) {
-    if (s == scene::Subsystem::kShadows && !choice.automatic) {
-      technique = render::make_shadow_technique(choice.variant);  // throws for unknown ids
-      continue;
+    const std::string name = scene::qualified_name(s, choice.automatic ? "auto" : choice.variant);
+    if (choice.automatic) {
+      throw std::invalid_argument(name + ": the harness measures fixed variants; `auto` is the selector's to resolve");
     }
-    throw std::invalid_argument(
-        scene::qualified_name(s, choice.automatic ? "auto" : choice.variant) +
-        ": this build of the renderer cannot draw it yet (the harness measures frame.base and "
-        "the shadow algorithms)");
+    switch (s) {
+      case scene::Subsystem::kShadows:
+        technique = render::make_shadow_technique(choice.variant);  // throws for unknown ids
+        break;
+      case scene::Subsystem::kShading:
+      case scene::Subsystem::kIllumination:
+      case scene::Subsystem::kReflection:
+      case scene::Subsystem::kPost:
+        break;  // the renderer builds the grouping's stage from the spec itself
+      default:
+        throw std::invalid_argument(name + ": simulated, not drawn: the frame harness renders frames "
+                                           "(physics and particles are measured by sim_harness.h)");
+    }
   }
   return technique;
 }
-
-}  // namespace
 
 ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
                                         const HarnessOptions& options) {
@@ -48,7 +50,7 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
   const render::Mesh mesh = render::load_mesh(spec.mesh);
   std::unique_ptr<render::Platform> platform = render::create_platform(options.platform);
   // Declared after the platform and before the renderer: its GL objects go first.
-  std::unique_ptr<render::ShadowTechnique> technique = technique_for(spec);
+  std::unique_ptr<render::ShadowTechnique> technique = shadow_technique_for(spec);
   render::RendererOptions ro;
   ro.time_passes = options.time_passes;
   render::Renderer renderer(*platform, spec, mesh, ro);
@@ -81,6 +83,8 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
       s.shadow_ms = stats.shadow_ms;
       s.lighting_ms = stats.lighting_ms;
       s.prepare_ms = stats.prepare_ms;
+      s.reflection_ms = stats.reflection_ms;
+      s.post_ms = stats.post_ms;
       s.cpu_utilisation = wall > 0 ? std::min(1.0, cpu / (wall * cores)) : 0;
       s.counters = stats.counters;
       out.frames.push_back(s);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "frameplan/measure/sweep.h"
 #include "frameplan/render/frame_stats.h"
 #include "frameplan/render/platform.h"
+#include "frameplan/render/shadow_technique.h"
 #include "frameplan/scene/scene_spec.h"
 
 namespace frameplan::measure {
@@ -37,6 +39,8 @@ struct FrameSample {
   double shadow_ms = 0;
   double lighting_ms = 0;
   double prepare_ms = 0;
+  double reflection_ms = 0;    // the reflection grouping's cube map and reflective object
+  double post_ms = 0;          // the post-processing chain
   double cpu_utilisation = 0;  // share of all cores busy in this process during the frame
   render::FrameCounters counters;
 };
@@ -50,6 +54,11 @@ struct ConfigMeasurement {
   std::string gl_renderer;
   std::string gl_version;
 };
+
+// The shadow technique the spec calls for (nullptr for none). Subsystems this build cannot
+// render yet are refused by name (std::invalid_argument) rather than measured as
+// something else. Shared by measure_configuration and the timeline runner.
+std::unique_ptr<render::ShadowTechnique> shadow_technique_for(const scene::SceneSpec& spec);
 
 // Throws std::invalid_argument for a spec calling for a variant this build cannot render
 // (named), render::PlatformError when the platform cannot start.
