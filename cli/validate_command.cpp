@@ -11,6 +11,7 @@
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/report.h"
 #include "frameplan_version.h"
+#include "report_data.h"
 
 namespace frameplan::cli {
 namespace {
@@ -21,6 +22,7 @@ struct ValidateOptions {
   std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
   std::string mode = "model", report, platform = "osmesa", resolution;
   bool json = false;
+  ReportDataOptions data;  // the report's measurements, accuracy and screenshots
 };
 
 nlohmann::json rule_json(const std::vector<validate::RuleAnalysis>& rules) {
@@ -41,6 +43,8 @@ nlohmann::json rule_json(const std::vector<validate::RuleAnalysis>& rules) {
 }
 
 int run_validate(const ValidateOptions& o) {
+  // gnuplot draws the report's figures: missing, say so before the (long) replay.
+  if (!o.report.empty()) validate::find_gnuplot();
   validate::ReplayOptions r;
   r.mode = o.mode == "real"   ? validate::Mode::kReal
            : o.mode == "both" ? validate::Mode::kBoth
@@ -81,7 +85,22 @@ int run_validate(const ValidateOptions& o) {
   for (scene::Subsystem s : scene::kAllSubsystems)
     subsystems.emplace_back(scene::subsystem_name(s));
   const std::vector<validate::RuleAnalysis> rules = validate::analyze_rules(o.kb, subsystems);
-  if (!o.report.empty()) validate::write_report(report, rules, context, o.report);
+  if (!o.report.empty()) {
+    // The same report `frameplan report` writes, plus the replay (one writer).
+    ReportDataOptions data = o.data;
+    data.platform = o.platform;
+    const ReportData loaded = load_report_data(data, r.models);
+    validate::ReportInputs in;
+    in.context = context;
+    if (loaded.have_measurements && !loaded.measurements.machine.empty()) {
+      in.context.machine = loaded.measurements.machine;
+    }
+    in.replay = &report;
+    in.rules = rules;
+    in.models = r.models;
+    attach_report_data(loaded, in);
+    validate::write_report_folder(in, o.report);
+  }
   if (o.json) {
     nlohmann::json steps = nlohmann::json::array();
     for (const auto& s : report.scenarios) {
@@ -136,6 +155,7 @@ void add_validate_command(CLI::App& app, Action& action) {
                   "Resolution for real runs, WxH (default: the scenarios', 640x360; the "
                   "thesis's is 1920x1080)");
   cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
+  add_report_data_options(cmd, o->data);
   cmd->callback([o, &action] { action = [o] { return run_validate(*o); }; });
 }
 

@@ -14,6 +14,8 @@ packages=(
   libsqlite3-dev sqlite3 nlohmann-json3-dev libcli11-dev libstb-dev
   # figures for the report
   gnuplot-nox
+  # the report page test (headless Chromium)
+  chromium
   # peers, in tests and benchmarks only
   libfuzzylite-dev libbullet-dev
   # fuzz targets (libFuzzer comes with clang's runtime)

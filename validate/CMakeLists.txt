@@ -5,7 +5,13 @@ add_library(frameplan_validate
   src/replay.cpp
   src/report.cpp
   src/rule_analysis.cpp
-  src/crossovers.cpp)
+  src/crossovers.cpp
+  src/tables_data.cpp
+  src/tables.cpp
+  src/claims.cpp
+  src/figures.cpp
+  src/figures_accuracy.cpp
+  src/report_screenshots.cpp)
 target_include_directories(frameplan_validate PUBLIC include)
 target_link_libraries(frameplan_validate
   PUBLIC frameplan_scene frameplan_fuzzy frameplan_model frameplan_harness

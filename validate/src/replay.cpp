@@ -5,6 +5,7 @@
 
 #include "frameplan/fuzzy/selector.h"
 #include "frameplan/measure/frame_harness.h"
+#include "frameplan/measure/sim_harness.h"
 #include "frameplan/model/composition.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/scene/features.h"
@@ -29,10 +30,23 @@ class Measurer {
     if (it != cache_.end()) return it->second;
     double ms = std::numeric_limits<double>::quiet_NaN();
     try {
+      // Physics and particles are stepped, not drawn: the frame is the drawn frame plus one
+      // step of each (a serial sum: on llvmpipe the "GPU" shares the cores with the CPU
+      // work; the models file pins the same composition, DESIGN.md decision 6).
+      scene::SceneSpec drawn = spec;
+      double simulated_ms = 0;
+      for (const scene::Subsystem s : {scene::Subsystem::kPhysics, scene::Subsystem::kParticles}) {
+        const auto it = spec.effects.find(s);
+        if (it == spec.effects.end() || it->second.automatic) continue;
+        simulated_ms += measure::measure_simulation(spec, scene::qualified_name(s, it->second.variant),
+                                                    options_.real_repetition, options_.platform)
+                            .step_ms.median;
+        drawn.effects.erase(s);
+      }
       measure::HarnessOptions h;
       h.platform = options_.platform;
       h.repetition = options_.real_repetition;
-      ms = measure::measure_configuration(spec, h).frame_ms.median;
+      ms = measure::measure_configuration(drawn, h).frame_ms.median + simulated_ms;
     } catch (const std::invalid_argument&) {
       // Not renderable in this build: stays NaN, reported as not measurable.
     }

@@ -1,16 +1,17 @@
 #include "frameplan/validate/report.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <stdexcept>
 
 namespace frameplan::validate {
 namespace {
+
+namespace fs = std::filesystem;
 
 std::string ms(double v) {
   if (!std::isfinite(v)) return "n/a";
@@ -52,85 +53,69 @@ std::string html_escape(const std::string& s) {
   return out;
 }
 
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  const std::string tmp = path.string() + ".partial-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error(path.string() + ": cannot write");
-    }
+// A table cell's text: a '|' would split the cell.
+std::string cell(std::string s) {
+  for (char& c : s) {
+    if (c == '|') c = '/';
+    if (c == '\n') c = ' ';
   }
-  std::filesystem::rename(tmp, path);
+  return s;
 }
 
-// Markdown tables to HTML, line by line: enough for the report's own output.
-std::string markdown_to_html(const std::string& md) {
-  std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>frameplan validation"
-          "</title>\n<style>body{font-family:sans-serif;max-width:80em;margin:2em auto}"
-          "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:"
-          "0.2em 0.5em;font-size:90%}th{background:#eee}.fail{background:#fdd}</style>"
-          "</head><body>\n";
-  std::istringstream lines(md);
-  std::string line;
-  bool in_table = false, header_done = false;
-  while (std::getline(lines, line)) {
-    if (line.rfind("|", 0) == 0) {
-      if (line.find("---") != std::string::npos) continue;
-      if (!in_table) {
-        html << "<table>\n";
-        in_table = true;
-        header_done = false;
-      }
-      std::vector<std::string> cells;
-      std::size_t pos = 1;
-      while (pos < line.size()) {
-        const std::size_t next = line.find('|', pos);
-        if (next == std::string::npos) break;
-        std::string cell = line.substr(pos, next - pos);
-        const auto a = cell.find_first_not_of(' ');
-        const auto b = cell.find_last_not_of(' ');
-        cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-        pos = next + 1;
-      }
-      const bool fail = line.find("**NO**") != std::string::npos;
-      html << (fail ? "<tr class=\"fail\">" : "<tr>");
-      for (const std::string& c : cells) {
-        html << (header_done ? "<td>" : "<th>") << html_escape(c)
-             << (header_done ? "</td>" : "</th>");
-      }
-      html << "</tr>\n";
-      header_done = true;
-      continue;
-    }
-    if (in_table) {
-      html << "</table>\n";
-      in_table = false;
-    }
-    if (line.rfind("# ", 0) == 0) {
-      html << "<h1>" << html_escape(line.substr(2)) << "</h1>\n";
-    } else if (line.rfind("## ", 0) == 0) {
-      html << "<h2>" << html_escape(line.substr(3)) << "</h2>\n";
-    } else if (!line.empty()) {
-      html << "<p>" << html_escape(line) << "</p>\n";
-    }
-  }
-  if (in_table) html << "</table>\n";
-  html << "</body></html>\n";
-  return html.str();
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out.flush()) throw std::runtime_error(path.string() + ": cannot write");
 }
 
-}  // namespace
+// Inline Markdown: ![alt](src), [text](href), **bold**, `code`; the rest escaped.
+std::string inline_html(const std::string& s) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const bool image = s.compare(i, 2, "![") == 0;
+    if (image || s[i] == '[') {
+      const std::size_t open = i + (image ? 2 : 1);
+      const std::size_t mid = s.find("](", open);
+      const std::size_t close = mid == std::string::npos ? mid : s.find(')', mid + 2);
+      if (close != std::string::npos) {
+        const std::string text = s.substr(open, mid - open);
+        const std::string target = s.substr(mid + 2, close - mid - 2);
+        if (image) {
+          out += "<img src=\"" + html_escape(target) + "\" alt=\"" + html_escape(text) + "\">";
+        } else {
+          out += "<a href=\"" + html_escape(target) + "\">" + html_escape(text) + "</a>";
+        }
+        i = close + 1;
+        continue;
+      }
+    }
+    if (s.compare(i, 2, "**") == 0) {
+      const std::size_t end = s.find("**", i + 2);
+      if (end != std::string::npos) {
+        out += "<strong>" + html_escape(s.substr(i + 2, end - i - 2)) + "</strong>";
+        i = end + 2;
+        continue;
+      }
+    }
+    if (s[i] == '`') {
+      const std::size_t end = s.find('`', i + 1);
+      if (end != std::string::npos) {
+        out += "<code>" + html_escape(s.substr(i + 1, end - i - 1)) + "</code>";
+        i = end + 1;
+        continue;
+      }
+    }
+    out += html_escape(std::string(1, s[i]));
+    ++i;
+  }
+  return out;
+}
 
-std::string report_markdown(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
-                            const ReportContext& c) {
-  std::ostringstream md;
-  md << "# frameplan validation: the thesis's transition scenarios\n\n";
-  md << "Machine: " << c.machine << ". Mode: " << c.mode
-     << ". Models: " << (c.models_file.empty() ? "none" : c.models_file)
-     << ". Revision: " << c.git_revision << ".\n\n";
+// The replay, crossover and rule-analysis sections.
+void replay_sections(std::ostream& md, const ReplayReport& report,
+                     const std::vector<RuleAnalysis>& rules, const ReportContext& c) {
+  md << "## Replay of the transition scenarios (mode " << c.mode << ")\n\n";
   md << "Rule verification (thesis facts give the thesis's selection): " << report.verified
      << " of " << report.steps << " steps";
   if (report.failed > 0) md << ", " << report.failed << " FAILED";
@@ -221,17 +206,264 @@ std::string report_markdown(const ReplayReport& report, const std::vector<RuleAn
     }
     md << "\n";
   }
+}
+
+
+void figure_section(std::ostream& md, const FigureSet& set) {
+  for (const FigureSpec& f : set.figures) {
+    md << "### " << f.thesis << ": " << f.title << "\n\n";
+    md << "![" << f.title << "](figures/" << f.file << ".svg)\n\n";
+    md << f.caption << " Data: [" << f.file << ".dat](figures/" << f.file
+       << ".dat), gnuplot script: [" << f.file << ".gp](figures/" << f.file << ".gp).\n\n";
+  }
+  if (!set.missing.empty()) {
+    md << "Not drawn:\n\n";
+    for (const MissingFigure& m : set.missing) {
+      md << "- " << m.thesis << " " << m.title << ": " << m.why << ".\n";
+    }
+    md << "\n";
+  }
+}
+
+void claims_section(std::ostream& md, const std::vector<ClaimVerdict>& claims) {
+  int holds = 0, fails = 0, na = 0;
+  for (const ClaimVerdict& c : claims) {
+    (c.verdict == Verdict::kHolds ? holds : c.verdict == Verdict::kDoesNotHold ? fails : na) += 1;
+  }
+  md << "## The thesis's claims on this machine\n\n";
+  md << "Each claim of CLAIMS.md judged from this machine's measured frame times (never from "
+        "the models): "
+     << holds << " hold, " << fails << " do not hold, " << na << " are not measurable here.\n\n";
+  md << "| claim | statement | verdict | figure | measured | test |\n|---|---|---|---|---|---|\n";
+  for (const ClaimVerdict& c : claims) {
+    md << "| " << c.id << " | " << cell(c.statement) << " | **" << verdict_name(c.verdict)
+       << "** | " << cell(c.figure) << " | " << cell(c.measured) << " | " << cell(c.how) << " |\n";
+  }
+  md << "\n";
+}
+
+void tables_section(std::ostream& md, const std::vector<ReportTable>& tables) {
+  md << "## Tables 4.2-4.13 with this machine's numbers\n\n";
+  for (const ReportTable& t : tables) {
+    md << "### " << t.id << ": " << t.title << "\n\n" << t.note << "\n\n|";
+    for (const std::string& h : t.header) md << " " << cell(h) << " |";
+    md << "\n|";
+    for (std::size_t i = 0; i < t.header.size(); ++i) md << "---|";
+    md << "\n";
+    for (const auto& row : t.rows) {
+      md << "|";
+      for (const std::string& c : row) md << " " << cell(c) << " |";
+      md << "\n";
+    }
+    md << "\n";
+  }
+}
+
+std::string clean_dir(const std::string& dir) {
+  std::string d = fs::path(dir).lexically_normal().string();
+  while (d.size() > 1 && d.back() == '/') d.pop_back();
+  if (d.empty() || d == "." || d == "/") {
+    throw std::invalid_argument("report folder \"" + dir + "\": expected a folder of its own");
+  }
+  return d;
+}
+
+}  // namespace
+
+std::string report_markdown(const ReportInputs& in, const ReportParts& parts) {
+  const ReportContext& c = in.context;
+  std::ostringstream md;
+  md << "# frameplan report: the thesis's tables, figures and claims on this machine\n\n";
+  md << "Machine: " << c.machine << ". ";
+  if (in.measurements != nullptr) {
+    md << "Measurements: " << in.measurements->source << " (" << in.measurements->points().size()
+       << " frame-time summaries; reference scene " << in.measurements->reference().describe()
+       << "). ";
+  } else {
+    md << "Measurements: none given. ";
+  }
+  md << "Models: " << (c.models_file.empty() ? "none" : c.models_file)
+     << ". Revision: " << c.git_revision << ".\n\n";
+  if (in.measurements != nullptr) {
+    claims_section(md, parts.claims);
+    tables_section(md, parts.tables);
+  } else {
+    md << "No performance data: the claims, tables and measured figures need `--perf CSV` or "
+          "`--db FILE`.\n\n";
+  }
+  md << "## Figures\n\n";
+  md << "Drawn by gnuplot from the measurements (Figs 4.3-4.15 analogue)";
+  if (in.replay != nullptr) md << " and from the closed-loop replay (Figs 5.4-5.16 analogue)";
+  md << ".\n\n";
+  figure_section(md, parts.thesis_figures);
+  if (in.replay != nullptr) figure_section(md, parts.replay_figures);
+  md << "## Accuracy against time\n\n";
+  if (in.accuracy.empty()) {
+    md << (in.accuracy_note.empty() ? "No accuracy data given." : in.accuracy_note) << "\n\n";
+  } else {
+    figure_section(md, parts.accuracy_figures);
+    for (const AccuracySubsystem& a : in.accuracy) {
+      md << "| " << a.subsystem << " variant | error | " << cell(a.cost_measure)
+         << " |\n|---|---|---|\n";
+      for (const AccuracyPoint& p : a.points) {
+        char e[32], t[32];
+        std::snprintf(e, sizeof e, "%.4g", p.error);
+        std::snprintf(t, sizeof t, "%.3f", p.cost_ms);
+        md << "| " << p.variant << " | " << e << " | " << t << " |\n";
+      }
+      md << "\n";
+    }
+  }
+  if (in.replay != nullptr) replay_sections(md, *in.replay, in.rules, c);
   return md.str();
+}
+
+std::string markdown_to_html(const std::string& md) {
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>frameplan report"
+          "</title>\n<style>body{font-family:sans-serif;max-width:90em;margin:2em auto;"
+          "padding:0 1em}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid "
+          "#bbb;padding:0.2em 0.5em;font-size:90%;vertical-align:top}th{background:#eee}"
+          ".fail{background:#fdd}img{max-width:100%}td img{max-width:240px}</style>\n"
+          "<script>\n"
+          "window.addEventListener('load', function () {\n"
+          "  var imgs = document.images, broken = [];\n"
+          "  for (var i = 0; i < imgs.length; ++i) {\n"
+          "    if (!imgs[i].complete || imgs[i].naturalWidth === 0) "
+          "broken.push(imgs[i].getAttribute('src'));\n"
+          "  }\n"
+          "  document.body.setAttribute('data-images', String(imgs.length));\n"
+          "  document.body.setAttribute('data-images-broken', String(broken.length));\n"
+          "  document.body.setAttribute('data-broken-list', broken.join(' '));\n"
+          "});\n"
+          "</script>\n</head><body>\n";
+  std::istringstream lines(md);
+  std::string line;
+  bool in_table = false, header_done = false, in_list = false;
+  while (std::getline(lines, line)) {
+    if (line.rfind("|", 0) == 0) {
+      if (line.find("---") != std::string::npos && line.find_first_not_of("|-") == std::string::npos) {
+        continue;
+      }
+      if (!in_table) {
+        html << "<table>\n";
+        in_table = true;
+        header_done = false;
+      }
+      std::vector<std::string> cells;
+      std::size_t pos = 1;
+      while (pos < line.size()) {
+        const std::size_t next = line.find('|', pos);
+        if (next == std::string::npos) break;
+        std::string c = line.substr(pos, next - pos);
+        const auto a = c.find_first_not_of(' ');
+        const auto b = c.find_last_not_of(' ');
+        cells.push_back(a == std::string::npos ? "" : c.substr(a, b - a + 1));
+        pos = next + 1;
+      }
+      const bool fail = line.find("**NO**") != std::string::npos ||
+                        line.find("**does not hold**") != std::string::npos;
+      html << (fail ? "<tr class=\"fail\">" : "<tr>");
+      for (const std::string& c : cells) {
+        html << (header_done ? "<td>" : "<th>") << inline_html(c)
+             << (header_done ? "</td>" : "</th>");
+      }
+      html << "</tr>\n";
+      header_done = true;
+      continue;
+    }
+    if (in_table) {
+      html << "</table>\n";
+      in_table = false;
+    }
+    if (line.rfind("- ", 0) == 0) {
+      if (!in_list) html << "<ul>\n";
+      in_list = true;
+      html << "<li>" << inline_html(line.substr(2)) << "</li>\n";
+      continue;
+    }
+    if (in_list) {
+      html << "</ul>\n";
+      in_list = false;
+    }
+    if (line.rfind("# ", 0) == 0) {
+      html << "<h1>" << inline_html(line.substr(2)) << "</h1>\n";
+    } else if (line.rfind("## ", 0) == 0) {
+      html << "<h2>" << inline_html(line.substr(3)) << "</h2>\n";
+    } else if (line.rfind("### ", 0) == 0) {
+      html << "<h3>" << inline_html(line.substr(4)) << "</h3>\n";
+    } else if (!line.empty()) {
+      html << "<p>" << inline_html(line) << "</p>\n";
+    }
+  }
+  if (in_table) html << "</table>\n";
+  if (in_list) html << "</ul>\n";
+  html << "</body></html>\n";
+  return html.str();
+}
+
+std::string report_markdown(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
+                            const ReportContext& c) {
+  std::ostringstream md;
+  md << "# frameplan validation: the thesis's transition scenarios\n\n";
+  md << "Machine: " << c.machine << ". Mode: " << c.mode
+     << ". Models: " << (c.models_file.empty() ? "none" : c.models_file)
+     << ". Revision: " << c.git_revision << ".\n\n";
+  replay_sections(md, report, rules, c);
+  return md.str();
+}
+
+ReportParts write_report_folder(const ReportInputs& in, const std::string& dir_in) {
+  const std::string dir = clean_dir(dir_in);
+  const std::string gnuplot = in.gnuplot.empty() ? find_gnuplot() : in.gnuplot;
+  const fs::path final_dir(dir), tmp(dir + ".tmp"), old(dir + ".old");
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp / "figures", ec);
+  if (ec) throw std::runtime_error(tmp.string() + ": cannot create the report folder: " + ec.message());
+  ReportParts parts;
+  try {
+    std::map<std::string, std::string> screenshots;
+    if (in.screenshots.enabled) screenshots = render_screenshots(in.screenshots, tmp.string());
+    if (in.measurements != nullptr) {
+      parts.claims = evaluate_claims(*in.measurements);
+      TableOptions t;
+      t.models = in.models;
+      t.screenshots = screenshots;
+      t.screenshots_requested = in.screenshots.enabled;
+      parts.tables = thesis_tables(*in.measurements, t);
+      parts.thesis_figures = thesis_figures(*in.measurements);
+    }
+    if (in.replay != nullptr) parts.replay_figures = replay_figures(*in.replay);
+    parts.accuracy_figures = accuracy_figures(in.accuracy);
+    std::vector<FigureSpec> all = parts.thesis_figures.figures;
+    all.insert(all.end(), parts.replay_figures.figures.begin(), parts.replay_figures.figures.end());
+    all.insert(all.end(), parts.accuracy_figures.figures.begin(),
+               parts.accuracy_figures.figures.end());
+    draw_figures(all, (tmp / "figures").string(), gnuplot);
+    const std::string md = report_markdown(in, parts);
+    write_file(tmp / "report.md", md);
+    write_file(tmp / "index.html", markdown_to_html(md));
+    // Swap in: DIR -> DIR.old, DIR.tmp -> DIR, then drop DIR.old.
+    fs::remove_all(old, ec);
+    if (fs::exists(final_dir)) fs::rename(final_dir, old);
+    fs::rename(tmp, final_dir);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    if (!fs::exists(final_dir, ec) && fs::exists(old, ec)) fs::rename(old, final_dir, ec);
+    throw;
+  }
+  fs::remove_all(old, ec);
+  return parts;
 }
 
 void write_report(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
                   const ReportContext& context, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create the report folder: " + ec.message());
-  const std::string md = report_markdown(report, rules, context);
-  write_atomically(std::filesystem::path(dir) / "report.md", md);
-  write_atomically(std::filesystem::path(dir) / "index.html", markdown_to_html(md));
+  ReportInputs in;
+  in.context = context;
+  in.replay = &report;
+  in.rules = rules;
+  write_report_folder(in, dir);
 }
 
 }  // namespace frameplan::validate

@@ -1,18 +1,39 @@
-// The validation report: report.md and index.html in a folder, from a replay.
+// The report: report.md and index.html in a folder, with figures/ (gnuplot SVG) and, when
+// asked, screenshots/. One writer for `frameplan report` (tables, figures, claims) and
+// `frameplan validate --report` (the same, plus the replay of the X-* scenarios, the
+// crossovers and the rule-base analysis).
+//
+// Sections, in order: the machine and the data; the claims C1-C13 with their verdicts
+// (claims.h); the thesis's Tables 4.2-4.13 (tables.h); the figures (figures.h: Figs
+// 4.3-4.15 analogue, frame time against polygons, the closed-loop FPS-over-time of each X-*
+// scenario as Figs 5.4-5.16, accuracy against time per subsystem); then, with a replay, the
+// scenario steps, the crossovers and the rule-base analysis.
+//
+// Atomic: everything is written into DIR.tmp (removed first if a previous run left one),
+// which replaces DIR by renames at the end; on any error DIR.tmp is removed and DIR is left
+// as it was. gnuplot is looked for before anything is written (ToolMissing, figures.h).
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
+#include "frameplan/model/models_file.h"
+#include "frameplan/validate/claims.h"
 #include "frameplan/validate/crossovers.h"
+#include "frameplan/validate/figures.h"
+#include "frameplan/validate/figures_accuracy.h"
 #include "frameplan/validate/replay.h"
+#include "frameplan/validate/report_screenshots.h"
 #include "frameplan/validate/rule_analysis.h"
+#include "frameplan/validate/tables.h"
+#include "frameplan/validate/tables_data.h"
 
 namespace frameplan::validate {
 
 struct ReportContext {
   std::string machine;      // description of the machine the numbers come from
-  std::string mode;         // "model", "real", "both"
+  std::string mode;         // "model", "real", "both"; "" without a replay
   std::string models_file;  // where the predictions came from
   std::string git_revision;
   // Where shadow variants overtake each other on this machine (models); may be null.
@@ -20,13 +41,42 @@ struct ReportContext {
   std::string crossover_scene;  // what the table was computed for
 };
 
-// Writes DIR/report.md and DIR/index.html (creating DIR), each through a temporary file
-// renamed at the end. Throws std::runtime_error when the folder cannot be written.
-void write_report(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
-                  const ReportContext& context, const std::string& dir);
+struct ReportInputs {
+  ReportContext context;
+  const ReplayReport* replay = nullptr;  // null: no replay sections (`frameplan report`)
+  std::vector<RuleAnalysis> rules;
+  const Measurements* measurements = nullptr;  // null: tables and claims say so
+  const model::ModelsFile* models = nullptr;   // the tables' predicted columns
+  std::vector<AccuracySubsystem> accuracy;
+  std::string accuracy_note;  // shown when `accuracy` is empty: how to get it
+  ScreenshotOptions screenshots;
+  std::string gnuplot;  // the executable; "" looks it up (find_gnuplot)
+};
 
-// The Markdown text write_report() puts in report.md.
+// What the writer computed and drew, for report_markdown().
+struct ReportParts {
+  std::vector<ClaimVerdict> claims;
+  std::vector<ReportTable> tables;
+  FigureSet thesis_figures, replay_figures, accuracy_figures;
+};
+
+// Computes, draws and writes the whole report into `dir` (see the header comment). Throws
+// ToolMissing without gnuplot, std::runtime_error when the folder cannot be written.
+ReportParts write_report_folder(const ReportInputs& inputs, const std::string& dir);
+
+// The whole report.md text.
+std::string report_markdown(const ReportInputs& inputs, const ReportParts& parts);
+// report.md as a page: headings, paragraphs, lists, tables, images and links; with a small
+// script that records, on load, how many images failed (body data-images-broken).
+std::string markdown_to_html(const std::string& md);
+
+// The replay, crossover and rule-analysis sections alone (what `frameplan validate`
+// prints on stdout).
 std::string report_markdown(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
                             const ReportContext& context);
+
+// The replay report folder without measurements: write_report_folder() with just these.
+void write_report(const ReplayReport& report, const std::vector<RuleAnalysis>& rules,
+                  const ReportContext& context, const std::string& dir);
 
 }  // namespace frameplan::validate

@@ -1,0 +1,207 @@
+// frameplan report --out DIR [--db D | --perf CSV] [--models M] [--accuracy FILE ... |
+//                  --no-accuracy] [--screenshots] [--screenshot-resolution WxH]
+//                  [--platform osmesa|egl]
+// Writes the report (validate/report.h): index.html, report.md, figures/ (gnuplot SVG) and,
+// with --screenshots, screenshots/; atomically (DIR.tmp, renamed at the end). The claims,
+// tables and figures come from the measurements: the database, the CSV, or by default this
+// machine's reference CSV beside the models (data/perf/<machine>/reference.csv).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "frameplan/render/shadows/accuracy.h"
+#include "frameplan/render/shadows/factory.h"
+#include "frameplan/scene/scene_json.h"
+#include "frameplan/sim/accuracy.h"
+#include "frameplan_version.h"
+#include "report_data.h"
+
+namespace frameplan::cli {
+namespace {
+
+// The scene accuracy and screenshots are rendered in (the thesis's room with the battleship).
+const std::string kReferenceScene = FRAMEPLAN_DATA_DIR "/scenes/reference_room.json";
+
+void parse_resolution(const std::string& text, int& w, int& h) {
+  if (std::sscanf(text.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || w > 16384 ||
+      h > 16384) {
+    throw std::invalid_argument("--screenshot-resolution \"" + text +
+                                "\": expected WxH, 16 to 16384 a side, e.g. 320x180");
+  }
+}
+
+// Measured in this run, small: shadows at 160x90 with 2 dynamic lights, physics and particles
+// with their default reference runs (sim/accuracy.h).
+std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind platform) {
+  std::vector<validate::AccuracySubsystem> out;
+  scene::SceneSpec spec = scene::load_scene_file(kReferenceScene);
+  spec.width = 160;
+  spec.height = 90;
+  spec.dynamic_lights = 2;
+  render::AccuracyOptions options;
+  options.platform = platform;
+  options.check_errors = false;
+  options.timed_frames = 10;
+  validate::AccuracySubsystem shadows{"shadows",
+                                      "share of pixels misclassified (lit vs shadowed) against "
+                                      "the ray cast",
+                                      "frame time (ms)",
+                                      "measured in this run (reference_room.json, 160x90, 2 "
+                                      "dynamic lights)",
+                                      {}};
+  for (std::string_view v : render::implemented_shadow_variants()) {
+    const render::ShadowAccuracy a = render::measure_shadow_accuracy(spec, v, options);
+    shadows.points.push_back({"shadows." + a.variant, a.mismatch_share, a.frame_ms});
+  }
+  out.push_back(shadows);
+  for (const std::string subsystem : {"physics", "particles"}) {
+    const std::vector<sim::AccuracyRow> rows =
+        subsystem == "physics" ? sim::physics_accuracy(sim::PhysicsAccuracyOptions{})
+                               : sim::particles_accuracy(sim::ParticleAccuracyOptions{});
+    validate::AccuracySubsystem s{subsystem, rows.empty() ? "" : rows.front().error_measure,
+                                  "time per step (ms)", "measured in this run (sim/accuracy.h "
+                                  "defaults)", {}};
+    for (const sim::AccuracyRow& r : rows) {
+      s.points.push_back({subsystem + ".cpu." + r.level, r.error, 1e3 * r.time_per_step_s});
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+struct ReportOptions {
+  std::string out;
+  std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
+  bool models_given = false;
+  ReportDataOptions data;
+};
+
+int run_report(const ReportOptions& o) {
+  model::ModelsFile models;
+  bool have_models = false;
+  std::string models_note;
+  try {
+    models = model::read_models_file(o.models);
+    have_models = true;
+  } catch (const std::invalid_argument& e) {
+    // The shipped default is optional here (its predicted columns only); a file the user
+    // named must be readable.
+    if (o.models_given) throw;
+    models_note = e.what();
+  }
+  const ReportData data = load_report_data(o.data, have_models ? &models : nullptr);
+  validate::ReportInputs in;
+  in.context.machine = data.have_measurements && !data.measurements.machine.empty()
+                           ? data.measurements.machine
+                           : (have_models ? models.machine : "this machine");
+  in.context.models_file = have_models ? o.models : "";
+  in.context.git_revision = FRAMEPLAN_GIT_REVISION;
+  in.models = have_models ? &models : nullptr;
+  attach_report_data(data, in);
+  if (!models_note.empty()) std::cerr << "frameplan report: models not used: " << models_note << "\n";
+  const validate::ReportParts parts = validate::write_report_folder(in, o.out);
+  int holds = 0, fails = 0, na = 0;
+  for (const validate::ClaimVerdict& c : parts.claims) {
+    std::cout << c.id << ": " << validate::verdict_name(c.verdict) << " (" << c.measured << ")\n";
+    (c.verdict == validate::Verdict::kHolds ? holds
+     : c.verdict == validate::Verdict::kDoesNotHold ? fails
+                                                    : na) += 1;
+  }
+  std::cout << "claims: " << holds << " hold, " << fails << " do not hold, " << na
+            << " not measurable here\n";
+  std::cout << "report written to " << o.out << "/index.html\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_report_data_options(CLI::App* cmd, ReportDataOptions& o) {
+  auto* db = cmd->add_option("--db", o.db, "Performance database with the measurements");
+  cmd->add_option("--perf", o.perf,
+                  "CSV export of a performance database (default: "
+                  "data/perf/<the models' machine>/reference.csv)")
+      ->excludes(db);
+  cmd->add_option("--accuracy", o.accuracy,
+                  "Output of `frameplan accuracy --json` (one per subsystem; repeatable)");
+  cmd->add_flag("--no-accuracy", o.no_accuracy,
+                "Leave out accuracy against time (measured in this run by default: shadows at "
+                "160x90, physics, particles; about 5 s)");
+  cmd->add_flag("--screenshots", o.screenshots,
+                "Render each shadow variant's reference scene into screenshots/ for the tables");
+  cmd->add_option("--screenshot-resolution", o.screenshot_resolution,
+                  "Resolution of the screenshots, WxH")
+      ->capture_default_str();
+}
+
+ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile* models) {
+  ReportData d;
+  if (!o.db.empty()) {
+    d.measurements = validate::load_measurements_db(o.db);
+    d.have_measurements = true;
+  } else if (!o.perf.empty()) {
+    d.measurements = validate::load_measurements_csv(o.perf);
+    d.have_measurements = true;
+  } else if (models != nullptr && !models->machine_key.empty()) {
+    const std::string csv =
+        std::string(FRAMEPLAN_DATA_DIR) + "/perf/" + models->machine_key + "/reference.csv";
+    if (std::filesystem::exists(csv)) {
+      d.measurements = validate::load_measurements_csv(csv);
+      d.have_measurements = true;
+    }
+  }
+  const render::PlatformKind platform = *render::parse_platform(o.platform);
+  if (o.no_accuracy && !o.accuracy.empty()) {
+    throw std::invalid_argument("--no-accuracy and --accuracy: give one or the other");
+  }
+  if (!o.accuracy.empty()) {
+    for (const std::string& f : o.accuracy) d.accuracy.push_back(validate::read_accuracy_json(f));
+  } else if (!o.no_accuracy) {
+    d.accuracy = measure_accuracy(platform);
+  }
+  d.accuracy_note =
+      "No accuracy data in this report. Measure it with `frameplan accuracy --scene "
+      "data/scenes/reference_room.json --resolution 160x90 --json > shadows.json` (and "
+      "`--subsystem physics`, `--subsystem particles`) and pass the files with `--accuracy`, "
+      "or leave out `--no-accuracy` to measure it in the report's run.";
+  d.screenshots.enabled = o.screenshots;
+  parse_resolution(o.screenshot_resolution, d.screenshots.width, d.screenshots.height);
+  d.screenshots.platform = platform;
+  if (o.screenshots) {
+    d.screenshots.scene = scene::load_scene_file(kReferenceScene);
+    if (d.have_measurements && !d.measurements.reference().mesh.empty()) {
+      d.screenshots.scene.mesh = d.measurements.reference().mesh;
+    }
+    d.screenshots.scene.dynamic_lights = 2;
+  }
+  return d;
+}
+
+void attach_report_data(const ReportData& data, validate::ReportInputs& in) {
+  in.measurements = data.have_measurements ? &data.measurements : nullptr;
+  in.accuracy = data.accuracy;
+  in.accuracy_note = data.accuracy_note;
+  in.screenshots = data.screenshots;
+}
+
+void add_report_command(CLI::App& app, Action& action) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "report",
+      "Write the report: the thesis's tables 4.2-4.13 with this machine's numbers, its figures "
+      "as SVG (gnuplot), and a verdict on each claim C1-C13 (index.html, report.md)");
+  cmd->add_option("--out", o->out, "Report folder (written as OUT.tmp, then renamed)")
+      ->required();
+  cmd->add_option("--models", o->models, "Models file for the tables' predicted columns")
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->models_given = true; });
+  add_report_data_options(cmd, o->data);
+  cmd->add_option("--platform", o->data.platform, "GL platform for screenshots and accuracy")
+      ->check(CLI::IsMember({"osmesa", "egl"}))
+      ->capture_default_str();
+  cmd->callback([o, &action] { action = [o] { return run_report(*o); }; });
+}
+
+}  // namespace frameplan::cli

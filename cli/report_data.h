@@ -1,0 +1,46 @@
+// The report's data options, shared by `frameplan report` and `frameplan validate --report`
+// (cli/report_command.cpp): where the measurements come from, the accuracy rows, and the
+// screenshots.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "frameplan/model/models_file.h"
+#include "frameplan/validate/report.h"
+
+namespace CLI {
+class App;
+}
+
+namespace frameplan::cli {
+
+struct ReportDataOptions {
+  std::string db;    // a performance database
+  std::string perf;  // or its CSV export; neither: data/perf/<models' machine>/reference.csv
+  std::vector<std::string> accuracy;  // `frameplan accuracy --json` outputs
+  bool no_accuracy = false;  // neither files nor measuring: the section says how to get it
+  bool screenshots = false;
+  std::string screenshot_resolution = "320x180";
+  std::string platform = "osmesa";
+};
+
+// --db, --perf, --accuracy, --no-accuracy, --screenshots, --screenshot-resolution.
+// (--platform is the command's own.)
+void add_report_data_options(CLI::App* cmd, ReportDataOptions& o);
+
+struct ReportData {
+  validate::Measurements measurements;
+  bool have_measurements = false;
+  std::vector<validate::AccuracySubsystem> accuracy;
+  std::string accuracy_note;
+  validate::ScreenshotOptions screenshots;
+};
+
+// Reads (or measures) what the options name. Throws std::invalid_argument for bad input.
+ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile* models);
+
+// Fills the inputs' measurement, accuracy and screenshot fields from `data`.
+void attach_report_data(const ReportData& data, validate::ReportInputs& inputs);
+
+}  // namespace frameplan::cli

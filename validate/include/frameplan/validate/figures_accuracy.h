@@ -1,0 +1,48 @@
+// Accuracy against time, per subsystem: each variant's error against its reference beside
+// what it costs, for the report's accuracy charts.
+//
+// Decision: measured in the report's own run unless cached files are given. At the
+// report's small settings (shadows at 160x90 with 2 lights, the ray cast per pixel on the
+// CPU; physics and particles with sim/accuracy.h's default runs) all three take about 5 s
+// on the 2-core reference machine, so `frameplan report` and `validate --report` measure
+// them by default. `--accuracy FILE` (repeatable) reads the JSON documents `frameplan
+// accuracy --json` prints instead (cached, or measured at another resolution), and
+// `--no-accuracy` leaves the section out (the tests do, to stay off the GL path).
+//
+// Shadows: error = share of pixels misclassified against the ray-cast reference, cost =
+// frame time (ms). Physics: error = RMS position error (m), cost = time per step (ms).
+// Particles: error = coverage error (L1 share), cost = time per step (ms).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "frameplan/validate/figures.h"
+
+namespace frameplan::validate {
+
+struct AccuracyPoint {
+  std::string variant;  // qualified: "shadows.mccool", "physics.cpu.high"
+  double error = 0;
+  double cost_ms = 0;
+};
+
+struct AccuracySubsystem {
+  std::string subsystem;      // "shadows", "physics", "particles"
+  std::string error_measure;  // what `error` is
+  std::string cost_measure;   // "frame time" or "time per step"
+  std::string source;         // the file it came from, or "measured in this run"
+  std::vector<AccuracyPoint> points;
+};
+
+// Parses one `frameplan accuracy --json` document (shadows: "algorithms" with
+// mismatch_share and frame_ms; physics and particles: "levels" with error and
+// time_per_step_ms). Unknown keys are ignored. Throws std::invalid_argument naming the
+// file and the JSON path of what is missing or mistyped.
+AccuracySubsystem read_accuracy_json(const std::string& path);
+AccuracySubsystem parse_accuracy_json(const std::string& text, const std::string& source);
+
+// One scatter chart per subsystem: error (y) against cost (x), each point labelled.
+FigureSet accuracy_figures(const std::vector<AccuracySubsystem>& subsystems);
+
+}  // namespace frameplan::validate

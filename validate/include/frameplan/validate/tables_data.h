@@ -1,0 +1,92 @@
+// The measurements the report's tables, figures and claim verdicts are computed from: the
+// frame_ms summaries of a performance database (or of its CSV export, e.g.
+// data/perf/<machine>/reference.csv), one point per configuration, with the scene it ran.
+//
+// Every number in the report comes from these points (or, where a table says so, from the
+// models): nothing is invented for a variant without rows, which the report prints as "not
+// measured on this machine".
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frameplan/measure/perf_db.h"
+
+namespace frameplan::validate {
+
+enum class LightKind { kDynamic, kStatic };
+
+struct MeasuredPoint {
+  std::string variant;  // "shadows.shadow_map", "frame.base", ...
+  int static_lights = 0;
+  int dynamic_lights = 0;
+  std::string mesh;  // from the configuration's spec; "" when it does not say
+  int width = 0, height = 0;
+  std::int64_t polygons = 0;
+  int objects = 0;
+  int particles = 0;
+  double budget_fps = 60;
+  double frame_ms = 0;  // the median
+  bool noisy = false;
+
+  int lights() const { return static_lights + dynamic_lights; }
+  LightKind light_kind() const {
+    return dynamic_lights == 0 && static_lights > 0 ? LightKind::kStatic : LightKind::kDynamic;
+  }
+  double fps() const { return frame_ms > 0 ? 1000.0 / frame_ms : 0.0; }
+};
+
+// The scene the tables and the by-light figures hold fixed.
+struct ReferenceScene {
+  std::string mesh;
+  int width = 0, height = 0;
+  std::string describe() const;  // "battleship, 640x360"
+};
+
+class Measurements {
+ public:
+  Measurements() = default;
+  // frame_ms summaries only; other metrics are skipped. A configuration whose features
+  // JSON cannot be read keeps the counts of its row (lights, polygons, pixels).
+  static Measurements from_summaries(const std::vector<measure::FlatSummary>& rows);
+
+  const std::vector<MeasuredPoint>& points() const { return points_; }
+  bool empty() const { return points_.empty(); }
+  // Whether any point measured `variant` (qualified, "shadows.mccool").
+  bool has_variant(const std::string& variant) const;
+  // Whether any point measured a variant of `subsystem` ("shadows").
+  bool has_subsystem(const std::string& subsystem) const;
+
+  // The (mesh, resolution) with the most points; ties go to more polygons, then more
+  // pixels. Empty when there are no points.
+  const ReferenceScene& reference() const { return reference_; }
+  // The median frame time of `variant` with `lights` lights of `kind` in the reference
+  // scene (objects and particles as measured); nullopt when not measured.
+  std::optional<double> frame_ms(const std::string& variant, int lights, LightKind kind) const;
+  // The light counts `variant` was measured at in the reference scene, ascending.
+  std::vector<int> light_counts(const std::string& variant, LightKind kind) const;
+  // Points of `variant` at `lights` dynamic lights and the reference resolution, any mesh,
+  // by polygons ascending (frame time against polygons).
+  std::vector<MeasuredPoint> by_polygons(const std::string& variant, int lights) const;
+  // Points of `variant` in the reference resolution by objects (physics) or particles.
+  std::vector<MeasuredPoint> by_quantity(const std::string& variant,
+                                         const std::string& quantity) const;
+
+  std::string machine;      // one line: CPU, cores, renderer
+  std::string machine_key;  // "" when the rows come from several machines
+  std::string source;       // the database or CSV path
+
+ private:
+  std::vector<MeasuredPoint> points_;
+  ReferenceScene reference_;
+};
+
+// Reads a performance database (read-only).
+Measurements load_measurements_db(const std::string& db_path);
+// Reads a CSV export (`frameplan db export --csv`) through an in-memory database, so the
+// file is checked exactly as `frameplan db import` checks it (errors name file and line).
+Measurements load_measurements_csv(const std::string& csv_path);
+
+}  // namespace frameplan::validate
