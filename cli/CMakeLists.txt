@@ -15,15 +15,19 @@ add_executable(frameplan
   model_commands.cpp
   run_command.cpp
   bench_command.cpp
+  timeline_command.cpp
   validate_command.cpp
   accuracy_command.cpp
-  accuracy_sim.cpp)
+  accuracy_sim.cpp
+  report_command.cpp)
 add_dependencies(frameplan frameplan_version)
 target_include_directories(frameplan PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
                                              "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(frameplan PRIVATE
   frameplan_scene frameplan_measure frameplan_harness frameplan_validate frameplan_sim frameplan_render frameplan_model
   frameplan_fuzzy CLI11::CLI11 nlohmann_json::nlohmann_json frameplan_options)
+# GPU rows of `accuracy --subsystem physics|particles` (render/gpu_sim.cmake).
+target_link_libraries(frameplan PRIVATE frameplan_gpu_sim)
 
 target_compile_definitions(frameplan PRIVATE FRAMEPLAN_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 

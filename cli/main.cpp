@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   add_validate_command(app, action);
   add_run_command(app, action);
   add_accuracy_command(app, action);
+  add_report_command(app, action);
   {
     std::string command_line;
     for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);

@@ -9,6 +9,13 @@ target_compile_definitions(frameplan_fuzzy_benchmark PRIVATE FRAMEPLAN_SOURCE_DI
 
 # Physics and particle microbenchmarks with Bullet as the peer (issue 5).
 include("${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
+include("${CMAKE_CURRENT_SOURCE_DIR}/gpu_sim_benchmarks.cmake")
 
 # The shadow algorithms and their CPU kernels (issue 4).
 include("${CMAKE_CURRENT_SOURCE_DIR}/shadows_benchmarks.cmake")
+
+# The shading, illumination, reflection and post-processing groupings (issue 6).
+include("${CMAKE_CURRENT_SOURCE_DIR}/groupings_benchmarks.cmake")
+
+# The CPU cube map of reflection.medium (issue 6).
+include("${CMAKE_CURRENT_SOURCE_DIR}/cpu_cube_benchmarks.cmake")

@@ -10,7 +10,9 @@ add_library(frameplan_measure
   ${CMAKE_CURRENT_LIST_DIR}/src/perf_db.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/perf_csv.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/benchmark_import.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/sweep.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/src/sweep.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/system_monitor.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/timeline.cpp)
 target_include_directories(frameplan_measure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(frameplan_measure
   PUBLIC frameplan_scene
@@ -22,8 +24,9 @@ target_link_libraries(frameplan_measure
 add_library(frameplan_harness
   ${CMAKE_CURRENT_LIST_DIR}/src/frame_harness.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/bench.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/timeline_runner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim_harness.cpp)
 target_include_directories(frameplan_harness PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(frameplan_harness
   PUBLIC frameplan_measure frameplan_render
-  PRIVATE frameplan_sim nlohmann_json::nlohmann_json frameplan_options)
+  PRIVATE frameplan_sim frameplan_gpu_sim nlohmann_json::nlohmann_json frameplan_options)

@@ -10,16 +10,19 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh release --target frameplan
 fp=build/release/cli/frameplan
-mkdir -p out
-rm -f out/perf.sqlite out/perf.sqlite-wal out/perf.sqlite-shm
+# The report folder out/ is replaced whole by `validate --report` (written as out.tmp and
+# renamed), so the pipeline's other products go to build/run/.
+work=build/run
+mkdir -p "$work"
+rm -f "$work"/perf.sqlite "$work"/perf.sqlite-wal "$work"/perf.sqlite-shm
 set -x
 "$fp" --version
 "$fp" scene check data/scenes/*.json
 "$fp" select --scene data/scenes/every_subsystem.json --explain \
   --facts gpu_load=0.6,cpu_load=0.5,cpu_can_help=1,others_need_resources=0,higher_overburdens=0,smoothness_drop=0
-"$fp" run --scene data/scenes/reference_room.json --frames 30 --png out/reference_room.png
-"$fp" bench --sweep data/sweeps/reference.json --db out/perf.sqlite --quick
-"$fp" db export out/perf.sqlite --csv out/perf.csv
-"$fp" fit --db out/perf.sqlite --out out/models.json
-"$fp" predict --models out/models.json --scene data/scenes/reference_room.json
+"$fp" run --scene data/scenes/reference_room.json --frames 30 --png "$work"/reference_room.png
+"$fp" bench --sweep data/sweeps/reference.json --db "$work"/perf.sqlite --quick
+"$fp" db export "$work"/perf.sqlite --csv "$work"/perf.csv
+"$fp" fit --db "$work"/perf.sqlite --out "$work"/models.json
+"$fp" predict --models "$work"/models.json --scene data/scenes/reference_room.json
 "$fp" validate --mode both --report out ${VALIDATE_RESOLUTION:+--resolution "$VALIDATE_RESOLUTION"}

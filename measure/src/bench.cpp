@@ -64,7 +64,9 @@ void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOp
                        Json{{"ambient_ms", s.ambient_ms},
                             {"shadow_ms", s.shadow_ms},
                             {"lighting_ms", s.lighting_ms},
-                            {"prepare_ms", s.prepare_ms}}
+                            {"prepare_ms", s.prepare_ms},
+                            {"reflection_ms", s.reflection_ms},
+                            {"post_ms", s.post_ms}}
                            .dump(),
                        Json{{"draw_calls", k.draw_calls},
                             {"triangles", k.triangles},
@@ -145,6 +147,21 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
 
   HarnessOptions harness = options.harness;
   harness.repetition = sweep.repetition;
+  // The process's first configuration ran measurably slower than its twin measured later
+  // (first-use costs: shader compilation, page faults, the rasterizer threads starting; 50%
+  // on the first reference row). One untimed pass of the first frame configuration absorbs
+  // them; nothing of it is recorded.
+  for (const SweepConfig& c : mine) {
+    if (is_simulation_subsystem(c.subsystem)) continue;
+    HarnessOptions warm = harness;
+    warm.repetition.min_frames = warm.repetition.max_frames = std::min(10, warm.repetition.max_frames);
+    try {
+      measure_configuration(c.spec, warm);
+    } catch (const std::invalid_argument&) {
+      // Refused variants are reported by the loop below.
+    }
+    break;
+  }
   int done = 0;
   double measuring_seconds = 0;
   for (const SweepConfig& c : mine) {
@@ -170,7 +187,7 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
     bool noisy = false;
     try {
       if (is_simulation_subsystem(c.subsystem)) {
-        const SimMeasurement m = measure_simulation(c.spec, c.variant, sweep.repetition);
+        const SimMeasurement m = measure_simulation(c.spec, c.variant, sweep.repetition, harness.platform);
         simulation_row(c, m, row, samples, summaries);
         timed = m.step_ms;
         noisy = m.noisy;

@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 
+#include "frameplan/render/particles/gpu_particles.h"
+#include "frameplan/render/physics/gpu_world.h"
+#include "frameplan/render/platform.h"
 #include "frameplan/sim/particles/particle_system.h"
 #include "frameplan/sim/physics/scenes.h"
 
@@ -76,12 +80,25 @@ void repeat(const RepetitionPolicy& rep, SimMeasurement& out, StepFn&& step) {
 }
 
 void measure_physics(const scene::SceneSpec& spec, const RepetitionPolicy& rep, double dt,
-                     SimMeasurement& out) {
+                     render::PlatformKind platform_kind, SimMeasurement& out) {
   sim::physics::SphereRoomScene scene;
   scene.bodies = spec.objects;
   scene.seed = spec.seed;
   sim::physics::PhysicsSettings settings;
   settings.level = sim::physics::parse_physics_level(out.level);
+  if (out.device == "gpu") {
+    // Compute shaders (render/physics/gpu_world.h); a step is timed to glFinish.
+    const std::unique_ptr<render::Platform> platform = render::create_platform(platform_kind);
+    settings.room_size_m = scene.room_size_m;
+    render::physics::GpuWorld world(*platform, settings, sim::physics::sphere_room_bodies(scene));
+    repeat(rep, out, [&](SimStep& s) {
+      world.step(dt);
+      world.finish();
+      s.contacts = static_cast<std::int64_t>(world.contact_count());
+      s.live = static_cast<std::int64_t>(world.body_count());
+    });
+    return;
+  }
   sim::physics::World world = sim::physics::make_sphere_room(scene, settings);
   out.threads = omp_threads();
   repeat(rep, out, [&](SimStep& s) {
@@ -93,25 +110,43 @@ void measure_physics(const scene::SceneSpec& spec, const RepetitionPolicy& rep, 
   });
 }
 
+// One emitter holding `count` particles for ever (sim_harness.h).
+sim::particles::EmitterSettings steady_emitter(int count) {
+  sim::particles::EmitterSettings e;
+  e.name = "sweep";
+  e.rate_per_s = 0;
+  e.burst = count;
+  e.max_particles = count;
+  e.time_to_live_min_s = e.time_to_live_max_s = 1e9;
+  e.velocity.kind = sim::particles::VelocityKind::kSphere;
+  e.velocity.speed_min_mps = 1;
+  e.velocity.speed_max_mps = 5;
+  e.collide_with_room = true;
+  return e;
+}
+
 void measure_particles(const scene::SceneSpec& spec, const RepetitionPolicy& rep, double dt,
-                       SimMeasurement& out) {
+                       render::PlatformKind platform_kind, SimMeasurement& out) {
   sim::particles::ParticleSettings settings;
   settings.level = sim::particles::parse_particle_level(out.level);
   settings.seed = spec.seed;
-  sim::particles::ParticleSystem system(settings);
-  if (spec.particles > 0) {
-    sim::particles::EmitterSettings e;
-    e.name = "sweep";
-    e.rate_per_s = 0;
-    e.burst = spec.particles;
-    e.max_particles = spec.particles;
-    e.time_to_live_min_s = e.time_to_live_max_s = 1e9;
-    e.velocity.kind = sim::particles::VelocityKind::kSphere;
-    e.velocity.speed_min_mps = 1;
-    e.velocity.speed_max_mps = 5;
-    e.collide_with_room = true;
-    system.add_emitter(e);
+  if (out.device == "gpu") {
+    // Compute shaders (render/particles/gpu_particles.h); a step reads back the live counts,
+    // so it ends when the GPU's work does.
+    const std::unique_ptr<render::Platform> platform = render::create_platform(platform_kind);
+    render::particles::GpuParticleSystem system(*platform, settings);
+    if (spec.particles > 0) system.add_emitter(steady_emitter(spec.particles));
+    system.step(dt);
+    repeat(rep, out, [&](SimStep& s) {
+      const std::uint64_t before = system.counters().updated;
+      system.step(dt);
+      s.work = static_cast<std::int64_t>(system.counters().updated - before);
+      s.live = static_cast<std::int64_t>(system.count());
+    });
+    return;
   }
+  sim::particles::ParticleSystem system(settings);
+  if (spec.particles > 0) system.add_emitter(steady_emitter(spec.particles));
   system.step(dt);  // the burst
   out.threads = omp_threads();
   repeat(rep, out, [&](SimStep& s) {
@@ -129,7 +164,7 @@ bool is_simulation_subsystem(const std::string& subsystem) {
 }
 
 SimMeasurement measure_simulation(const scene::SceneSpec& spec, const std::string& variant,
-                                  const RepetitionPolicy& repetition) {
+                                  const RepetitionPolicy& repetition, render::PlatformKind platform) {
   if (const std::string problem = repetition.validate(); !problem.empty()) {
     throw std::invalid_argument("repetition: " + problem);
   }
@@ -145,16 +180,15 @@ SimMeasurement measure_simulation(const scene::SceneSpec& spec, const std::strin
   if (!is_simulation_subsystem(out.subsystem)) {
     throw std::invalid_argument(variant + ": not a physics or particles variant");
   }
-  if (out.device != "cpu") {
-    throw std::invalid_argument(variant + ": the simulation harness measures the CPU path only "
-                                          "(GPU physics and particles are not in this build's harness)");
+  if (out.device != "cpu" && out.device != "gpu") {
+    throw std::invalid_argument(variant + ": expected device cpu or gpu");
   }
   if (!(spec.budget_fps > 0)) throw std::invalid_argument(variant + ": budget_fps must be positive");
   const double dt = 1.0 / spec.budget_fps;
   if (out.subsystem == "physics") {
-    measure_physics(spec, repetition, dt, out);
+    measure_physics(spec, repetition, dt, platform, out);
   } else {
-    measure_particles(spec, repetition, dt, out);
+    measure_particles(spec, repetition, dt, platform, out);
   }
   return out;
 }

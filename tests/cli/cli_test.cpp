@@ -367,34 +367,80 @@ TEST_F(DbCli, BenchRecordsTheCoreSplit) {
 }
 
 // Physics and particle variants in a sweep are measured by stepping the real simulation
-// (measure/sim_harness.h): per step a time and its work; GPU variants refused by name.
+// (measure/sim_harness.h), CPU or GPU (compute shaders): per step a time and its work.
 TEST_F(DbCli, BenchMeasuresSimulationVariantsByStepping) {
   std::ofstream(p("sim.json")) << R"({"name": "sim", "base": {"budget_fps": 60},
     "axes": {"variant": ["physics.cpu.low", "physics.cpu.very_high", "physics.gpu.high"],
              "objects": [25, 200]},
     "repetition": {"warmup_frames": 2, "min_frames": 8, "max_frames": 8}})";
   const Result r = run("bench --sweep " + p("sim.json") + " --db " + p("sim.sqlite"));
-  // Four CPU configurations measured; the two GPU ones failed (exit 1) with the variant named.
-  ASSERT_EQ(r.status, 1) << r.err;
-  EXPECT_NE(r.out.find("4 measured"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("physics.gpu.high: the simulation harness measures the CPU path only"),
-            std::string::npos) << r.err;
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("6 measured"), std::string::npos) << r.out;
   ASSERT_EQ(run("db export " + p("sim.sqlite") + " --csv " + p("sim.csv")).status, 0);
   std::ifstream in(p("sim.csv"));
   std::string line;
   std::getline(in, line);
-  int rows = 0;
+  int cpu = 0, gpu = 0;
   while (std::getline(in, line)) {
-    if (line.find("physics.cpu.") != std::string::npos && line.find(",frame_ms,") != std::string::npos) {
-      ++rows;
-    }
+    if (line.find(",frame_ms,") == std::string::npos) continue;  // also cpu_utilisation, work
+    cpu += line.find("physics.cpu.") != std::string::npos ? 1 : 0;
+    gpu += line.find("physics.gpu.") != std::string::npos ? 1 : 0;
+    EXPECT_NE(line.find("\"\"harness\"\":\"\"simulation\"\""), std::string::npos) << line;
   }
-  EXPECT_EQ(rows, 4);  // one frame_ms summary per configuration (plus cpu_utilisation, work)
+  EXPECT_EQ(cpu, 4);
+  EXPECT_EQ(gpu, 2);
 
   std::ofstream(p("particles.json")) << R"({"name": "pa", "base": {"budget_fps": 30},
-    "axes": {"variant": ["particles.cpu.low", "particles.cpu.very_high"], "particles": [4000]},
+    "axes": {"variant": ["particles.cpu.low", "particles.gpu.very_high"], "particles": [4000]},
     "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
   const Result pa = run("bench --sweep " + p("particles.json") + " --db " + p("pa.sqlite") + " --json");
   ASSERT_EQ(pa.status, 0) << pa.err;
   EXPECT_EQ(nlohmann::json::parse(pa.out)["measured"].get<int>(), 2) << pa.out;
+}
+
+// Quality groupings (issue 6): what accuracy costs in time, PSNR/SSIM against the highest
+// grouping of the subsystem; the reference itself is exact (null PSNR in JSON, SSIM 1).
+TEST(AccuracyCli, GroupingsAgainstTheHighestOfTheirSubsystem) {
+  const Result r = run("accuracy --json --subsystem post --scene " + kData +
+                       "/scenes/reference_room.json --resolution 96x54 --frames 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["reference"], "post.high");
+  ASSERT_EQ(doc["groupings"].size(), 3u) << r.out;
+  for (const auto& g : doc["groupings"]) {
+    EXPECT_GT(g["frame_ms"].get<double>(), 0) << g.dump();
+    if (g["variant"] == "post.high") {
+      EXPECT_TRUE(g["psnr_db"].is_null()) << g.dump();
+      EXPECT_DOUBLE_EQ(g["ssim"].get<double>(), 1.0);
+    } else {
+      // A lower grouping differs from the reference, but is the same scene: SSIM in (0, 1).
+      EXPECT_GT(g["ssim"].get<double>(), 0.0) << g.dump();
+      EXPECT_LT(g["ssim"].get<double>(), 1.0) << g.dump();
+      EXPECT_GT(g["psnr_db"].get<double>(), 10.0) << g.dump();
+    }
+  }
+  EXPECT_EQ(run("accuracy --subsystem post").status, 2);  // needs --scene
+}
+
+// Simulate only the effects a scene calls for, seen from the CLI: a post grouping
+// allocates post targets and no cube map; the same scene without it allocates neither.
+TEST(RunCli, GroupingsBuildOnlyWhatTheSpecNames) {
+  const std::string dir = ::testing::TempDir();
+  const std::string with_post = dir + "/frameplan_with_post.json";
+  const std::string plain = dir + "/frameplan_plain.json";
+  const std::string base = R"("resolution": [96, 54], "mesh": "car", "objects": 1,
+      "lights": {"static": 0, "dynamic": 2}, "caster_distance": 20)";
+  std::ofstream(with_post) << "{" << base << R"(, "effects": {"post": "high"}})";
+  std::ofstream(plain) << "{" << base << "}";
+  const Result a = run("run --json --frames 2 --scene " + with_post);
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto ga = nlohmann::json::parse(a.out)["groupings"];
+  EXPECT_GT(ga["post_targets_allocated"].get<int>(), 0) << ga.dump();
+  EXPECT_EQ(ga["cube_maps_allocated"].get<int>(), 0) << ga.dump();
+  const Result b = run("run --json --frames 2 --scene " + plain);
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto gb = nlohmann::json::parse(b.out)["groupings"];
+  EXPECT_EQ(gb["post_targets_allocated"].get<int>(), 0) << gb.dump();
+  EXPECT_EQ(gb["cube_maps_allocated"].get<int>(), 0) << gb.dump();
+  EXPECT_EQ(gb["programs"].get<int>(), 0) << gb.dump();
 }

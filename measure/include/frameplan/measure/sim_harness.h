@@ -11,8 +11,9 @@
 //              (1 - reduction) of them (sim/particles/settings.h).
 // Warm-up steps are dropped; steps are then taken in batches of min_frames until the
 // median's 95% interval is within target_relative_ci or max_frames is reached, like the
-// frame harness. GPU variants are measured by the GPU path when this build has it;
-// otherwise they are refused by name (std::invalid_argument), never measured as the CPU.
+// frame harness. GPU variants run the compute-shader paths (render/physics/gpu_world.h,
+// render/particles/gpu_particles.h) on `platform`, each step timed to its end on the GPU;
+// the GPU physics path simulates spheres only (the sweep scene is spheres).
 #pragma once
 
 #include <cstdint>
@@ -21,6 +22,7 @@
 
 #include "frameplan/measure/stats.h"
 #include "frameplan/measure/sweep.h"
+#include "frameplan/render/platform.h"
 #include "frameplan/scene/scene_spec.h"
 
 namespace frameplan::measure {
@@ -49,8 +51,10 @@ struct SimMeasurement {
 bool is_simulation_subsystem(const std::string& subsystem);
 
 // `variant` is "physics.cpu.high" or the like. Throws std::invalid_argument for a variant
-// it cannot measure (named) or a spec with nothing to simulate's bad values.
+// it cannot measure (named) or bad values in the spec; render::PlatformError when a GPU
+// variant's platform cannot start.
 SimMeasurement measure_simulation(const scene::SceneSpec& spec, const std::string& variant,
-                                  const RepetitionPolicy& repetition);
+                                  const RepetitionPolicy& repetition,
+                                  render::PlatformKind platform = render::PlatformKind::kOsmesa);
 
 }  // namespace frameplan::measure
