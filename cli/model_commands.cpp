@@ -74,9 +74,21 @@ Json noise_json(const model::NoiseFloor& n) {
   return j;
 }
 
-std::string held_out_text(double median, double p95, double coverage) {
+std::string held_out_text(double median, double p95, double coverage, int predictions) {
+  if (predictions == 0) return "n/a (a single group: nothing to hold out)";
   return "median " + percent(median) + ", p95 " + percent(p95) + ", 90% interval covers " +
          percent(coverage);
+}
+
+// Simulation rows (physics, particles) are held out by whole object or particle counts
+// and are the subsystem's own step, not composed frames (models_file.cpp).
+bool simulated(const std::string& name) {
+  return name.rfind("physics", 0) == 0 || name.rfind("particles", 0) == 0;
+}
+const char* count_hold_out(const std::string& name) {
+  if (name.rfind("physics", 0) == 0) return "by object count ";
+  if (name.rfind("particles", 0) == 0) return "by particle count ";
+  return "by light count ";
 }
 
 std::string noise_text(const model::NoiseFloor& n) {
@@ -119,14 +131,15 @@ int run_fit(const ModelOptions& o) {
     if (o.json) continue;
     std::cout << "subsystem " << name << " (" << a.variants.size() << " variant"
               << (a.variants.size() == 1 ? "" : "s") << ", " << a.lights.predictions
-              << (name == "frame" ? " rows" : " composed full frames") << "): by light count "
+              << (name == "frame" ? " rows" : simulated(name) ? " rows, one step each" : " composed full frames")
+              << "): " << count_hold_out(name)
               << held_out_text(a.lights.median_abs_rel_error, a.lights.p95_abs_rel_error,
-                               a.lights.coverage90)
+                               a.lights.coverage90, a.lights.predictions)
               << "; by mesh "
               << held_out_text(a.meshes.median_abs_rel_error, a.meshes.p95_abs_rel_error,
-                               a.meshes.coverage90)
+                               a.meshes.coverage90, a.meshes.predictions)
               << "\n  on the " << a.lights.clean_predictions
-              << " rows not flagged noisy: by light count median "
+              << " rows not flagged noisy: " << count_hold_out(name) << "median "
               << percent(a.lights.clean_median_abs_rel_error) << ", p95 "
               << percent(a.lights.clean_p95_abs_rel_error) << "; by mesh median "
               << percent(a.meshes.clean_median_abs_rel_error) << ", p95 "
@@ -147,12 +160,12 @@ int run_fit(const ModelOptions& o) {
         {"worst_heldout", m.worst}};
     if (o.json) continue;
     std::cout << "  " << name << " [" << m.form << "]" << (m.on_base ? " composed" : "")
-              << ": by light count "
+              << ": " << count_hold_out(name)
               << held_out_text(m.cv_lights.median_abs_rel_error, m.cv_lights.p95_abs_rel_error,
-                               m.cv_lights.coverage90)
+                               m.cv_lights.coverage90, m.cv_lights.predictions)
               << "; by mesh "
               << held_out_text(m.cv_meshes.median_abs_rel_error, m.cv_meshes.p95_abs_rel_error,
-                               m.cv_meshes.coverage90)
+                               m.cv_meshes.coverage90, m.cv_meshes.predictions)
               << "\n    " << noise_text(m.noise) << "\n    " << m.fit.brief() << "\n";
     for (const std::string& w : m.worst) std::cout << "    worst " << w << "\n";
   }

@@ -293,6 +293,33 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
   // 2. Every other variant: the increment over the base, judged by the composed frame.
   for (const auto& [variant, list] : by_variant) {
     if (variant == "frame.base") continue;
+    if (variant.rfind("physics.", 0) == 0 || variant.rfind("particles.", 0) == 0) {
+      // Simulation rows are the subsystem's own cost per step (measure/sim_harness.h), not
+      // frames: fitted alone (no base offset), held out by whole object or particle counts.
+      const bool physics = variant.rfind("physics.", 0) == 0;
+      std::vector<Observation> obs = observations(list, false);
+      for (std::size_t i = 0; i < obs.size(); ++i) {
+        const auto& c = list[i]->configuration;
+        obs[i].group = physics ? "objects=" + std::to_string(c.objects) : "particles=" + std::to_string(c.particles);
+      }
+      const std::vector<ModelForm> candidates = candidate_forms(variant);
+      const FormChoice choice = choose_form(candidates, obs, options);
+      if (choice.index < 0) continue;  // nothing could be fitted: the variant stays unmodelled
+      VariantModel m;
+      m.variant = variant;
+      m.form = candidates[static_cast<std::size_t>(choice.index)].name;
+      m.rationale = candidates[static_cast<std::size_t>(choice.index)].rationale +
+                    " (per simulation step; held out by whole " + (physics ? "object" : "particle") +
+                    " counts, reported as the light-count hold-out)";
+      m.fit = fit(candidates[static_cast<std::size_t>(choice.index)], obs, options);
+      m.cv_lights = choice.results[static_cast<std::size_t>(choice.index)];
+      m.candidates = static_cast<int>(candidates.size());
+      m.on_base = false;
+      m.noise = noise_floor(list, false);
+      m.worst = worst_rows(list, m.cv_lights, physics ? "by objects" : "by particles");
+      out.variants[variant] = std::move(m);
+      continue;
+    }
     std::vector<Observation> obs = observations(list, false);
     const std::vector<Observation> by_mesh = observations(list, true);
     const std::vector<ModelForm> candidates = candidate_forms(variant);

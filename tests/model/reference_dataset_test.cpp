@@ -63,30 +63,38 @@ TEST(ReferenceDataset, CommittedModelsFileIsTheFitOfTheCommittedDataset) {
   EXPECT_EQ(committed.subsystems.count("shadows"), 1u);
 }
 
-// Every shadow row is a whole frame (base + shadows). On llvmpipe the "GPU" runs on the
-// two CPU cores, so nothing overlaps: the frame is the sum of the base and the shadow
-// increment. The alternative, the two overlapping (frame = the larger part), is far off.
+// Every shadow and grouping row is a whole frame (base + the variant). On llvmpipe the
+// "GPU" runs on the two CPU cores, so nothing overlaps: the frame is the sum of the base
+// and the variant's increment. The alternative, the two overlapping (frame = the larger
+// part), is far off. (Physics and particle rows are one simulation step, not frames.)
 TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
   const ModelsFile models = read_models_file(kModels);
   EXPECT_EQ(models.composition, "sum");
   std::vector<double> sum_errors, max_errors;
   for (const measure::FlatSummary& r : reference_rows()) {
     if (r.summary.metric != "frame_ms" || r.configuration.variant == "frame.base") continue;
+    const std::string& variant = r.configuration.variant;
+    if (variant.rfind("physics.", 0) == 0 || variant.rfind("particles.", 0) == 0) continue;
     const auto features = nlohmann::json::parse(r.configuration.features_json);
     const scene::SceneSpec spec = scene::parse_scene(features.at("spec").dump(), "row");
-    ASSERT_TRUE(spec.calls_for(scene::Subsystem::kShadows)) << r.configuration.config_key;
+    ASSERT_EQ(spec.effects.size(), 1u) << r.configuration.config_key;
     const FramePrediction sum = predict_frame(models, spec, {}, Composition::kSum);
     const FramePrediction pipelined = predict_frame(models, spec, {}, Composition::kPipelined);
     ASSERT_EQ(sum.parts.size(), 2u);
     ASSERT_TRUE(sum.unmodelled.empty());
-    // Every part here is GPU-side: the pipelined maximum of CPU and GPU sums is the sum.
-    EXPECT_NEAR(pipelined.frame_ms, sum.frame_ms, 1e-9 * sum.frame_ms);
+    // Every part here but reflection.medium's CPU cube map is GPU-side: the pipelined
+    // maximum of the CPU and GPU sums is then the sum.
+    if (variant != "reflection.medium") {
+      EXPECT_NEAR(pipelined.frame_ms, sum.frame_ms, 1e-9 * sum.frame_ms) << variant;
+    } else {
+      EXPECT_LT(pipelined.frame_ms, sum.frame_ms) << variant;
+    }
     const double measured = r.summary.stats.median;
     const double overlap = std::max(sum.parts[0].cost.frame_ms, sum.parts[1].cost.frame_ms);
     sum_errors.push_back(std::fabs(sum.frame_ms - measured) / measured);
     max_errors.push_back(std::fabs(overlap - measured) / measured);
   }
-  ASSERT_EQ(sum_errors.size(), 180u);
+  ASSERT_EQ(sum_errors.size(), 280u + 146u);  // reference sweep's shadow rows + groupings sweep
   std::printf("composed in-sample over %zu full frames: sum median %.1f%%, overlap median %.1f%%\n",
               sum_errors.size(), 100 * median_of(sum_errors), 100 * median_of(max_errors));
   // In-sample (the held-out figures are in the file): the target for composed frames is
@@ -98,17 +106,31 @@ TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
 TEST(ReferenceDataset, NoiseFloorAndHeldOutErrorsAreStored) {
   const ModelsFile m = read_models_file(kModels);
   const VariantModel& base = m.variants.at("frame.base");
-  // 30 configurations measured with static and with dynamic lights: the same base work.
-  EXPECT_EQ(base.noise.twin_pairs, 30);
+  // 40 configurations measured with static and with dynamic lights: the same base work.
+  EXPECT_EQ(base.noise.twin_pairs, 40);
   EXPECT_GT(base.noise.twin_median, 0);
   EXPECT_LT(base.noise.twin_median, base.noise.twin_p95);
-  EXPECT_EQ(base.noise.rows, 60);
+  EXPECT_EQ(base.noise.rows, 80);
   for (const auto& [name, v] : m.variants) {
-    EXPECT_EQ(v.cv_lights.folds, 5) << name;  // 1, 2, 4, 8, 16 lights
-    EXPECT_EQ(v.cv_meshes.folds, 3) << name;  // tiger, car, battleship
-    EXPECT_EQ(v.on_base, name != "frame.base") << name;
+    const bool simulated = name.rfind("physics.", 0) == 0 || name.rfind("particles.", 0) == 0;
+    const bool grouping = !simulated && name != "frame.base" && name.rfind("shadows.", 0) != 0;
+    if (simulated) {
+      // One step per row, fitted alone, held out by whole object or particle counts.
+      EXPECT_FALSE(v.on_base) << name;
+      EXPECT_EQ(v.cv_lights.folds, name.rfind("physics.", 0) == 0 ? 9 : 10) << name;
+    } else if (grouping) {
+      // One mesh in the groupings sweep: only light counts can be held out.
+      EXPECT_TRUE(v.on_base) << name;
+      EXPECT_GE(v.cv_lights.folds, 5) << name;  // 5 to 8 light counts per subsystem
+      EXPECT_EQ(v.cv_meshes.folds, 0) << name;
+    } else {
+      EXPECT_EQ(v.cv_lights.folds, 5) << name;  // 1, 2, 4, 8, 16 lights
+      EXPECT_EQ(v.cv_meshes.folds, 4) << name;  // tiger, car, shapes, battleship
+      EXPECT_EQ(v.on_base, name != "frame.base") << name;
+      EXPECT_EQ(v.cv_meshes.predictions, v.noise.rows) << name;
+    }
+    EXPECT_EQ(v.cv_lights.predictions, v.noise.rows) << name;
     for (const CvResult* cv : {&v.cv_lights, &v.cv_meshes}) {
-      EXPECT_EQ(cv->predictions, v.noise.rows) << name;
       EXPECT_GE(cv->coverage90, 0) << name;
       EXPECT_LE(cv->coverage90, 1) << name;
       EXPECT_LE(cv->median_abs_rel_error, cv->p95_abs_rel_error) << name;
@@ -116,9 +138,9 @@ TEST(ReferenceDataset, NoiseFloorAndHeldOutErrorsAreStored) {
     EXPECT_FALSE(v.worst.empty()) << name;
   }
   const SubsystemAccuracy& shadows = m.subsystems.at("shadows");
-  EXPECT_EQ(shadows.variants.size(), 5u);
-  EXPECT_EQ(shadows.lights.predictions, 180);
-  EXPECT_EQ(shadows.meshes.predictions, 180);
+  EXPECT_EQ(shadows.variants.size(), 6u);
+  EXPECT_EQ(shadows.lights.predictions, 280);
+  EXPECT_EQ(shadows.meshes.predictions, 280);
 }
 
 }  // namespace

@@ -285,8 +285,8 @@ ClaimVerdict c6(const Measurements& m) {
 bool meets_budget(const Measurements& m, const std::string& variant, int lights) {
   for (const MeasuredPoint& p : m.points()) {
     if (p.variant == variant && p.lights() == lights && p.light_kind() == LightKind::kDynamic &&
-        p.mesh == m.reference().mesh && p.width == m.reference().width &&
-        p.height == m.reference().height) {
+        p.mesh == m.reference_of(variant).mesh && p.width == m.reference_of(variant).width &&
+        p.height == m.reference_of(variant).height) {
       return p.frame_ms <= 1000.0 / p.budget_fps;
     }
   }

@@ -77,27 +77,40 @@ Measurements Measurements::from_summaries(const std::vector<measure::FlatSummary
   }
   if (machines.size() == 1) m.machine_key = *machines.begin();
   if (machines.size() > 1) m.machine += " (and " + std::to_string(machines.size() - 1) + " more)";
-  // The reference scene: the most measured (mesh, resolution).
-  std::map<std::tuple<std::string, int, int>, std::pair<int, std::int64_t>> counts;
-  for (const MeasuredPoint& p : m.points_) {
-    auto& c = counts[{p.mesh, p.width, p.height}];
-    ++c.first;
-    c.second = std::max(c.second, p.polygons);
-  }
-  const std::tuple<std::string, int, int>* best = nullptr;
-  std::tuple<int, std::int64_t, long long> best_key{-1, 0, 0};
-  for (const auto& [k, c] : counts) {
-    const std::tuple<int, std::int64_t, long long> key{
-        c.first, c.second, static_cast<long long>(std::get<1>(k)) * std::get<2>(k)};
-    if (key > best_key) {
-      best_key = key;
-      best = &k;
+  // The reference scene: the most measured (mesh, resolution), per subsystem (the
+  // sweeps hold different scenes fixed: the shadow sweep four meshes, the groupings one,
+  // the simulation sweeps none that is drawn), and overall the shadows' one.
+  auto most_measured = [&](const std::string& subsystem) {
+    std::map<std::tuple<std::string, int, int>, std::pair<int, std::int64_t>> counts;
+    for (const MeasuredPoint& p : m.points_) {
+      if (!subsystem.empty() && subsystem_of(p.variant) != subsystem) continue;
+      auto& c = counts[{p.mesh, p.width, p.height}];
+      ++c.first;
+      c.second = std::max(c.second, p.polygons);
     }
+    ReferenceScene out;
+    std::tuple<int, std::int64_t, long long> best_key{-1, 0, 0};
+    for (const auto& [k, c] : counts) {
+      const std::tuple<int, std::int64_t, long long> key{
+          c.first, c.second, static_cast<long long>(std::get<1>(k)) * std::get<2>(k)};
+      if (key > best_key) {
+        best_key = key;
+        out = {std::get<0>(k), std::get<1>(k), std::get<2>(k)};
+      }
+    }
+    return out;
+  };
+  for (const MeasuredPoint& p : m.points_) {
+    const std::string s = subsystem_of(p.variant);
+    if (m.references_.count(s) == 0) m.references_[s] = most_measured(s);
   }
-  if (best != nullptr) {
-    m.reference_ = {std::get<0>(*best), std::get<1>(*best), std::get<2>(*best)};
-  }
+  m.reference_ = m.has_subsystem("shadows") ? m.references_.at("shadows") : most_measured("");
   return m;
+}
+
+const ReferenceScene& Measurements::reference_of(const std::string& variant) const {
+  const auto it = references_.find(subsystem_of(variant));
+  return it != references_.end() ? it->second : reference_;
 }
 
 bool Measurements::has_variant(const std::string& variant) const {
@@ -112,10 +125,10 @@ bool Measurements::has_subsystem(const std::string& subsystem) const {
 
 std::optional<double> Measurements::frame_ms(const std::string& variant, int lights,
                                              LightKind kind) const {
+  const ReferenceScene& reference = reference_of(variant);
   for (const MeasuredPoint& p : points_) {
     if (p.variant == variant && p.lights() == lights && p.light_kind() == kind &&
-        p.mesh == reference_.mesh && p.width == reference_.width &&
-        p.height == reference_.height) {
+        p.mesh == reference.mesh && p.width == reference.width && p.height == reference.height) {
       return p.frame_ms;
     }
   }
@@ -123,10 +136,11 @@ std::optional<double> Measurements::frame_ms(const std::string& variant, int lig
 }
 
 std::vector<int> Measurements::light_counts(const std::string& variant, LightKind kind) const {
+  const ReferenceScene& reference = reference_of(variant);
   std::set<int> out;
   for (const MeasuredPoint& p : points_) {
-    if (p.variant == variant && p.light_kind() == kind && p.mesh == reference_.mesh &&
-        p.width == reference_.width && p.height == reference_.height) {
+    if (p.variant == variant && p.light_kind() == kind && p.mesh == reference.mesh &&
+        p.width == reference.width && p.height == reference.height) {
       out.insert(p.lights());
     }
   }
@@ -135,10 +149,11 @@ std::vector<int> Measurements::light_counts(const std::string& variant, LightKin
 
 std::vector<MeasuredPoint> Measurements::by_polygons(const std::string& variant,
                                                      int lights) const {
+  const ReferenceScene& reference = reference_of(variant);
   std::map<std::int64_t, MeasuredPoint> out;
   for (const MeasuredPoint& p : points_) {
     if (p.variant == variant && p.dynamic_lights == lights && p.static_lights == 0 &&
-        p.width == reference_.width && p.height == reference_.height) {
+        p.width == reference.width && p.height == reference.height) {
       out.emplace(p.polygons, p);
     }
   }
@@ -155,8 +170,9 @@ std::vector<MeasuredPoint> Measurements::by_quantity(const std::string& variant,
     const long long q = quantity == "objects"     ? p.objects
                         : quantity == "particles" ? p.particles
                                                   : p.lights();
-    const bool in_reference = p.mesh == reference_.mesh && p.width == reference_.width &&
-                              p.height == reference_.height;
+    const ReferenceScene& reference = reference_of(variant);
+    const bool in_reference = p.mesh == reference.mesh && p.width == reference.width &&
+                              p.height == reference.height;
     auto it = out.find(q);
     if (it == out.end()) {
       out.emplace(q, p);

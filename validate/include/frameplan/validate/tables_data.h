@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,7 +62,10 @@ class Measurements {
 
   // The (mesh, resolution) with the most points; ties go to more polygons, then more
   // pixels. Empty when there are no points.
+  // Overall: the shadows' reference scene when there are shadow rows.
   const ReferenceScene& reference() const { return reference_; }
+  // The reference scene of `variant`'s subsystem (the queries below use it).
+  const ReferenceScene& reference_of(const std::string& variant) const;
   // The median frame time of `variant` with `lights` lights of `kind` in the reference
   // scene (objects and particles as measured); nullopt when not measured.
   std::optional<double> frame_ms(const std::string& variant, int lights, LightKind kind) const;
@@ -81,6 +85,7 @@ class Measurements {
  private:
   std::vector<MeasuredPoint> points_;
   ReferenceScene reference_;
+  std::map<std::string, ReferenceScene> references_;  // by subsystem
 };
 
 // Reads a performance database (read-only).
