@@ -8,6 +8,7 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 add_library(frameplan_render
   src/edge_adjacency.cpp
   src/gl_functions.cpp
+  src/gl_program.cpp
   src/image.cpp
   src/image_metrics.cpp
   src/mesh_builtin.cpp

@@ -16,13 +16,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-std::string mesa_version_of(const std::string& gl_version) {
-  const std::size_t at = gl_version.find("Mesa ");
-  if (at == std::string::npos) return "";
-  const std::size_t end = gl_version.find_first_of(" )", at + 5);
-  return gl_version.substr(at + 5, end == std::string::npos ? std::string::npos : end - at - 5);
-}
-
 std::string duration(double seconds) {
   char buf[32];
   const long s = static_cast<long>(seconds + 0.5);

@@ -151,6 +151,13 @@ std::string MachineInfo::key() const {
   return hex64(fnv1a(joined));
 }
 
+std::string mesa_version_of(const std::string& gl_version) {
+  const std::size_t at = gl_version.find("Mesa ");
+  if (at == std::string::npos) return "";
+  const std::size_t end = gl_version.find_first_of(" )", at + 5);
+  return gl_version.substr(at + 5, end == std::string::npos ? std::string::npos : end - at - 5);
+}
+
 MachineInfo probe_machine() {
   MachineInfo m;
   m.cpu_model = read_first_match("/proc/cpuinfo", "model name");

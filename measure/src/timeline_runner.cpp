@@ -76,13 +76,6 @@ render::CameraState camera_state(const CameraPose& pose, const scene::SceneSpec&
 }
 
 // Same as bench.cpp's, so both write the same machine key.
-std::string mesa_version_of(const std::string& gl_version) {
-  const std::size_t at = gl_version.find("Mesa ");
-  if (at == std::string::npos) return "";
-  const std::size_t end = gl_version.find_first_of(" )", at + 5);
-  return gl_version.substr(at + 5, end == std::string::npos ? std::string::npos : end - at - 5);
-}
-
 }  // namespace
 
 TimelineRun run_timeline(const Timeline& timeline, const TimelineRunOptions& options) {

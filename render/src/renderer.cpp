@@ -13,6 +13,7 @@
 
 #include "frameplan/render/edge_adjacency.h"
 #include "gl_functions.h"
+#include "gl_program.h"
 #include "post/post_chain.h"
 #include "post/post_shaders.h"
 #include "post/ssao.h"
@@ -71,45 +72,6 @@ struct FrameBlock {
   float eye[4];
 };
 static_assert(sizeof(FrameBlock) == 80);
-
-GLuint compile(const gl::Functions& gl, GLenum type, const char* source, const char* name,
-               const char* header = nullptr) {
-  const GLuint shader = gl.CreateShader(type);
-  const char* sources[2] = {header, source};
-  if (header != nullptr) {
-    gl.ShaderSource(shader, 2, sources, nullptr);
-  } else {
-    gl.ShaderSource(shader, 1, &source, nullptr);
-  }
-  gl.CompileShader(shader);
-  GLint ok = 0;
-  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
-    gl.DeleteShader(shader);
-    throw std::runtime_error(std::string("renderer: shader ") + name + " does not compile: " + log);
-  }
-  return shader;
-}
-
-GLuint link(const gl::Functions& gl, GLuint vertex, GLuint fragment, const char* name) {
-  const GLuint program = gl.CreateProgram();
-  gl.AttachShader(program, vertex);
-  gl.AttachShader(program, fragment);
-  gl.LinkProgram(program);
-  gl.DetachShader(program, vertex);
-  gl.DetachShader(program, fragment);
-  GLint ok = 0;
-  gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
-    gl.DeleteProgram(program);
-    throw std::runtime_error(std::string("renderer: program ") + name + " does not link: " + log);
-  }
-  return program;
-}
 
 Mesh make_room(float room_size) {
   Mesh room;
@@ -315,17 +277,17 @@ struct Renderer::Impl {
       create_grouped_programs();
       return;
     }
-    const GLuint vs = compile(gl, GL_VERTEX_SHADER, shaders::kSceneVertex, "scene.vert");
+    const GLuint vs = compile_shader(gl, GL_VERTEX_SHADER, shaders::kSceneVertex, "scene.vert");
     GLuint fragment[3] = {0, 0, 0};
     try {
-      fragment[0] = compile(gl, GL_FRAGMENT_SHADER, shaders::kAmbientFragment, "ambient.frag");
-      fragment[1] = compile(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit.frag",
+      fragment[0] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kAmbientFragment, "ambient.frag");
+      fragment[1] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit.frag",
                             shaders::kLitPlainHeader);
-      fragment[2] = compile(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit_cube.frag",
+      fragment[2] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit_cube.frag",
                             shaders::kLitCubeHeader);
-      ambient_program = link(gl, vs, fragment[0], "ambient");
-      lit_plain.program = link(gl, vs, fragment[1], "lit");
-      lit_cube.program = link(gl, vs, fragment[2], "lit_cube");
+      ambient_program = link_program(gl, {vs, fragment[0]}, "ambient");
+      lit_plain.program = link_program(gl, {vs, fragment[1]}, "lit");
+      lit_cube.program = link_program(gl, {vs, fragment[2]}, "lit_cube");
     } catch (...) {
       gl.DeleteShader(vs);
       for (GLuint f : fragment) {

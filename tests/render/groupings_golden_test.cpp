@@ -11,6 +11,7 @@
 #include "frameplan/render/platform.h"
 #include "frameplan/render/renderer.h"
 #include "frameplan/scene/scene_json.h"
+#include "golden_check.h"
 
 namespace frameplan::render {
 namespace {
@@ -20,33 +21,7 @@ const std::string kGoldenDir = std::string(FRAMEPLAN_SOURCE_DIR) + "/data/golden
 class GroupingGolden : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(GroupingGolden, MatchesWithinTolerance) {
-  const std::string name = GetParam();
-  const scene::SceneSpec spec = scene::load_scene_file(kGoldenDir + name + ".scene.json");
-  std::ifstream tolerance_file(kGoldenDir + name + ".tolerance.json");
-  ASSERT_TRUE(tolerance_file) << name << ".tolerance.json missing";
-  const nlohmann::json tolerance = nlohmann::json::parse(tolerance_file);
-  const auto platform = parse_platform(tolerance.at("platform").get<std::string>());
-  ASSERT_TRUE(platform.has_value());
-  const Image golden = read_png(kGoldenDir + name + ".png");
-
-  std::unique_ptr<Platform> p = create_platform(*platform);
-  Renderer r(*p, spec, load_mesh(spec.mesh));
-  r.render_frame(tolerance.at("frame").get<std::int64_t>());
-  const Image image = r.read_image();
-  const ImageDiff d = compare_images(image, golden, tolerance.at("slack").get<int>());
-  const std::string actual = ::testing::TempDir() + "/frameplan_golden_groupings_" + name + ".png";
-  const std::string hint = "\n  rendered image: " + actual +
-                           "\n  if the change is intended, run scripts/regenerate_goldens.sh "
-                           "and review the new images";
-  if (!d.same_size || d.differing_share > tolerance.at("max_differing_share").get<double>() ||
-      d.max_channel_diff > tolerance.at("max_channel_diff").get<int>()) {
-    write_png(image, actual);
-  }
-  ASSERT_TRUE(d.same_size) << name << hint;
-  EXPECT_LE(d.differing_share, tolerance.at("max_differing_share").get<double>())
-      << name << ": share of pixels differing by more than the slack" << hint;
-  EXPECT_LE(d.max_channel_diff, tolerance.at("max_channel_diff").get<int>())
-      << name << ": largest channel difference" << hint;
+  testing::expect_matches_golden(kGoldenDir, GetParam(), "groupings");
 }
 
 INSTANTIATE_TEST_SUITE_P(Groupings, GroupingGolden,

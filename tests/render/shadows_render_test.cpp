@@ -10,6 +10,7 @@
 #include "frameplan/render/run.h"
 #include "frameplan/render/shadows/factory.h"
 #include "frameplan/scene/scene_json.h"
+#include "golden_check.h"
 #include "shadow_scenes.h"
 
 namespace frameplan::render {
@@ -39,26 +40,8 @@ RunOptions one_frame(PlatformKind platform = PlatformKind::kOsmesa) {
 class ShadowGolden : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ShadowGolden, MatchesWithinTolerance) {
-  const std::string name = GetParam();
-  const scene::SceneSpec spec = scene::load_scene_file(kGoldenDir + name + ".scene.json");
-  std::ifstream tolerance_file(kGoldenDir + name + ".tolerance.json");
-  ASSERT_TRUE(tolerance_file) << name << ".tolerance.json missing";
-  const nlohmann::json tolerance = nlohmann::json::parse(tolerance_file);
-  ASSERT_EQ(tolerance.at("frame").get<int>(), 2);
-  const Image golden = read_png(kGoldenDir + name + ".png");
-  const RunSummary s = run_scene(spec, one_frame(*parse_platform(tolerance.at("platform").get<std::string>())));
-  EXPECT_EQ(s.shadow_technique, name);
-  const ImageDiff d = compare_images(s.image, golden, tolerance.at("slack").get<int>());
-  const std::string actual = ::testing::TempDir() + "/frameplan_golden_shadows_" + name + ".png";
-  const std::string hint = "\n  rendered image: " + actual +
-                           "\n  if the change is intended, run scripts/regenerate_goldens.sh";
-  if (!d.same_size || d.differing_share > tolerance.at("max_differing_share").get<double>() ||
-      d.max_channel_diff > tolerance.at("max_channel_diff").get<int>()) {
-    write_png(s.image, actual);
-  }
-  ASSERT_TRUE(d.same_size) << hint;
-  EXPECT_LE(d.differing_share, tolerance.at("max_differing_share").get<double>()) << hint;
-  EXPECT_LE(d.max_channel_diff, tolerance.at("max_channel_diff").get<int>()) << hint;
+  const RunSummary s = testing::expect_matches_golden(kGoldenDir, GetParam(), "shadows");
+  EXPECT_EQ(s.shadow_technique, GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Shadows, ShadowGolden,

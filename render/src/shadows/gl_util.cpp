@@ -3,53 +3,25 @@
 #include <stdexcept>
 #include <string>
 
+#include "../gl_program.h"
+
 namespace frameplan::render::shadows {
-namespace {
-
-GLuint compile(const gl::Functions& gl, GLenum type, const char* source, const char* name) {
-  const GLuint shader = gl.CreateShader(type);
-  gl.ShaderSource(shader, 1, &source, nullptr);
-  gl.CompileShader(shader);
-  GLint ok = 0;
-  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
-    gl.DeleteShader(shader);
-    throw std::runtime_error(std::string("shadows: shader ") + name + " does not compile: " + log);
-  }
-  return shader;
-}
-
-}  // namespace
 
 GLuint build_program(const gl::Functions& gl, const char* vertex, const char* fragment,
                      const char* name) {
-  const GLuint vs = compile(gl, GL_VERTEX_SHADER, vertex, name);
+  const GLuint vs = compile_shader(gl, GL_VERTEX_SHADER, vertex, name);
   GLuint fs = 0;
   try {
-    fs = compile(gl, GL_FRAGMENT_SHADER, fragment, name);
+    fs = compile_shader(gl, GL_FRAGMENT_SHADER, fragment, name);
+    const GLuint program = link_program(gl, {vs, fs}, name);
+    gl.DeleteShader(vs);
+    gl.DeleteShader(fs);
+    return program;
   } catch (...) {
     gl.DeleteShader(vs);
+    if (fs != 0) gl.DeleteShader(fs);
     throw;
   }
-  const GLuint program = gl.CreateProgram();
-  gl.AttachShader(program, vs);
-  gl.AttachShader(program, fs);
-  gl.LinkProgram(program);
-  gl.DetachShader(program, vs);
-  gl.DetachShader(program, fs);
-  gl.DeleteShader(vs);
-  gl.DeleteShader(fs);
-  GLint ok = 0;
-  gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
-    gl.DeleteProgram(program);
-    throw std::runtime_error(std::string("shadows: program ") + name + " does not link: " + log);
-  }
-  return program;
 }
 
 void draw_scene(const gl::Functions& gl, const ShadowGeometry& g) {

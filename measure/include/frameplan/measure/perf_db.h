@@ -50,6 +50,9 @@ struct MachineInfo {
 // Reads this machine's description (from /proc and the environment). `renderer` and
 // `mesa_version` are left for the caller that has a GL context.
 MachineInfo probe_machine();
+// The Mesa version in a GL_VERSION string ("4.5 (Core Profile) Mesa 22.3.6" -> "22.3.6"),
+// "" when it names none: the caller with a context fills MachineInfo::mesa_version with it.
+std::string mesa_version_of(const std::string& gl_version);
 
 struct RunInfo {
   std::string run_key;  // unique; new_run_key() makes one
