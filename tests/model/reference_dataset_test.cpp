@@ -94,7 +94,7 @@ TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
     sum_errors.push_back(std::fabs(sum.frame_ms - measured) / measured);
     max_errors.push_back(std::fabs(overlap - measured) / measured);
   }
-  ASSERT_EQ(sum_errors.size(), 280u + 146u);  // reference sweep's shadow rows + groupings sweep
+  ASSERT_EQ(sum_errors.size(), 280u + 150u);  // reference sweep's shadow rows + groupings sweep
   std::printf("composed in-sample over %zu full frames: sum median %.1f%%, overlap median %.1f%%\n",
               sum_errors.size(), 100 * median_of(sum_errors), 100 * median_of(max_errors));
   // In-sample (the held-out figures are in the file): the target for composed frames is
