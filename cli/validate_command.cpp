@@ -112,7 +112,13 @@ int run_validate(const ValidateOptions& o) {
                          {"thesis_selection", st.thesis_selection},
                          {"verified", st.thesis_match},
                          {"model_selection", st.model.selection},
-                         {"real_selection", st.real.selection}});
+                         {"real_selection", st.real.selection},
+                         {"model_switches", st.model.switches},
+                         {"model_oscillations", st.model.oscillations},
+                         {"real_switches", st.real.switches},
+                         {"real_oscillations", st.real.oscillations},
+                         {"model_held_back", st.model.held_back},
+                         {"real_held_back", st.real.held_back}});
       }
     }
     std::cout << nlohmann::json{{"steps", report.steps},

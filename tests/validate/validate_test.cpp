@@ -57,6 +57,47 @@ TEST(Scenarios, EveryThesisScenarioIsShipped) {
   }
 }
 
+// A level over budget and one under it: without the asymmetric hysteresis of the closed
+// loop the rules alternate between them every evaluation (high frees no load, low frees
+// it, the rules go back up). With it the loop steps down once and holds.
+TEST(Replay, ClosedLoopHoldsOffAStepBackUpToALevelJustLeft) {
+  std::vector<Scenario> scenarios;
+  for (const Scenario& s : load_scenarios(kData + "/scenarios")) {
+    if (s.id == "X-LI") scenarios.push_back(s);
+  }
+  ASSERT_EQ(scenarios.size(), 1u);
+  model::ModelsFile models;
+  models.machine_key = "test";
+  auto constant = [](const char* variant, double ms, bool on_base) {
+    model::VariantModel v;
+    v.variant = variant;
+    v.on_base = on_base;
+    v.fit.status = model::FitResult::Status::kOk;
+    v.fit.terms = {model::parse_basis_term("1")};
+    v.fit.theta = {ms};
+    v.fit.covariance = {0};
+    v.fit.degrees_of_freedom = 10;
+    return v;
+  };
+  models.variants["frame.base"] = constant("frame.base", 5.0, false);
+  models.variants["illumination.low"] = constant("illumination.low", 1.0, true);    // 6 ms: within 60 FPS
+  models.variants["illumination.high"] = constant("illumination.high", 25.0, true);  // 30 ms: over it
+  ReplayOptions o;
+  o.kb_dir = kData + "/knowledge";
+  o.models = &models;
+  const ReplayReport r = replay(scenarios, o);
+  EXPECT_EQ(r.oscillations, 0);
+  int held = 0;
+  for (const auto& st : r.scenarios.at(0).steps) {
+    held += st.model.held_back;
+    EXPECT_LE(st.model.switches, 1) << st.claim;
+    if (st.model.held_back > 0) {
+      EXPECT_EQ(st.model.selection, "low") << st.claim;
+    }
+  }
+  EXPECT_GT(held, 0);  // the rules did ask to go back up, and were held off
+}
+
 TEST(Replay, ThesisFactsReproduceEveryStepForwardAndReverse) {
   const auto scenarios = load_scenarios(kData + "/scenarios");
   const model::ModelsFile models = base_models();

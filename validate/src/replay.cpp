@@ -107,6 +107,18 @@ Judgement closed_loop(fuzzy::Selector& selector, const std::string& subsystem,
   fuzzy::Hysteresis hysteresis(o.hysteresis);
   std::string current = start;
   std::vector<std::string> history;
+  // Asymmetric hysteresis against load-driven limit cycles (a level too costly for the
+  // budget is left, the lighter level frees the load, the rules go back up, and so on):
+  // a step back UP to a level left within `cooldown` evaluations is held off while the
+  // current level meets the budget. Steps down are never held: the frame rate comes first.
+  const int cooldown = 2 * o.hysteresis.consecutive + 2;
+  std::map<std::string, int> left_at;
+  auto rank = [&](const std::string& v) {
+    for (std::size_t i = 0; i < alts.size(); ++i) {
+      if (alts[i].variant == v) return static_cast<int>(i);  // lowest quality first
+    }
+    return -1;
+  };
   for (int e = 0; e < o.evaluations_per_step; ++e) {
     double now = time_of(current);
     if (!std::isfinite(now)) now = time_of("");
@@ -118,8 +130,18 @@ Judgement closed_loop(fuzzy::Selector& selector, const std::string& subsystem,
     const fuzzy::SubsystemSelection sel = selector.select(subsystem, facts);
     j.facts = facts;
     const int held = hysteresis.update(sel.memberships.data(), sel.memberships.size());
-    const std::string chosen =
+    std::string chosen =
         held >= 0 && !sel.no_rule_fired ? sel.terms[static_cast<std::size_t>(held)] : "";
+    if (!chosen.empty() && chosen != current && rank(chosen) > rank(current)) {
+      const auto left = left_at.find(chosen);
+      const double current_ms = time_of(current);
+      if (left != left_at.end() && e - left->second <= cooldown && std::isfinite(current_ms) &&
+          current_ms <= budget) {
+        chosen = current;
+        ++j.held_back;
+      }
+    }
+    if (!chosen.empty() && chosen != current) left_at[current] = e;
     if (!history.empty() && chosen != history.back()) {
       ++j.switches;
       if (history.size() >= 2 && chosen == history[history.size() - 2]) ++j.oscillations;

@@ -17,7 +17,10 @@
 //
 // Closed loop: within a step the selection changes the load and the load the next
 // facts; each step runs `evaluations_per_step` evaluations through a hysteresis layer and
-// counts oscillations (a selection that changes back).
+// counts oscillations (a selection that changes back). Besides the fuzzy layer's margin
+// and streak (fuzzy/hysteresis.h), a step back up to a level left within the last
+// 2 x consecutive + 2 evaluations is held off while the current level meets the budget:
+// without it, a level over budget and one under it alternate every evaluation.
 #pragma once
 
 #include <limits>
@@ -59,6 +62,7 @@ struct Judgement {
   std::map<std::string, double> facts;
   int oscillations = 0;
   int switches = 0;
+  int held_back = 0;  // steps back up to a level just left, held off (replay.cpp)
   std::string best_that_fits;  // highest quality alternative within the budget
 };
 
