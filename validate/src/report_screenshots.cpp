@@ -31,16 +31,24 @@ std::map<std::string, std::string> render_screenshots(const ScreenshotOptions& o
   run.warmup = 1;
   run.time_passes = false;
   run.keep_image = true;
-  for (std::string_view v : render::implemented_shadow_variants()) {
+  // One screenshot per drawn variant: the scene with that variant alone in its effects.
+  auto shoot = [&](scene::Subsystem s, std::string_view v) {
     scene::SceneSpec spec = options.scene;
     spec.width = options.width;
     spec.height = options.height;
-    spec.effects[scene::Subsystem::kShadows] = scene::EffectChoice{false, std::string(v)};
+    spec.effects.clear();
+    spec.effects[s] = scene::EffectChoice{false, std::string(v)};
     const render::RunSummary summary = render::run_scene(spec, run);
-    const std::string qualified = scene::qualified_name(scene::Subsystem::kShadows, v);
+    const std::string qualified = scene::qualified_name(s, v);
     const std::string rel = "screenshots/" + qualified + ".png";
     render::write_png(summary.image, (std::filesystem::path(dir) / rel).string());
     out[qualified] = rel;
+  };
+  for (std::string_view v : render::implemented_shadow_variants()) shoot(scene::Subsystem::kShadows, v);
+  // The quality groupings (Tables 4.3, 4.5, 4.7, 4.12: the thesis's screenshot column).
+  for (const scene::Subsystem s : {scene::Subsystem::kShading, scene::Subsystem::kIllumination,
+                                   scene::Subsystem::kReflection, scene::Subsystem::kPost}) {
+    for (std::string_view level : scene::levels(s)) shoot(s, level);
   }
   return out;
 }

@@ -25,8 +25,10 @@ struct ScreenshotOptions {
   std::string validate() const;
 };
 
-// Renders every shadow variant this build implements into `dir`/screenshots/<variant>.png
-// and returns qualified variant -> path relative to `dir`. Throws what run_scene throws.
+// Renders every shadow variant this build implements and every shading, illumination,
+// reflection and post grouping (each alone in the scene's effects) into
+// `dir`/screenshots/<subsystem.variant>.png and returns qualified variant -> path
+// relative to `dir`. Throws what run_scene throws.
 std::map<std::string, std::string> render_screenshots(const ScreenshotOptions& options,
                                                       const std::string& dir);
 
