@@ -58,6 +58,9 @@ class ReportFolder : public ::testing::Test {
       st.model.selection = i == 0 ? "shadow_map" : "chan_durand";
       st.real.available = true;
       st.real.selection = "shadow_map";
+      // The closed loop's per-evaluation FPS: two evaluations a step.
+      st.model.fps_trace = {1000.0 / (10.0 + i), 1000.0 / (20.0 + i)};
+      st.real.fps_trace = {80.0, 80.0};
       // The real run measured only shadow_map (chan_durand: not renderable, NaN).
       st.alternatives = {{"shadow_map", 10.0 + i, 12.5},
                          {"chan_durand", 20.0 + i, std::numeric_limits<double>::quiet_NaN()}};
@@ -139,12 +142,15 @@ TEST_F(ReportFolder, ValidateAddsTheReplayWithItsClosedLoopFigure) {
   ASSERT_EQ(parts.replay_figures.figures.size(), 1u);
   const FigureSpec& f = parts.replay_figures.figures[0];
   EXPECT_EQ(f.file, "fig5_replay_X_TEST");
-  ASSERT_EQ(f.series[0].points.size(), 2u);  // the model's selected variant at each step
-  EXPECT_DOUBLE_EQ(f.series[0].points[1].second, 1000.0 / 21.0);
+  // The model's closed loop frame by frame: two evaluations in each of two steps.
+  ASSERT_EQ(f.series[0].points.size(), 4u);
+  EXPECT_EQ(f.series[0].title, "model: closed loop");
+  EXPECT_DOUBLE_EQ(f.series[0].points[1].first, 1.5);  // step 1, second evaluation
+  EXPECT_DOUBLE_EQ(f.series[0].points[3].second, 1000.0 / 21.0);
   EXPECT_EQ(f.thesis, "Figs 5.4-5.16");  // not one of the thesis's scenarios
-  ASSERT_EQ(f.series.size(), 3u);         // model selection, thesis's selection, real selection
-  EXPECT_EQ(f.series[2].title, "real: selected variant");
-  EXPECT_DOUBLE_EQ(f.series[2].points[0].second, 80.0);  // 1000 / 12.5 ms
+  ASSERT_EQ(f.series.size(), 3u);         // model loop, thesis's selection, real loop
+  EXPECT_EQ(f.series[2].title, "real: closed loop");
+  EXPECT_DOUBLE_EQ(f.series[2].points[0].second, 80.0);
   EXPECT_DOUBLE_EQ(f.hline, 60.0);
   EXPECT_TRUE(fs::exists(dir / "figures/fig5_replay_X_TEST.svg"));
   const std::string md = read(dir / "report.md");

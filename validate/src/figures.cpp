@@ -259,28 +259,34 @@ FigureSet replay_figures(const ReplayReport& report) {
     }
     f.thesis = thesis_replay_figures(s.id);
     f.title = s.id + " (" + s.subsystem + "): FPS of the selected variant over the scenario";
-    f.caption = "Each step of the scenario forward, then in reverse, with the closed loop's "
-                "selection (hysteresis on) after its evaluations; FPS of that variant from the "
-                "model's prediction and from the measured frames (when the mode ran them).";
-    f.xlabel = "step (forward, then reverse)";
+    f.caption = "Each step of the scenario forward, then in reverse, frame by frame: the FPS "
+                "of the variant in place at each evaluation of the closed loop (hysteresis on; "
+                "the selection sets the next frame's load), from the model's prediction and "
+                "from the measured frames (when the mode ran them); and, per step, the FPS of "
+                "the thesis's selection.";
+    f.xlabel = "step (forward, then reverse), evaluations within each step";
     f.ylabel = "FPS";
-    FigureSeries model{"model: selected variant", {}, false};
-    FigureSeries real{"real: selected variant", {}, false};
+    FigureSeries model{"model: closed loop", {}, false};
+    FigureSeries real{"real: closed loop", {}, false};
     FigureSeries thesis{"model: the thesis's selection", {}, false};
     double budget_ms = 0;
+    auto trace = [](const Judgement& j, std::size_t step, FigureSeries& series) {
+      if (!j.available) return;
+      const double n = static_cast<double>(j.fps_trace.size());
+      for (std::size_t e = 0; e < j.fps_trace.size(); ++e) {
+        if (std::isfinite(j.fps_trace[e])) {
+          series.points.emplace_back(static_cast<double>(step + 1) + static_cast<double>(e) / n,
+                                     j.fps_trace[e]);
+        }
+      }
+    };
     for (std::size_t i = 0; i < s.steps.size(); ++i) {
       const StepResult& r = s.steps[i];
       budget_ms = r.budget_ms;
+      trace(r.model, i, model);
+      trace(r.real, i, real);
       for (const Alternative& a : r.alternatives) {
         const double x = static_cast<double>(i + 1);
-        if (r.model.available && a.variant == r.model.selection && std::isfinite(a.predicted_ms) &&
-            a.predicted_ms > 0) {
-          model.points.emplace_back(x, 1000.0 / a.predicted_ms);
-        }
-        if (r.real.available && a.variant == r.real.selection && std::isfinite(a.measured_ms) &&
-            a.measured_ms > 0) {
-          real.points.emplace_back(x, 1000.0 / a.measured_ms);
-        }
         if (r.model.available && a.variant == r.expected && std::isfinite(a.predicted_ms) &&
             a.predicted_ms > 0) {
           thesis.points.emplace_back(x, 1000.0 / a.predicted_ms);

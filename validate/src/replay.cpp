@@ -122,6 +122,8 @@ Judgement closed_loop(fuzzy::Selector& selector, const std::string& subsystem,
   for (int e = 0; e < o.evaluations_per_step; ++e) {
     double now = time_of(current);
     if (!std::isfinite(now)) now = time_of("");
+    j.fps_trace.push_back(std::isfinite(now) && now > 0 ? 1000.0 / now
+                                                        : std::numeric_limits<double>::quiet_NaN());
     std::map<std::string, double> facts = scene_facts;
     for (const auto& [k, v] :
          load_facts(now, cpu_ms, std::isfinite(top_ms) ? top_ms : now, budget)) {

@@ -63,6 +63,9 @@ struct Judgement {
   int oscillations = 0;
   int switches = 0;
   int held_back = 0;  // steps back up to a level just left, held off (replay.cpp)
+  // FPS at each evaluation of the closed loop, with the variant then in place (NaN where
+  // it has no frame time): the frame-by-frame trace of Figs 5.4-5.16.
+  std::vector<double> fps_trace;
   std::string best_that_fits;  // highest quality alternative within the budget
 };
 
