@@ -7,6 +7,7 @@ add_library(frameplan_validate
   src/rule_analysis.cpp
   src/crossovers.cpp
   src/tables_data.cpp
+  src/thresholds.cpp
   src/tables.cpp
   src/claims.cpp
   src/figures.cpp

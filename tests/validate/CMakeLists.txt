@@ -7,6 +7,7 @@ gtest_discover_tests(frameplan_validate_tests DISCOVERY_TIMEOUT 60)
 # The report (issue 9): claims, tables, figures and the report folder.
 add_executable(frameplan_report_tests
   claims_verdicts_test.cpp
+  thresholds_test.cpp
   tables_regenerated_test.cpp
   figures_gnuplot_test.cpp
   report_folder_test.cpp)

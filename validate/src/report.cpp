@@ -1,4 +1,5 @@
 #include "frameplan/validate/report.h"
+#include "frameplan/validate/thresholds.h"
 
 #include <cmath>
 #include <cstdio>
@@ -110,6 +111,35 @@ std::string inline_html(const std::string& s) {
     ++i;
   }
   return out;
+}
+
+// The thesis's count thresholds re-derived from the measurements (thresholds.h).
+void thresholds_section(std::ostream& md, const std::vector<CountThreshold>& rows) {
+  md << "## Thresholds re-derived on this machine\n\n";
+  md << "For each level the thesis says is used up to some count: the largest measured count "
+        "at which it still meets the frame budget here (every smaller measured count meeting "
+        "it too), from the measured frame times in its subsystem's reference scene. Physics and "
+        "particle rows are one simulation step, judged alone against the budget. The shadow "
+        "algorithms' crossovers are in the validation report (`frameplan validate --report`).\n\n";
+  md << "| variant | thesis | here | measured by count |\n|---|---|---|---|\n";
+  for (const CountThreshold& t : rows) {
+    std::string here = t.here < 0    ? "not measured on this machine"
+                       : t.here == 0 ? "none of the measured counts"
+                                     : "up to " + std::to_string(t.here) + " " + t.quantity;
+    std::string fps_list;
+    for (const auto& [count, f] : t.fps) {
+      char cell[48];
+      if (t.quantity == "lights") {
+        std::snprintf(cell, sizeof cell, "%s%d: %.0f FPS", fps_list.empty() ? "" : ", ", count, f);
+      } else {  // one simulation step: its time is what the frame pays
+        std::snprintf(cell, sizeof cell, "%s%d: %.3f ms", fps_list.empty() ? "" : ", ", count, 1000.0 / f);
+      }
+      fps_list += cell;
+    }
+    md << "| " << t.variant << " | " << t.source << " | " << here << " | "
+       << (fps_list.empty() ? "-" : fps_list) << " |\n";
+  }
+  md << "\n";
 }
 
 // The replay, crossover and rule-analysis sections.
@@ -287,6 +317,7 @@ std::string report_markdown(const ReportInputs& in, const ReportParts& parts) {
   if (in.measurements != nullptr) {
     claims_section(md, parts.claims);
     tables_section(md, parts.tables);
+    thresholds_section(md, count_thresholds(*in.measurements));
   } else {
     md << "No performance data: the claims, tables and measured figures need `--perf CSV` or "
           "`--db FILE`.\n\n";
