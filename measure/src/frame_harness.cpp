@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
-#include <thread>
 
 #include "frameplan/measure/system_monitor.h"
 #include "frameplan/render/mesh.h"
@@ -60,7 +59,7 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
   out.gl_renderer = platform->renderer();
   out.gl_version = platform->version();
   const RepetitionPolicy& rep = options.repetition;
-  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  const double cores = usable_cores();  // the CPUs this process may run on (pinning)
   render::FrameStats stats;
   std::int64_t frame = 0;
   for (; frame < rep.warmup_frames; ++frame) renderer.render_frame(frame, stats);

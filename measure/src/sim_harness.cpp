@@ -1,13 +1,11 @@
 #include "frameplan/measure/sim_harness.h"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
+#include "frameplan/measure/system_monitor.h"
 #include "frameplan/render/particles/gpu_particles.h"
 #include "frameplan/render/physics/gpu_world.h"
 #include "frameplan/render/platform.h"
@@ -21,12 +19,8 @@
 namespace frameplan::measure {
 namespace {
 
-double process_cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+// The process's CPU time, user + system, all threads (system_monitor.h).
+double process_cpu_seconds() { return read_cpu_clock().process_cpu_s; }
 
 int omp_threads() {
 #ifdef _OPENMP
@@ -39,7 +33,7 @@ int omp_threads() {
 // Steps `step` (which fills a SimStep's work fields) through the repetition policy.
 template <typename StepFn>
 void repeat(const RepetitionPolicy& rep, SimMeasurement& out, StepFn&& step) {
-  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  const double cores = usable_cores();
   SimStep scratch;
   for (int i = 0; i < rep.warmup_frames; ++i) step(scratch);
   std::vector<double> times;
