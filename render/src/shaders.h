@@ -3,6 +3,8 @@
 // ambient pass's depth exactly.
 #pragma once
 
+#include "glsl_blocks.h"
+
 namespace frameplan::render::shaders {
 
 // Attribute layout (shadow_technique.h documents it for techniques): 0 position,
@@ -10,17 +12,7 @@ namespace frameplan::render::shaders {
 // Uniform block `Frame` at binding 0: view_proj, eye.
 inline constexpr const char* kSceneVertex = R"glsl(
 #version 450 core
-layout(std140, binding = 0) uniform Frame {
-  mat4 view_proj;
-  vec4 eye;
-} frame;
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_model0;
-layout(location = 3) in vec4 a_model1;
-layout(location = 4) in vec4 a_model2;
-layout(location = 5) in vec4 a_model3;
-layout(location = 6) in vec4 a_albedo;
+)glsl" FRAMEPLAN_GLSL_FRAME_BLOCK FRAMEPLAN_GLSL_INSTANCE_ATTRIBUTES R"glsl(
 out vec3 v_world;
 out vec3 v_normal;
 flat out vec3 v_albedo;
@@ -54,11 +46,7 @@ void main() {
 // both sides of a branch with a lane mask, texture fetch included.
 inline constexpr const char* kLitPlainHeader = "#version 450 core\n#define SHADOW_CUBE 0\n";
 inline constexpr const char* kLitCubeHeader = "#version 450 core\n#define SHADOW_CUBE 1\n";
-inline constexpr const char* kLitFragmentBody = R"glsl(
-layout(std140, binding = 0) uniform Frame {
-  mat4 view_proj;
-  vec4 eye;
-} frame;
+inline constexpr const char* kLitFragmentBody = FRAMEPLAN_GLSL_FRAME_BLOCK R"glsl(
 in vec3 v_world;
 in vec3 v_normal;
 flat in vec3 v_albedo;

@@ -1,16 +1,14 @@
 // GLSL (4.50 core) of the reflection groupings (private to render/src/).
 #pragma once
 
+#include "../glsl_blocks.h"
+
 namespace frameplan::render::shaders {
 
 // Cube faces (GPU, low and high): the scene through the grouped vertex shader
 // (shading_shaders.h kGroupedVertex, a face's Frame block at binding 0), lit by every
 // light in the storage buffer at binding 2: ambient + Lambert x attenuation.
-inline constexpr const char* kEnvFragment = R"glsl(
-layout(std140, binding = 0) uniform Frame {
-  mat4 view_proj;
-  vec4 eye;
-} frame;
+inline constexpr const char* kEnvFragment = FRAMEPLAN_GLSL_FRAME_BLOCK R"glsl(
 in vec3 v_world;
 in vec3 v_normal;
 flat in vec3 v_albedo;
@@ -39,10 +37,7 @@ void main() {
 // position), placed by u_sphere (centre, radius).
 inline constexpr const char* kSphereVertex = R"glsl(
 #version 450 core
-layout(std140, binding = 0) uniform Frame {
-  mat4 view_proj;
-  vec4 eye;
-} frame;
+)glsl" FRAMEPLAN_GLSL_FRAME_BLOCK R"glsl(
 layout(location = 0) in vec3 a_position;
 uniform vec4 u_sphere;
 out vec3 v_world;
@@ -57,11 +52,7 @@ void main() {
 // Defines: REFRACTION (high: refraction with dispersion, Schlick Fresnel between it and
 // the reflection); else plain environment mapping with a constant reflectance.
 // Unit 6: the environment cube map.
-inline constexpr const char* kSphereFragment = R"glsl(
-layout(std140, binding = 0) uniform Frame {
-  mat4 view_proj;
-  vec4 eye;
-} frame;
+inline constexpr const char* kSphereFragment = FRAMEPLAN_GLSL_FRAME_BLOCK R"glsl(
 in vec3 v_world;
 in vec3 v_normal;
 layout(binding = 6) uniform samplerCube u_env;

@@ -12,20 +12,11 @@
 // Storage buffer binding 1: the occluder spheres (vec4 centre, radius).
 #pragma once
 
+#include "../glsl_blocks.h"
+
 namespace frameplan::render::shaders {
 
-inline constexpr const char* kGroupedVertex = R"glsl(
-layout(std140, binding = 0) uniform Frame {
-  mat4 view_proj;
-  vec4 eye;
-} frame;
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_model0;
-layout(location = 3) in vec4 a_model1;
-layout(location = 4) in vec4 a_model2;
-layout(location = 5) in vec4 a_model3;
-layout(location = 6) in vec4 a_albedo;
+inline constexpr const char* kGroupedVertex = FRAMEPLAN_GLSL_FRAME_BLOCK FRAMEPLAN_GLSL_INSTANCE_ATTRIBUTES R"glsl(
 out vec3 v_world;
 out vec3 v_normal;
 flat out vec3 v_albedo;
@@ -43,11 +34,7 @@ void main() {
 )glsl";
 
 // Shared by the base and lit fragment bodies: the surface at this fragment.
-inline constexpr const char* kSurfaceCommon = R"glsl(
-layout(std140, binding = 0) uniform Frame {
-  mat4 view_proj;
-  vec4 eye;
-} frame;
+inline constexpr const char* kSurfaceCommon = FRAMEPLAN_GLSL_FRAME_BLOCK R"glsl(
 in vec3 v_world;
 in vec3 v_normal;
 flat in vec3 v_albedo;

@@ -1,6 +1,8 @@
 // GL helpers shared by the shadow algorithms (private to render/src/shadows/).
 #pragma once
 
+#include "../glsl_blocks.h"
+
 #include <cstdint>
 
 #include "../gl_functions.h"
@@ -25,10 +27,7 @@ void draw_casters(const gl::Functions& gl, const ShadowGeometry& geometry);
 // Position-only geometry (vec4 at attribute 0) through the Frame block's view_proj.
 inline constexpr const char* kPositionVertex = R"glsl(
 #version 450 core
-layout(std140, binding = 0) uniform Frame {
-  mat4 view_proj;
-  vec4 eye;
-} frame;
+)glsl" FRAMEPLAN_GLSL_FRAME_BLOCK R"glsl(
 layout(location = 0) in vec4 a_position;
 void main() { gl_Position = frame.view_proj * a_position; }
 )glsl";
