@@ -7,6 +7,7 @@ add_executable(frameplan_render_tests
   groupings_counters_test.cpp
   groupings_golden_test.cpp
   groupings_hard_cases_test.cpp
+  groupings_with_shadows_test.cpp
   mesh_test.cpp
   platform_test.cpp
   renderer_test.cpp
