@@ -46,6 +46,9 @@ void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOp
                            {"gl_renderer", m.gl_renderer},
                            {"gl_version", m.gl_version},
                            {"converged", m.converged},
+                           {"instances", m.instance_medians.size()},
+                           {"instance_medians_ms", m.instance_medians},
+                           {"instance_spread", m.instance_spread},
                            {"cpu_utilisation", utilisation_json(m)}}
                           .dump();
   std::vector<double> ambient, shadow, lighting, util;
@@ -68,7 +71,9 @@ void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOp
                             {"fragments_lighting", k.fragments_lighting},
                             {"silhouette_edges", k.silhouette_edges},
                             {"shadow_volume_triangles", k.shadow_volume_triangles},
-                            {"cpu_utilisation", s.cpu_utilisation}}
+                            {"cpu_utilisation", s.cpu_utilisation},
+                            {"instance", s.instance},
+                            {"frame_index", s.frame_index}}
                            .dump()});
     ambient.push_back(s.ambient_ms);
     shadow.push_back(s.shadow_ms);

@@ -41,38 +41,73 @@ std::unique_ptr<render::ShadowTechnique> shadow_technique_for(const scene::Scene
   return technique;
 }
 
+namespace {
+
+// One instance of a configuration: a context, the technique and the renderer in it.
+// Destroyed renderer first (it makes its context current), then the technique with the
+// context current, then the context.
+struct Instance {
+  std::unique_ptr<render::Platform> platform;
+  std::unique_ptr<render::ShadowTechnique> technique;
+  std::unique_ptr<render::Renderer> renderer;
+  std::int64_t next_frame = 0;
+  std::vector<double> times;
+
+  Instance(const scene::SceneSpec& spec, const render::Mesh& mesh, const HarnessOptions& options)
+      : platform(render::create_platform(options.platform)), technique(shadow_technique_for(spec)) {
+    render::RendererOptions ro;
+    ro.time_passes = options.time_passes;
+    renderer = std::make_unique<render::Renderer>(*platform, spec, mesh, ro);
+    renderer->set_shadow_technique(technique.get());
+  }
+  Instance(const Instance&) = delete;
+  Instance& operator=(const Instance&) = delete;
+  ~Instance() {
+    renderer.reset();
+    if (technique) {
+      platform->make_current();
+      technique.reset();
+    }
+  }
+};
+
+}  // namespace
+
 ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
                                         const HarnessOptions& options) {
   if (const std::string problem = options.repetition.validate(); !problem.empty()) {
     throw std::invalid_argument("repetition: " + problem);
   }
+  const RepetitionPolicy& rep = options.repetition;
   const render::Mesh mesh = render::load_mesh(spec.mesh);
-  std::unique_ptr<render::Platform> platform = render::create_platform(options.platform);
-  // Declared after the platform and before the renderer: its GL objects go first.
-  std::unique_ptr<render::ShadowTechnique> technique = shadow_technique_for(spec);
-  render::RendererOptions ro;
-  ro.time_passes = options.time_passes;
-  render::Renderer renderer(*platform, spec, mesh, ro);
-  renderer.set_shadow_technique(technique.get());
+  const int k_count = rep.instances;
+  std::vector<std::unique_ptr<Instance>> instances;
+  render::FrameStats stats;
+  for (int k = 0; k < k_count; ++k) {
+    instances.push_back(std::make_unique<Instance>(spec, mesh, options));
+    Instance& in = *instances.back();
+    in.platform->make_current();
+    for (std::int64_t f = 0; f < rep.warmup_frames; ++f) in.renderer->render_frame(f, stats);
+    in.next_frame = rep.warmup_frames + k;
+  }
 
   ConfigMeasurement out;
-  out.gl_renderer = platform->renderer();
-  out.gl_version = platform->version();
-  const RepetitionPolicy& rep = options.repetition;
+  out.gl_renderer = instances.front()->platform->renderer();
+  out.gl_version = instances.front()->platform->version();
   const double cores = usable_cores();  // the CPUs this process may run on (pinning)
-  render::FrameStats stats;
-  std::int64_t frame = 0;
-  for (; frame < rep.warmup_frames; ++frame) renderer.render_frame(frame, stats);
   out.frames.reserve(static_cast<std::size_t>(rep.max_frames));
   std::vector<double> times;
   times.reserve(static_cast<std::size_t>(rep.max_frames));
+  int turn = 0;  // the instance whose frame comes next
   while (static_cast<int>(out.frames.size()) < rep.max_frames) {
     const int batch =
         std::min(rep.min_frames, rep.max_frames - static_cast<int>(out.frames.size()));
-    for (int i = 0; i < batch; ++i, ++frame) {
+    for (int i = 0; i < batch; ++i) {
+      Instance& in = *instances[static_cast<std::size_t>(turn)];
+      if (k_count > 1) in.platform->make_current();
       const double cpu0 = cpu_seconds();
       const auto wall0 = std::chrono::steady_clock::now();
-      renderer.render_frame(frame, stats);
+      in.renderer->render_frame(in.next_frame, stats);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const double cpu = cpu_seconds() - cpu0;
@@ -85,9 +120,14 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
       s.reflection_ms = stats.reflection_ms;
       s.post_ms = stats.post_ms;
       s.cpu_utilisation = wall > 0 ? std::min(1.0, cpu / (wall * cores)) : 0;
+      s.instance = turn;
+      s.frame_index = in.next_frame;
       s.counters = stats.counters;
       out.frames.push_back(s);
       times.push_back(s.frame_ms);
+      in.times.push_back(s.frame_ms);
+      in.next_frame += k_count;
+      turn = (turn + 1) % k_count;
     }
     out.frame_ms = summarize(times);
     if (out.frame_ms.coverage >= 0.95 &&
@@ -97,6 +137,14 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
     }
   }
   out.noisy = out.frame_ms.relative_half_width() > rep.noisy_relative_ci;
+  for (const auto& in : instances) {
+    out.instance_medians.push_back(in->times.empty() ? 0.0 : summarize(in->times).median);
+  }
+  if (k_count > 1 && out.frame_ms.median > 0) {
+    const auto [lo, hi] = std::minmax_element(out.instance_medians.begin(), out.instance_medians.end());
+    out.instance_spread = (*hi - *lo) / out.frame_ms.median;
+    if (out.instance_spread > 2 * rep.noisy_relative_ci) out.noisy = true;
+  }
   double sum = 0;
   out.cpu_utilisation_min = 1;
   for (const FrameSample& s : out.frames) {

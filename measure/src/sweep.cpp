@@ -140,6 +140,7 @@ std::string RepetitionPolicy::validate() const {
   if (!(noisy_relative_ci >= target_relative_ci && noisy_relative_ci < 10)) {
     return "noisy_relative_ci must be >= target_relative_ci";
   }
+  if (instances < 1 || instances > 16) return "instances must be in [1, 16]";
   return "";
 }
 
@@ -208,6 +209,8 @@ Sweep load_sweep(const std::string& path, bool quick) {
         sweep.repetition.min_frames = whole(value, path, vp, 1, 1000000);
       } else if (key == "max_frames") {
         sweep.repetition.max_frames = whole(value, path, vp, 1, 1000000);
+      } else if (key == "instances") {
+        sweep.repetition.instances = whole(value, path, vp, 1, 16);
       } else if (key == "target_relative_ci" || key == "noisy_relative_ci") {
         if (!value.is_number()) fail(path, vp, "expected a number");
         (key == "target_relative_ci" ? sweep.repetition.target_relative_ci
@@ -215,7 +218,7 @@ Sweep load_sweep(const std::string& path, bool quick) {
       } else {
         fail(path, vp,
              "unknown key; expected warmup_frames, min_frames, max_frames, "
-             "target_relative_ci or noisy_relative_ci");
+             "target_relative_ci, noisy_relative_ci or instances");
       }
     }
   };

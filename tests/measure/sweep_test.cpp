@@ -120,6 +120,10 @@ TEST_F(SweepTest, BadFilesNameThePath) {
                "negative");
   expect_error(p, R"({"name": "x", "repetition": {"min_frames": 10, "max_frames": 5}})",
                "repetition", "max_frames");
+  expect_error(p, R"({"name": "x", "repetition": {"instances": 0}})", "repetition.instances",
+               "whole number");
+  expect_error(p, R"({"name": "x", "repetition": {"instances": 17}})", "repetition.instances",
+               "whole number");
   expect_error(p, R"({"name": "x", "axes": {"lights": []}})", "axes.lights", "non-empty");
   expect_error(p, R"({"name": "x", "extra": 1})", "extra", "unknown key");
 }

@@ -9,6 +9,15 @@
 // rendered in batches of `min_frames` after the warm-up, until the median's 95% interval
 // is within `target_relative_ci` of it or `max_frames` is reached; a summary still wider
 // than `noisy_relative_ci` is flagged noisy.
+//
+// With `instances` K > 1 the configuration lives in K fresh instances at once (each its
+// own context, renderer and shadow technique, each warmed up), and every batch is split
+// round-robin among them: instance k renders frames warmup + k, warmup + k + K, ..., so
+// the pooled frames cover the same animation as one instance would, and each instance's
+// frames are spread over the whole measuring window (drift in time falls on all alike).
+// The summary is over the pooled frames; each instance's own median is kept, and the
+// configuration is also flagged noisy when those medians spread (max - min) by more than
+// twice `noisy_relative_ci` of the pooled median: the frames' interval cannot see that.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +51,8 @@ struct FrameSample {
   double reflection_ms = 0;    // the reflection grouping's cube map and reflective object
   double post_ms = 0;          // the post-processing chain
   double cpu_utilisation = 0;  // share of all cores busy in this process during the frame
+  int instance = 0;            // which instance rendered it (0 .. instances - 1)
+  std::int64_t frame_index = 0;  // the animation frame it showed
   render::FrameCounters counters;
 };
 
@@ -50,6 +61,8 @@ struct ConfigMeasurement {
   Summary frame_ms;
   bool converged = false;  // the interval reached the target before max_frames
   bool noisy = false;
+  std::vector<double> instance_medians;  // one per instance, in instance order
+  double instance_spread = 0;            // (max - min) of instance_medians / frame_ms.median
   double cpu_utilisation_min = 0, cpu_utilisation_max = 0, cpu_utilisation_avg = 0;
   std::string gl_renderer;
   std::string gl_version;

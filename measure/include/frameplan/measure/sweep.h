@@ -15,7 +15,7 @@
 //     },
 //     "exclude": [ { "variant": "shadows.octree_sse", "light_kind": "dynamic" } ],
 //     "repetition": { "warmup_frames": 5, "min_frames": 20, "max_frames": 200,
-//                     "target_relative_ci": 0.03 },
+//                     "target_relative_ci": 0.03, "instances": 1 },
 //     "quick": { "axes": { "lights": [1, 4], "mesh": ["car"] } }   // --quick overrides
 //   }
 //
@@ -40,6 +40,13 @@ struct RepetitionPolicy {
   double target_relative_ci = 0.03;
   // Summaries whose interval is wider than this share are flagged noisy.
   double noisy_relative_ci = 0.05;
+  // Fresh renderer instances (context, renderer, technique) a frame configuration is
+  // measured in, their frames interleaved in time (frame_harness.h). On this machine a
+  // configuration's speed depends on the instance it runs in more than on time: two
+  // instances of the same work, measured seconds apart, differ by 7.7% at the median
+  // and up to 42%, while one instance's median is stable to 3%. Several instances average
+  // that out and show it. In [1, 16]; the simulation harness ignores it.
+  int instances = 1;
   std::string validate() const;  // what is wrong, or ""
 };
 
