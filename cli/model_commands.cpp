@@ -46,15 +46,17 @@ model::Scaling scaling_of(const ModelOptions& o) {
   return s;
 }
 
-Json held_out_json(double median, double p95, double coverage, int n) {
+Json held_out_json(double median, double p95, double coverage, double coverage_raw, int n) {
   return {{"median_abs_rel_error", median},
           {"p95_abs_rel_error", p95},
           {"coverage90", coverage},
+          {"coverage90_covariance_only", coverage_raw},
           {"predictions", n}};
 }
 
 Json held_out_json(const model::HeldOut& h) {
-  Json j = held_out_json(h.median_abs_rel_error, h.p95_abs_rel_error, h.coverage90, h.predictions);
+  Json j = held_out_json(h.median_abs_rel_error, h.p95_abs_rel_error, h.coverage90,
+                         h.coverage90_raw, h.predictions);
   j["clean_predictions"] = h.clean_predictions;
   j["clean_median_abs_rel_error"] = h.clean_median_abs_rel_error;
   j["clean_p95_abs_rel_error"] = h.clean_p95_abs_rel_error;
@@ -74,10 +76,11 @@ Json noise_json(const model::NoiseFloor& n) {
   return j;
 }
 
-std::string held_out_text(double median, double p95, double coverage, int predictions) {
+std::string held_out_text(double median, double p95, double coverage, double coverage_raw,
+                          int predictions) {
   if (predictions == 0) return "n/a (a single group: nothing to hold out)";
   return "median " + percent(median) + ", p95 " + percent(p95) + ", 90% interval covers " +
-         percent(coverage);
+         percent(coverage) + " (covariance alone " + percent(coverage_raw) + ")";
 }
 
 // Simulation rows (physics, particles) are held out by whole object or particle counts
@@ -120,7 +123,9 @@ int run_fit(const ModelOptions& o) {
               << models.source_rows << " summaries (" << models.machine << ")\n"
               << "held-out errors (whole light counts, then whole meshes, held out; a "
                  "variant's are of the composed frame, base + increment), target median <= "
-                 "5%, p95 <= 15%, composed <= 8% median\n";
+                 "5%, p95 <= 15%, composed <= 8% median; 90% intervals calibrated on held-out "
+                 "groups (coverage judged group by group, nested), beside the covariance "
+                 "interval's own coverage\n";
   }
   for (const auto& [name, a] : models.subsystems) {
     doc["subsystems"][name] = {{"variants", a.variants},
@@ -131,42 +136,51 @@ int run_fit(const ModelOptions& o) {
     if (o.json) continue;
     std::cout << "subsystem " << name << " (" << a.variants.size() << " variant"
               << (a.variants.size() == 1 ? "" : "s") << ", " << a.lights.predictions
-              << (name == "frame" ? " rows" : simulated(name) ? " rows, one step each" : " composed full frames")
+              << (name == "frame"   ? " rows"
+                  : simulated(name) ? " rows, one step each"
+                                    : " composed full frames")
               << "): " << count_hold_out(name)
               << held_out_text(a.lights.median_abs_rel_error, a.lights.p95_abs_rel_error,
-                               a.lights.coverage90, a.lights.predictions)
+                               a.lights.coverage90, a.lights.coverage90_raw, a.lights.predictions)
               << "; by mesh "
               << held_out_text(a.meshes.median_abs_rel_error, a.meshes.p95_abs_rel_error,
-                               a.meshes.coverage90, a.meshes.predictions)
+                               a.meshes.coverage90, a.meshes.coverage90_raw, a.meshes.predictions)
               << "\n  on the " << a.lights.clean_predictions
               << " rows not flagged noisy: " << count_hold_out(name) << "median "
               << percent(a.lights.clean_median_abs_rel_error) << ", p95 "
-              << percent(a.lights.clean_p95_abs_rel_error) << "; by mesh median "
-              << percent(a.meshes.clean_median_abs_rel_error) << ", p95 "
-              << percent(a.meshes.clean_p95_abs_rel_error) << "\n  " << noise_text(a.noise) << "\n";
+              << percent(a.lights.clean_p95_abs_rel_error);
+    if (a.meshes.clean_predictions > 0) {
+      std::cout << "; by mesh median " << percent(a.meshes.clean_median_abs_rel_error) << ", p95 "
+                << percent(a.meshes.clean_p95_abs_rel_error);
+    }
+    std::cout << "\n  " << noise_text(a.noise) << "\n";
   }
   for (const auto& [name, m] : models.variants) {
     doc["variants"][name] = {
         {"form", m.form},
         {"brief", m.fit.brief()},
         {"heldout_errors_of", m.on_base ? "composed frame" : "frame"},
-        {"heldout_lights",
-         held_out_json(m.cv_lights.median_abs_rel_error, m.cv_lights.p95_abs_rel_error,
-                       m.cv_lights.coverage90, m.cv_lights.predictions)},
-        {"heldout_meshes",
-         held_out_json(m.cv_meshes.median_abs_rel_error, m.cv_meshes.p95_abs_rel_error,
-                       m.cv_meshes.coverage90, m.cv_meshes.predictions)},
+        {"interval_scale", m.fit.interval_scale},
+        {"heldout_lights", held_out_json(m.cv_lights.median_abs_rel_error,
+                                         m.cv_lights.p95_abs_rel_error, m.cv_lights.coverage90,
+                                         m.cv_lights.coverage90_raw, m.cv_lights.predictions)},
+        {"heldout_meshes", held_out_json(m.cv_meshes.median_abs_rel_error,
+                                         m.cv_meshes.p95_abs_rel_error, m.cv_meshes.coverage90,
+                                         m.cv_meshes.coverage90_raw, m.cv_meshes.predictions)},
         {"noise_floor", noise_json(m.noise)},
         {"worst_heldout", m.worst}};
     if (o.json) continue;
-    std::cout << "  " << name << " [" << m.form << "]" << (m.on_base ? " composed" : "")
-              << ": " << count_hold_out(name)
+    std::cout << "  " << name << " [" << m.form << "]" << (m.on_base ? " composed" : "") << ": "
+              << count_hold_out(name)
               << held_out_text(m.cv_lights.median_abs_rel_error, m.cv_lights.p95_abs_rel_error,
-                               m.cv_lights.coverage90, m.cv_lights.predictions)
+                               m.cv_lights.coverage90, m.cv_lights.coverage90_raw,
+                               m.cv_lights.predictions)
               << "; by mesh "
               << held_out_text(m.cv_meshes.median_abs_rel_error, m.cv_meshes.p95_abs_rel_error,
-                               m.cv_meshes.coverage90, m.cv_meshes.predictions)
-              << "\n    " << noise_text(m.noise) << "\n    " << m.fit.brief() << "\n";
+                               m.cv_meshes.coverage90, m.cv_meshes.coverage90_raw,
+                               m.cv_meshes.predictions)
+              << "\n    " << noise_text(m.noise) << "\n    " << m.fit.brief() << ", interval scale "
+              << m.fit.interval_scale << "\n";
     for (const std::string& w : m.worst) std::cout << "    worst " << w << "\n";
   }
   if (o.json) {

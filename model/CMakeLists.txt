@@ -15,7 +15,8 @@ add_library(frameplan_model
   src/model_forms.cpp
   src/composition.cpp
   src/models_file.cpp
-  src/student_t.cpp)
+  src/student_t.cpp
+  src/work_features.cpp)
 target_include_directories(frameplan_model PUBLIC include)
 target_link_libraries(frameplan_model
   PUBLIC frameplan_scene frameplan_measure

@@ -7,7 +7,14 @@ namespace frameplan::model {
 namespace {
 
 constexpr const char* kFeatureNames[kFeatureCount] = {
-    "lights", "static_lights", "dynamic_lights", "polygons", "objects", "particles", "pixels"};
+    "lights", "static_lights", "dynamic_lights", "polygons", "objects", "particles",
+    "pixels", "scene_lights",  "silhouette",     "serial",   "parallel"};
+
+std::string feature_list() {
+  std::string s;
+  for (int i = 0; i < kFeatureCount; ++i) s += std::string(i == 0 ? "" : ", ") + kFeatureNames[i];
+  return s;
+}
 
 }  // namespace
 
@@ -52,10 +59,9 @@ BasisTerm parse_basis_term(const std::string& text) {
       }
     }
     if (!found) {
-      throw std::invalid_argument(
-          "basis term \"" + text + "\": unknown feature \"" + feature +
-          "\"; expected 1 or products of lights, static_lights, dynamic_lights, polygons, "
-          "objects, particles, pixels (with optional ^n)");
+      throw std::invalid_argument("basis term \"" + text + "\": unknown feature \"" + feature +
+                                  "\"; expected 1 or products of " + feature_list() +
+                                  " (with optional ^n)");
     }
     if (star == std::string::npos) break;
     start = star + 1;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "frameplan/model/work_features.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/scene/features.h"
 
@@ -11,15 +12,8 @@ namespace {
 
 Observation observation_of_spec(const scene::SceneSpec& spec) {
   const scene::Features f = scene::features(spec);
-  Observation o;
-  o[Feature::kLights] = f.lights;
-  o[Feature::kDynamicLights] = f.dynamic_lights;
-  o[Feature::kStaticLights] = f.static_lights;
-  o[Feature::kPolygons] = static_cast<double>(f.polygons);
-  o[Feature::kObjects] = f.objects;
-  o[Feature::kParticles] = f.particles;
-  o[Feature::kPixels] = static_cast<double>(f.pixels);
-  return o;
+  return scene_observation(f.static_lights, f.dynamic_lights, f.polygons, f.objects, f.particles,
+                           f.pixels);
 }
 
 // Highest first, among the subsystem's variants that have a model.
@@ -63,13 +57,17 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
     if (id.empty()) continue;  // auto without a choice: not counted
     variants.push_back(scene::qualified_name(s, id));
   }
+  // Illumination low shades only the most important lights, for every part of the frame
+  // (work_features.h).
+  const bool illumination_low =
+      std::find(variants.begin(), variants.end(), "illumination.low") != variants.end();
   double gpu = 0, cpu = 0, var_gpu = 0, var_cpu = 0;
   // Increments were fitted over the base frame's prediction (models_file.h): their
   // residual scatter is relative to the whole frame, so they see the base as offset.
-  Observation over_base = x;
+  double base_ms = 0;
   if (auto b = models.variants.find("frame.base");
       b != models.variants.end() && b->second.fit.usable()) {
-    over_base.offset_ms = predict(b->second.fit, x).frame_ms;
+    base_ms = predict(b->second.fit, part_observation(x, "frame.base", illumination_low)).frame_ms;
   }
   for (const std::string& v : variants) {
     PartPrediction part;
@@ -82,7 +80,9 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
       continue;
     }
     part.modelled = true;
-    Prediction p = predict(it->second.fit, it->second.on_base ? over_base : x);
+    Observation part_x = part_observation(x, v, illumination_low);
+    if (it->second.on_base) part_x.offset_ms = base_ms;
+    Prediction p = predict(it->second.fit, part_x);
     const double speed = part.cpu_side ? scaling.cpu_speed : scaling.gpu_speed;
     p.frame_ms /= speed;
     p.low_ms /= speed;

@@ -2,25 +2,40 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace frameplan::model {
 namespace {
 
-void finish(CvResult& out) {
-  if (out.predictions == 0) return;
+double share(const std::vector<bool>& v) {
+  if (v.empty()) return 0;
   int inside = 0;
-  for (bool b : out.inside90) inside += b ? 1 : 0;
-  out.median_abs_rel_error = quantile(out.abs_rel_errors, 0.5);
-  out.p95_abs_rel_error = quantile(out.abs_rel_errors, 0.95);
-  out.coverage90 = inside / static_cast<double>(out.predictions);
+  for (bool b : v) inside += b ? 1 : 0;
+  return inside / static_cast<double>(v.size());
 }
 
-void record(CvResult& out, std::size_t index, double measured, double predicted, double low,
-            double high) {
-  out.abs_rel_errors.push_back(std::fabs(predicted - measured) / measured);
+void finish(CvResult& out) {
+  if (out.predictions == 0) return;
+  out.median_abs_rel_error = quantile(out.abs_rel_errors, 0.5);
+  out.p95_abs_rel_error = quantile(out.abs_rel_errors, 0.95);
+  out.inside90 = out.inside90_raw;
+  out.coverage90_raw = share(out.inside90_raw);
+  out.coverage90 = out.coverage90_raw;
+}
+
+// `fixed_half`: the part of the interval not scaled (the base's, calibrated); `half`: the
+// fold model's own covariance half-width; `raw_half`: the whole uncalibrated half-width.
+void record(CvResult& out, std::size_t index, double measured, double predicted, double fixed_half,
+            double half, double raw_half) {
+  const double e = std::fabs(predicted - measured);
+  out.abs_rel_errors.push_back(e / measured);
   out.row_index.push_back(index);
-  out.inside90.push_back(low <= measured && measured <= high);
+  out.inside90_raw.push_back(e <= raw_half);
+  const double need = e * e - fixed_half * fixed_half;
+  double score = 0;
+  if (need > 0) score = half > 0 ? std::min(std::sqrt(need) / half, kMaxScore) : kMaxScore;
+  out.scores.push_back(score);
   ++out.predictions;
 }
 
@@ -35,6 +50,33 @@ double quantile(std::vector<double> v, double q) {
   const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
   const std::size_t hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+double target_distance(const CvResult& r) {
+  return std::max(r.median_abs_rel_error / 0.05, r.p95_abs_rel_error / 0.15);
+}
+
+double conformal_scale(std::vector<double> scores, double level) {
+  if (scores.empty()) return 1;
+  std::sort(scores.begin(), scores.end());
+  const double n = static_cast<double>(scores.size());
+  const auto k = static_cast<std::size_t>(std::ceil(level * (n + 1) - 1e-9));
+  return scores[std::min(std::max<std::size_t>(k, 1), scores.size()) - 1];
+}
+
+void calibrate_nested(CvResult& cv, std::span<const std::string> labels,
+                      const std::function<std::vector<double>(const std::string&)>& rerun,
+                      double level) {
+  std::map<std::string, double> scale_without;
+  cv.inside90.assign(cv.scores.size(), false);
+  for (std::size_t j = 0; j < cv.scores.size(); ++j) {
+    const std::string& g = labels[cv.row_index[j]];
+    auto it = scale_without.find(g);
+    if (it == scale_without.end())
+      it = scale_without.emplace(g, conformal_scale(rerun(g), level)).first;
+    cv.inside90[j] = cv.scores[j] <= it->second;
+  }
+  cv.coverage90 = share(cv.inside90);
 }
 
 CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows,
@@ -57,8 +99,8 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
       const Observation& r = rows[i];
       if (r.group != g || !measured(r)) continue;
       const Prediction p = predict(model, r);
-      record(out, i, r.frame_ms, r.offset_ms + p.frame_ms, r.offset_ms + p.low_ms,
-             r.offset_ms + p.high_ms);
+      const double half = p.high_ms - p.frame_ms;
+      record(out, i, r.frame_ms, r.offset_ms + p.frame_ms, 0, half, half);
     }
   }
   finish(out);
@@ -67,7 +109,7 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
 
 CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observation> rows,
                                 const ModelForm& base_form, std::span<const Observation> base_rows,
-                                const FitOptions& options) {
+                                const FitOptions& options, double base_interval_scale) {
   CvResult out;
   std::set<std::string> groups;
   for (const Observation& r : rows) groups.insert(r.group);
@@ -97,9 +139,8 @@ CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observati
       o.offset_ms = b.frame_ms;
       const Prediction p = predict(model, o);
       const double frame = b.frame_ms + p.frame_ms;
-      const double hb = 0.5 * (b.high_ms - b.low_ms), hp = 0.5 * (p.high_ms - p.low_ms);
-      const double half = std::sqrt(hb * hb + hp * hp);
-      record(out, i, o.frame_ms, frame, std::max(0.0, frame - half), frame + half);
+      const double hb = b.high_ms - b.frame_ms, hp = p.high_ms - p.frame_ms;
+      record(out, i, o.frame_ms, frame, base_interval_scale * hb, hp, std::sqrt(hb * hb + hp * hp));
     }
   }
   finish(out);
@@ -118,10 +159,11 @@ FormChoice choose_form(std::span<const ModelForm> candidates, std::span<const Ob
       continue;
     }
     const CvResult& best = choice.results[static_cast<std::size_t>(choice.index)];
-    const bool better = r.median_abs_rel_error < best.median_abs_rel_error - 1e-12 ||
-                        (std::fabs(r.median_abs_rel_error - best.median_abs_rel_error) <= 1e-12 &&
-                         candidates[i].terms.size() <
-                             candidates[static_cast<std::size_t>(choice.index)].terms.size());
+    const double d = target_distance(r), best_d = target_distance(best);
+    const bool better =
+        d < best_d - 1e-12 || (std::fabs(d - best_d) <= 1e-12 &&
+                               candidates[i].terms.size() <
+                                   candidates[static_cast<std::size_t>(choice.index)].terms.size());
     if (better) choice.index = static_cast<int>(i);
   }
   return choice;

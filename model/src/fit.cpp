@@ -295,7 +295,10 @@ Prediction predict(const FitResult& model, const Observation& x, double level) {
   const double whole = mean + (std::isfinite(x.offset_ms) ? std::max(x.offset_ms, 0.0) : 0.0);
   const double noise = model.residual_scale * model.relative_floor * whole;
   variance = std::max(variance, 0.0) + noise * noise;
-  const double half = student_t_quantile(level, model.degrees_of_freedom) * std::sqrt(variance);
+  const double scale =
+      std::isfinite(model.interval_scale) && model.interval_scale >= 0 ? model.interval_scale : 1.0;
+  const double half =
+      scale * student_t_quantile(level, model.degrees_of_freedom) * std::sqrt(variance);
   out.frame_ms = std::isfinite(mean) ? std::max(mean, 0.0) : 0.0;
   out.low_ms = std::max(out.frame_ms - half, 0.0);
   out.high_ms = std::isfinite(half) ? out.frame_ms + half : out.frame_ms;

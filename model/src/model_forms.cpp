@@ -46,6 +46,10 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
         form("kept static volumes, static fill",
              {"1", "lights", "dynamic_lights*polygons", "static_lights*polygons", "lights*pixels"},
              "as kept static volumes, with the kept volumes' redraw per static light"),
+        form("kept static volumes, extruded silhouettes",
+             {"1", "lights", "dynamic_lights*polygons", "lights*silhouette", "lights*pixels"},
+             "as kept static volumes, with the volumes' quads per silhouette edge drawn for "
+             "every light"),
         form("volumes", {"1", "lights*polygons", "lights*pixels"},
              "per light: silhouettes over the mesh's edges and stencil fill of the volumes"),
     };
@@ -56,20 +60,60 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              "per light: silhouettes over the mesh's edges and stencil fill of the volumes"),
         form("volumes+overhead", {"1", "lights", "lights*polygons", "lights*pixels"},
              "with a fixed cost per light"),
+        form("volumes+extrusion",
+             {"1", "lights", "lights*polygons", "lights*silhouette", "lights*pixels"},
+             "with the extruded quads, one per silhouette edge (O(sqrt(faces)) of a smooth "
+             "mesh), per light"),
         form("fill only", {"1", "lights*pixels"}, "precomputed volumes: only the fill remains"),
     };
   }
-  if (starts_with(variant, "physics.")) {
+  if (starts_with(variant, "physics.cpu.")) {
     return {
+        form("bodies, threaded", {"1", "serial*objects", "parallel", "parallel*objects"},
+             "integration, broad phase (a uniform grid: linear) and narrow phase per body; "
+             "from 512 bodies the world runs on threads: a fixed wake-up cost per step and "
+             "a per-body cost of its own"),
+        form("bodies, threaded, contacts",
+             {"1", "serial*objects", "parallel", "parallel*objects", "objects^2"},
+             "as bodies, threaded, with contact pairs growing with the square of the count "
+             "in the fixed room"),
         form("bodies+contacts", {"1", "objects", "objects^2"},
              "integration per body, contact pairs growing with density"),
         form("bodies", {"1", "objects"}, "integration dominates"),
     };
   }
+  if (starts_with(variant, "physics.")) {
+    return {
+        form("dispatches+bodies", {"1", "objects"},
+             "a fixed number of compute dispatches per step, then work per body (the grid "
+             "broad phase is linear)"),
+        form("dispatches+bodies+contacts", {"1", "objects", "objects^2"},
+             "with contact pairs growing with the square of the count in the fixed room"),
+    };
+  }
+  if (starts_with(variant, "particles.cpu.")) {
+    return {
+        form("per particle, threaded", {"1", "serial*particles", "parallel", "parallel*particles"},
+             "update per live particle; from 16384 live particles the update runs on threads: "
+             "a fixed wake-up cost per step and a per-particle cost of its own"),
+        form("per particle", {"1", "particles"}, "update per live particle"),
+    };
+  }
   if (starts_with(variant, "particles.")) {
     return {
-        form("per particle", {"1", "particles"}, "update and draw per live particle"),
-        form("per particle+fill", {"1", "particles", "pixels"}, "with screen-space blending"),
+        form("dispatch+per particle", {"1", "particles"},
+             "a fixed compute dispatch per step, then the update per live particle"),
+    };
+  }
+  if (variant == "illumination.low") {
+    return {
+        form("shaded lights", {"1", "pixels", "lights", "lights*pixels"},
+             "the grouping's passes over the lights actually shaded (at most 8, "
+             "work_features.h): a fixed and a per-pixel cost each"),
+        form("shaded lights+ranking", {"1", "pixels", "lights", "lights*pixels", "scene_lights"},
+             "as shaded lights, with the importance ranking and upload of every light"),
+        form("screen+shaded lights only", {"1", "pixels", "lights*pixels"},
+             "screen passes and per-pixel shading of the shaded lights"),
     };
   }
   return {
@@ -77,6 +121,8 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
            "screen passes, per-light shading, geometry passes"),
       form("screen", {"1", "pixels"}, "screen-space passes only"),
       form("screen+lights only", {"1", "pixels", "lights*pixels"}, "no geometry-bound pass"),
+      form("screen+light passes", {"1", "pixels", "lights", "lights*pixels"},
+           "screen passes, per-light shading and a fixed cost per light pass"),
   };
 }
 

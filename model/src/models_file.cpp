@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "frameplan/model/model_forms.h"
+#include "frameplan/model/work_features.h"
 
 namespace frameplan::model {
 namespace {
@@ -23,7 +24,8 @@ Json cv_json(const CvResult& r) {
           {"predictions", r.predictions},
           {"median_abs_rel_error", r.median_abs_rel_error},
           {"p95_abs_rel_error", r.p95_abs_rel_error},
-          {"coverage90", r.coverage90}};
+          {"coverage90", r.coverage90},
+          {"coverage90_raw", r.coverage90_raw}};
 }
 
 Json noise_json(const NoiseFloor& n) {
@@ -53,6 +55,7 @@ Json held_out_json(const HeldOut& h) {
           {"median_abs_rel_error", h.median_abs_rel_error},
           {"p95_abs_rel_error", h.p95_abs_rel_error},
           {"coverage90", h.coverage90},
+          {"coverage90_raw", h.coverage90_raw},
           {"clean_predictions", h.clean_predictions},
           {"clean_median_abs_rel_error", h.clean_median_abs_rel_error},
           {"clean_p95_abs_rel_error", h.clean_p95_abs_rel_error}};
@@ -64,6 +67,7 @@ HeldOut held_out_from(const Json& j) {
   h.median_abs_rel_error = j.at("median_abs_rel_error").get<double>();
   h.p95_abs_rel_error = j.at("p95_abs_rel_error").get<double>();
   h.coverage90 = j.at("coverage90").get<double>();
+  h.coverage90_raw = j.value("coverage90_raw", h.coverage90);
   h.clean_predictions = j.value("clean_predictions", 0);
   h.clean_median_abs_rel_error = j.value("clean_median_abs_rel_error", 0.0);
   h.clean_p95_abs_rel_error = j.value("clean_p95_abs_rel_error", 0.0);
@@ -77,21 +81,18 @@ CvResult cv_from(const Json& j) {
   r.median_abs_rel_error = j.at("median_abs_rel_error").get<double>();
   r.p95_abs_rel_error = j.at("p95_abs_rel_error").get<double>();
   r.coverage90 = j.at("coverage90").get<double>();
+  r.coverage90_raw = j.value("coverage90_raw", r.coverage90);
   return r;
 }
 
 }  // namespace
 
 Observation observation_of(const measure::ConfigurationRow& c) {
-  Observation o;
-  o[Feature::kLights] = c.lights;
-  o[Feature::kDynamicLights] = c.dynamic_lights;
-  o[Feature::kStaticLights] = c.lights - c.dynamic_lights;
-  o[Feature::kPolygons] = static_cast<double>(c.polygons);
-  o[Feature::kObjects] = c.objects;
-  o[Feature::kParticles] = c.particles;
-  o[Feature::kPixels] = static_cast<double>(c.pixels);
-  return o;
+  // One variant per measured configuration: the frame has illumination low only when
+  // that is the variant measured.
+  return part_observation(scene_observation(c.lights - c.dynamic_lights, c.dynamic_lights,
+                                            c.polygons, c.objects, c.particles, c.pixels),
+                          c.variant, c.variant == "illumination.low");
 }
 
 namespace {
@@ -147,7 +148,7 @@ double distance_to_target(const CvResult& a, const CvResult& b) {
   int parts = 0;
   for (const CvResult* r : {&a, &b}) {
     if (r->predictions == 0) continue;
-    sum += std::max(r->median_abs_rel_error / 0.05, r->p95_abs_rel_error / 0.15);
+    sum += target_distance(*r);
     ++parts;
   }
   return parts == 0 ? 1e300 : sum / parts;
@@ -158,11 +159,12 @@ HeldOut pool(const std::vector<const CvResult*>& results,
              const std::vector<const std::vector<const measure::FlatSummary*>*>& lists) {
   HeldOut h;
   std::vector<double> errors, clean;
-  int inside = 0;
+  int inside = 0, inside_raw = 0;
   for (std::size_t k = 0; k < results.size(); ++k) {
     const CvResult& r = *results[k];
     errors.insert(errors.end(), r.abs_rel_errors.begin(), r.abs_rel_errors.end());
     for (bool b : r.inside90) inside += b ? 1 : 0;
+    for (bool b : r.inside90_raw) inside_raw += b ? 1 : 0;
     for (std::size_t i = 0; i < r.abs_rel_errors.size(); ++i) {
       if (!(*lists[k])[r.row_index[i]]->summary.noisy) clean.push_back(r.abs_rel_errors[i]);
     }
@@ -172,10 +174,31 @@ HeldOut pool(const std::vector<const CvResult*>& results,
   h.median_abs_rel_error = quantile(errors, 0.5);
   h.p95_abs_rel_error = quantile(errors, 0.95);
   h.coverage90 = inside / static_cast<double>(h.predictions);
+  h.coverage90_raw = inside_raw / static_cast<double>(h.predictions);
   h.clean_predictions = static_cast<int>(clean.size());
   h.clean_median_abs_rel_error = quantile(clean, 0.5);
   h.clean_p95_abs_rel_error = quantile(clean, 0.95);
   return h;
+}
+
+std::vector<std::string> labels_of(const std::vector<Observation>& rows) {
+  std::vector<std::string> out;
+  for (const Observation& r : rows) out.push_back(r.group);
+  return out;
+}
+
+// The rows whose group under `labels` (one per row) is not `g`.
+std::vector<Observation> without(const std::vector<Observation>& rows,
+                                 const std::vector<std::string>& labels, const std::string& g) {
+  std::vector<Observation> out;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (labels[i] != g) out.push_back(rows[i]);
+  }
+  return out;
+}
+
+void append(std::vector<double>& to, const std::vector<double>& v) {
+  to.insert(to.end(), v.begin(), v.end());
 }
 
 }  // namespace
@@ -274,6 +297,11 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     }
   }
   const ModelForm& base_form = base_candidates[base_best];
+  // Intervals calibrated on the held-out scores of both hold-outs (cross_validation.h),
+  // their coverage judged group by group with the scale calibrated without the group.
+  const std::vector<std::string> base_labels_l = labels_of(base_lights);
+  const std::vector<std::string> base_labels_m = labels_of(base_meshes);
+  double base_scale = 1;
   {
     VariantModel m;
     m.variant = "frame.base";
@@ -282,6 +310,19 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     m.fit = fit(base_form, base_lights, options);
     m.cv_lights = base_cv_l[base_best];
     m.cv_meshes = base_cv_m[base_best];
+    std::vector<double> scores = m.cv_lights.scores;
+    append(scores, m.cv_meshes.scores);
+    base_scale = conformal_scale(scores);
+    m.fit.interval_scale = base_scale;
+    for (const auto* labels : {&base_labels_l, &base_labels_m}) {
+      auto rerun = [&](const std::string& g) {
+        std::vector<double> sc =
+            cross_validate(base_form, without(base_lights, *labels, g), options).scores;
+        append(sc, cross_validate(base_form, without(base_meshes, *labels, g), options).scores);
+        return sc;
+      };
+      calibrate_nested(labels == &base_labels_l ? m.cv_lights : m.cv_meshes, *labels, rerun);
+    }
     m.candidates = static_cast<int>(base_candidates.size());
     m.noise = noise_floor(base_list, true);
     m.worst = worst_rows(base_list, m.cv_lights, "by lights");
@@ -300,19 +341,26 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       std::vector<Observation> obs = observations(list, false);
       for (std::size_t i = 0; i < obs.size(); ++i) {
         const auto& c = list[i]->configuration;
-        obs[i].group = physics ? "objects=" + std::to_string(c.objects) : "particles=" + std::to_string(c.particles);
+        obs[i].group = physics ? "objects=" + std::to_string(c.objects)
+                               : "particles=" + std::to_string(c.particles);
       }
       const std::vector<ModelForm> candidates = candidate_forms(variant);
       const FormChoice choice = choose_form(candidates, obs, options);
       if (choice.index < 0) continue;  // nothing could be fitted: the variant stays unmodelled
+      const ModelForm& form = candidates[static_cast<std::size_t>(choice.index)];
       VariantModel m;
       m.variant = variant;
-      m.form = candidates[static_cast<std::size_t>(choice.index)].name;
-      m.rationale = candidates[static_cast<std::size_t>(choice.index)].rationale +
-                    " (per simulation step; held out by whole " + (physics ? "object" : "particle") +
+      m.form = form.name;
+      m.rationale = form.rationale + " (per simulation step; held out by whole " +
+                    (physics ? "object" : "particle") +
                     " counts, reported as the light-count hold-out)";
-      m.fit = fit(candidates[static_cast<std::size_t>(choice.index)], obs, options);
+      m.fit = fit(form, obs, options);
       m.cv_lights = choice.results[static_cast<std::size_t>(choice.index)];
+      m.fit.interval_scale = conformal_scale(m.cv_lights.scores);
+      const std::vector<std::string> labels = labels_of(obs);
+      calibrate_nested(m.cv_lights, labels, [&](const std::string& g) {
+        return cross_validate(form, without(obs, labels, g), options).scores;
+      });
       m.candidates = static_cast<int>(candidates.size());
       m.on_base = false;
       m.noise = noise_floor(list, false);
@@ -327,8 +375,10 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     double best_variant_score = 0;
     CvResult best_lights, best_meshes;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
-      CvResult a = cross_validate_on_base(candidates[k], obs, base_form, base_lights, options);
-      CvResult b = cross_validate_on_base(candidates[k], by_mesh, base_form, base_meshes, options);
+      CvResult a =
+          cross_validate_on_base(candidates[k], obs, base_form, base_lights, options, base_scale);
+      CvResult b = cross_validate_on_base(candidates[k], by_mesh, base_form, base_meshes, options,
+                                          base_scale);
       const double score = distance_to_target(a, b);
       if (best < 0 || score < best_variant_score - 1e-12) {
         best = static_cast<int>(k);
@@ -337,12 +387,31 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
         best_meshes = std::move(b);
       }
     }
+    const ModelForm& form = candidates[static_cast<std::size_t>(best)];
+    const std::vector<std::string> labels_l = labels_of(obs), labels_m = labels_of(by_mesh);
+    std::vector<double> scores = best_lights.scores;
+    append(scores, best_meshes.scores);
+    for (const auto* labels : {&labels_l, &labels_m}) {
+      const auto& base_labels = labels == &labels_l ? base_labels_l : base_labels_m;
+      auto rerun = [&](const std::string& g) {
+        std::vector<double> sc =
+            cross_validate_on_base(form, without(obs, *labels, g), base_form,
+                                   without(base_lights, base_labels, g), options, base_scale)
+                .scores;
+        append(sc, cross_validate_on_base(form, without(by_mesh, *labels, g), base_form,
+                                          without(base_meshes, base_labels, g), options, base_scale)
+                       .scores);
+        return sc;
+      };
+      calibrate_nested(labels == &labels_l ? best_lights : best_meshes, *labels, rerun);
+    }
     for (Observation& o : obs) o.offset_ms = predict(base_fit, o).frame_ms;
     VariantModel m;
     m.variant = variant;
-    m.form = candidates[static_cast<std::size_t>(best)].name;
-    m.rationale = candidates[static_cast<std::size_t>(best)].rationale;
-    m.fit = fit(candidates[static_cast<std::size_t>(best)], obs, options);
+    m.form = form.name;
+    m.rationale = form.rationale;
+    m.fit = fit(form, obs, options);
+    m.fit.interval_scale = conformal_scale(scores);
     m.cv_lights = std::move(best_lights);
     m.cv_meshes = std::move(best_meshes);
     m.candidates = static_cast<int>(candidates.size());
@@ -425,6 +494,7 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
         {"residual_scale", m.fit.residual_scale},
         {"degrees_of_freedom", m.fit.degrees_of_freedom},
         {"relative_floor", m.fit.relative_floor},
+        {"interval_scale", m.fit.interval_scale},
         {"rows_used", m.fit.rows_used},
         {"notes", m.fit.notes},
         {"candidates", m.candidates},
@@ -526,6 +596,10 @@ ModelsFile read_models_file(const std::string& path) {
       vm.fit.residual_scale = v.at("residual_scale").get<double>();
       vm.fit.degrees_of_freedom = v.at("degrees_of_freedom").get<int>();
       vm.fit.relative_floor = v.at("relative_floor").get<double>();
+      vm.fit.interval_scale = v.value("interval_scale", 1.0);
+      if (!std::isfinite(vm.fit.interval_scale) || vm.fit.interval_scale < 0) {
+        throw std::invalid_argument("interval_scale: expected a non-negative number");
+      }
       vm.fit.rows_used = v.value("rows_used", 0);
       vm.fit.notes = v.value("notes", std::vector<std::string>{});
       vm.candidates = v.value("candidates", 0);

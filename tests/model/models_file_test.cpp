@@ -97,6 +97,8 @@ TEST(Models, FileRoundTrip) {
     EXPECT_EQ(b.noise.spread_median, v.noise.spread_median);
     EXPECT_EQ(b.worst, v.worst);
     EXPECT_EQ(b.cv_lights.coverage90, v.cv_lights.coverage90);
+    EXPECT_EQ(b.cv_lights.coverage90_raw, v.cv_lights.coverage90_raw);
+    EXPECT_EQ(b.fit.interval_scale, v.fit.interval_scale);
   }
   EXPECT_EQ(back.composition, m.composition);
   EXPECT_EQ(back.composition_evidence, m.composition_evidence);

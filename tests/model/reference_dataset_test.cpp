@@ -143,5 +143,53 @@ TEST(ReferenceDataset, NoiseFloorAndHeldOutErrorsAreStored) {
   EXPECT_EQ(shadows.meshes.predictions, 280);
 }
 
+// The shipped intervals are calibrated on held-out groups (cross_validation.h): over all
+// held-out rows of every subsystem the 90% interval covers 85-95% of them, where the
+// covariance interval alone covers fewer; per subsystem, with as few as 30 rows in 5 to
+// 10 correlated groups, at least 80%.
+TEST(ReferenceDataset, HeldOutIntervalsAreCalibrated) {
+  const ModelsFile m = read_models_file(kModels);
+  int inside = 0, inside_raw = 0, total = 0;
+  for (const auto& [name, a] : m.subsystems) {
+    for (const HeldOut* h : {&a.lights, &a.meshes}) {
+      if (h->predictions == 0) continue;
+      EXPECT_GE(h->coverage90, 0.80) << name;
+      inside += static_cast<int>(std::lround(h->coverage90 * h->predictions));
+      inside_raw += static_cast<int>(std::lround(h->coverage90_raw * h->predictions));
+      total += h->predictions;
+    }
+  }
+  ASSERT_GT(total, 0);
+  const double coverage = inside / static_cast<double>(total);
+  std::printf("held-out 90%% intervals cover %.1f%% of %d rows (covariance alone %.1f%%)\n",
+              100 * coverage, total, 100.0 * inside_raw / total);
+  EXPECT_GE(coverage, 0.85);
+  EXPECT_LE(coverage, 0.95);
+  EXPECT_LT(inside_raw, inside);
+  for (const auto& [name, v] : m.variants) EXPECT_GE(v.fit.interval_scale, 0) << name;
+}
+
+// Illumination low shades at most 8 lights (work_features.h): its held-out frames at 12
+// to 65 lights are predicted from the base at the shaded count, not the base at every
+// light plus a non-negative increment (which missed by several hundred percent).
+TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
+  const ModelsFile m = read_models_file(kModels);
+  const VariantModel& low = m.variants.at("illumination.low");
+  EXPECT_TRUE(low.on_base);
+  EXPECT_LT(low.cv_lights.p95_abs_rel_error, 0.5);
+  scene::SceneSpec spec;
+  spec.width = 320;
+  spec.height = 180;
+  spec.mesh = "car";
+  spec.effects[scene::Subsystem::kIllumination] = {false, "low"};
+  spec.dynamic_lights = 8;
+  const double at8 = predict_frame(m, spec).frame_ms;
+  spec.dynamic_lights = 65;
+  const double at65 = predict_frame(m, spec).frame_ms;
+  // Only the ranking of the extra lights may add to the frame: within 20% of 8 lights'.
+  EXPECT_LE(at65, 1.2 * at8);
+  EXPECT_GE(at65, at8);
+}
+
 }  // namespace
 }  // namespace frameplan::model

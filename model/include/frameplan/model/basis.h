@@ -15,16 +15,22 @@
 
 namespace frameplan::model {
 
+// What a part of the frame does per frame (work_features.h derives them from a spec or a
+// measured configuration, per variant).
 enum class Feature : std::uint8_t {
-  kLights,
-  kStaticLights,
-  kDynamicLights,
+  kLights,         // lights that get a lighting pass (all of them unless illumination low)
+  kStaticLights,   // of those, static
+  kDynamicLights,  // of those, dynamic
   kPolygons,
   kObjects,
   kParticles,
   kPixels,
+  kSceneLights,  // every light in the scene, shaded or not
+  kSilhouette,   // objects x sqrt(triangles per object): silhouette edges of smooth meshes
+  kSerial,       // 1 while the variant's CPU simulation runs on one thread, else 0
+  kParallel,     // 1 while it runs on several threads (past its size threshold), else 0
 };
-inline constexpr int kFeatureCount = 7;
+inline constexpr int kFeatureCount = 11;
 
 const char* feature_name(Feature f);
 
@@ -54,7 +60,7 @@ struct BasisTerm {
   double evaluate(const Observation& x) const;
 };
 
-// Parses "1", "lights", "lights*pixels", "objects^2", "dynamic_lights*polygons". Throws
+// Parses "1", "lights", "lights*pixels", "objects^2", "parallel*particles". Throws
 // std::invalid_argument naming the text and what was expected.
 BasisTerm parse_basis_term(const std::string& text);
 

@@ -19,7 +19,10 @@
 // Uncertainty: the coefficients' covariance comes from ceres::Covariance at the
 // solution (coefficients held at their zero bound are treated as fixed), scaled by the
 // reduced chi-square; predict() turns it into a prediction interval for a new
-// measurement (parameter uncertainty plus the residual scatter).
+// measurement (parameter uncertainty plus the residual scatter). That interval knows
+// nothing of model discrepancy (a form that is wrong for configurations it has not seen);
+// `interval_scale` widens or narrows it to what held-out configurations need (the grouped
+// cross-validation calibrates it, cross_validation.h: 1 until then).
 #pragma once
 
 #include <span>
@@ -51,6 +54,9 @@ struct FitResult {
   int rows_used = 0;
   int degrees_of_freedom = 0;
   double relative_floor = 0.02;
+  // The factor on the covariance interval's half-width that makes it cover held-out
+  // configurations at its level (conformal_scale(), cross_validation.h); 1: uncalibrated.
+  double interval_scale = 1;
   std::vector<std::string> notes;  // what was dropped, regularised or refused, and why
 
   bool usable() const { return status != Status::kRefused; }
@@ -68,8 +74,9 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows,
               const FitOptions& options = {});
 
 // The cost at `x` and its prediction interval at `level` (0.90 by default: the level
-// whose coverage the calibration check measures). The residual scatter is relative to the
-// whole frame, x.offset_ms plus the cost, as in the fit; the cost alone is returned.
+// whose coverage the calibration check measures; interval_scale is calibrated at 0.90).
+// The residual scatter is relative to the whole frame, x.offset_ms plus the cost, as in
+// the fit; the cost alone is returned.
 Prediction predict(const FitResult& model, const Observation& x, double level = 0.90);
 
 // The two-sided Student-t quantile: P(|T| <= t) = level for `dof` degrees of freedom.

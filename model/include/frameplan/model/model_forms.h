@@ -10,19 +10,30 @@
 //   and the screen ("pixels"), and per light an additive pass that redraws the geometry
 //   ("lights*polygons") and shades the covered pixels ("lights*pixels").
 // - shadow volumes (depth_fail, octree_sse with dynamic lights, mccool, thakur,
-//   chan_durand): per light, silhouette extraction and volume extrusion over the mesh's
-//   edges ("lights*polygons") and stencil fill of the volumes, which cover a share of
-//   the screen ("lights*pixels"); "lights" adds a fixed cost per light pass (state
-//   changes, stencil clear, draw calls). octree_sse with static lights keeps its volumes:
-//   silhouettes are redone for dynamic lights only ("dynamic_lights*polygons").
+//   chan_durand): per light, silhouette extraction over the mesh's edges
+//   ("lights*polygons"), the extruded quads, one per silhouette edge
+//   ("lights*silhouette": a smooth mesh's silhouette crosses O(sqrt(faces)) of them,
+//   work_features.h), and stencil fill of the volumes, which cover a share of the screen
+//   ("lights*pixels"); "lights" adds a fixed cost per light pass (state changes, stencil
+//   clear, draw calls). octree_sse with static lights keeps its volumes: silhouettes are
+//   redone for dynamic lights only ("dynamic_lights*polygons").
 // - shadow_map: per light, six cube faces drawing the casters ("lights*polygons") and a
 //   fixed number of map texels to clear and fill ("lights"), plus the lookups in the lit
 //   pass ("lights*pixels").
 // - shading, illumination, reflection, post: screen-space work ("pixels"), per-light
-//   shading work ("lights*pixels") and geometry passes ("polygons").
-// - physics: integration per object ("objects") and contacts, whose candidate pairs grow
-//   with the square of the density ("objects^2").
-// - particles: per-particle update and draw ("particles").
+//   shading work ("lights*pixels"), a fixed cost per light pass ("lights") and geometry
+//   passes ("polygons"). Illumination low shades only its most important lights, so
+//   "lights" there (and for the base under it) is the shaded count, min(lights, 8);
+//   "scene_lights" is every light (the ranking and the upload).
+// - physics on the CPU: integration and a linear (uniform grid) broad phase per body,
+//   "serial*objects" below the world's threading threshold and "parallel +
+//   parallel*objects" from it (a fixed cost for waking the threads, a per-body cost of
+//   its own); contact pairs grow with the square of the count in a fixed room
+//   ("objects^2"), though few spheres touch in the sweep's short runs. On the GPU: a fixed
+//   number of dispatches per step ("1") and work per body ("objects").
+// - particles: per-particle update ("particles"; each level keeps a fixed share alive),
+//   on the CPU split at its threading threshold as physics is; on the GPU a fixed
+//   dispatch ("1") and the per-particle update.
 // Each list below starts with the fullest form; cross-validation picks among them.
 #pragma once
 

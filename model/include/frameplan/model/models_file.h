@@ -12,6 +12,12 @@
 // form with the smallest distance to the targets (max of median / 5% and p95 / 15%,
 // averaged over the two hold-outs), fitted on every row.
 //
+// Intervals: each model's interval_scale is calibrated on the held-out scores of its
+// chosen form, pooled over both hold-outs (an increment's with the base's calibrated
+// half-width beside it), and the stored coverage90 is nested: each held-out group judged
+// by the scale the rows outside it give (cross_validation.h). coverage90_raw is the
+// covariance interval's, for comparison.
+//
 // Beside each model: the noise floor of its own rows (a model cannot predict a row more
 // closely than the row repeats), and, per subsystem, the held-out errors pooled over its
 // variants.
@@ -46,7 +52,8 @@ struct HeldOut {
   int predictions = 0;
   double median_abs_rel_error = 0;
   double p95_abs_rel_error = 0;
-  double coverage90 = 0;
+  double coverage90 = 0;      // calibrated intervals, nested (cross_validation.h)
+  double coverage90_raw = 0;  // the covariance intervals alone
   // The same over the rows the sweep did not flag noisy: how much the flagged rows cost.
   int clean_predictions = 0;
   double clean_median_abs_rel_error = 0;
@@ -100,7 +107,8 @@ void write_models_file(const ModelsFile& models, const std::string& path);
 // Throws std::invalid_argument naming the file and JSON path.
 ModelsFile read_models_file(const std::string& path);
 
-// The observation a configuration's features make (frame_ms and sigma left 0).
+// The observation a configuration's features make (frame_ms and sigma left 0), for the
+// variant it measured (work_features.h).
 Observation observation_of(const measure::ConfigurationRow& c);
 
 }  // namespace frameplan::model

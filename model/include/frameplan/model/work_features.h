@@ -1,0 +1,55 @@
+// The features each part of a frame works on, from what a spec (or a measured
+// configuration) calls for, per variant.
+//
+// Most features are the spec's counts. Three depend on a variant's own settings, which
+// the code that runs it fixes, so the spec determines them too (no fitted thresholds):
+// - Lights shaded per frame. Illumination low gives a lighting pass to only the
+//   kIlluminationLowMaxLights most important lights (render/lighting/illumination.h,
+//   IlluminationSettings::low_max_lights, left at its default by the frame harness; a test
+//   pins the two together). With illumination low in a frame every per-light part (the
+//   base frame's additive passes, a shadow algorithm's per-light work, shading) runs per
+//   shaded light, so `lights` is min(lights, N) for all of them, the static and dynamic
+//   counts keep the scene's shares, and `scene_lights` keeps the scene's count (the
+//   importance ranking and the light upload still see every light).
+// - serial / parallel. The CPU physics world runs its loops on OpenMP threads from
+//   kPhysicsParallelMinBodies bodies on (sim/src/physics/world.cpp), the CPU particle
+//   update from kParticlesParallelMinLive live particles on (four blocks of 4096,
+//   sim/src/particles/particle_system.cpp); a variant keeps particle_share() of the spec's
+//   particles alive (sim/particles/settings.h). Past the threshold a step pays a fixed
+//   cost for waking the threads and a different per-item cost (split over the threads,
+//   plus their synchronisation: on the reference machine it rose), so the cost changes shape
+//   there: "serial*objects" and "parallel + parallel*objects" are separate terms. The
+//   thresholds are those of the code the reference dataset was measured with (its rows
+//   name the git revision); when the simulations' threading changes, re-measure and move
+//   them with it (a step in the wrong place shows in the held-out errors of the counts
+//   beside it).
+// - silhouette: objects x sqrt(triangles per object). The silhouette of a smooth mesh
+//   crosses O(sqrt(F)) of its F faces; shadow volumes extrude those edges (the built-in
+//   meshes are scaled to one bounding radius, so screen coverage does not tell them apart).
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "frameplan/model/basis.h"
+
+namespace frameplan::model {
+
+inline constexpr int kIlluminationLowMaxLights = 8;
+inline constexpr int kPhysicsParallelMinBodies = 512;
+inline constexpr int kParticlesParallelMinLive = 4 * 4096;
+
+// The share of the spec's particles a particles.* variant keeps alive: 1 - its reduction
+// (low 0.25, medium 0.5, high 0.75, very_high 1); 1 for any other variant.
+double particle_share(std::string_view variant);
+
+// A scene's features with every light shaded (no variant's settings applied yet).
+Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
+                              int objects, int particles, std::int64_t pixels);
+
+// What `variant` (or "frame.base") works on in a frame of that scene; `illumination_low`:
+// the frame has illumination low, so only the most important lights are shaded.
+Observation part_observation(const Observation& scene, std::string_view variant,
+                             bool illumination_low);
+
+}  // namespace frameplan::model

@@ -1,0 +1,68 @@
+#include "frameplan/model/work_features.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace frameplan::model {
+namespace {
+
+bool starts_with(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
+
+bool ends_with(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+}  // namespace
+
+double particle_share(std::string_view variant) {
+  if (!starts_with(variant, "particles.")) return 1.0;
+  if (ends_with(variant, ".low")) return 0.25;
+  if (ends_with(variant, ".medium")) return 0.5;
+  if (ends_with(variant, ".high") && !ends_with(variant, ".very_high")) return 0.75;
+  return 1.0;
+}
+
+Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
+                              int objects, int particles, std::int64_t pixels) {
+  Observation o;
+  o[Feature::kStaticLights] = static_lights;
+  o[Feature::kDynamicLights] = dynamic_lights;
+  o[Feature::kLights] = static_lights + dynamic_lights;
+  o[Feature::kSceneLights] = static_lights + dynamic_lights;
+  o[Feature::kPolygons] = static_cast<double>(polygons);
+  o[Feature::kObjects] = objects;
+  o[Feature::kParticles] = particles;
+  o[Feature::kPixels] = static_cast<double>(pixels);
+  o[Feature::kSilhouette] =
+      polygons > 0 && objects > 0 ? std::sqrt(static_cast<double>(polygons) * objects) : 0.0;
+  o[Feature::kSerial] = 1;
+  o[Feature::kParallel] = 0;
+  return o;
+}
+
+Observation part_observation(const Observation& scene, std::string_view variant,
+                             bool illumination_low) {
+  Observation o = scene;
+  const double lights = scene[Feature::kLights];
+  if (illumination_low && lights > kIlluminationLowMaxLights) {
+    const double shaded = kIlluminationLowMaxLights;
+    o[Feature::kLights] = shaded;
+    o[Feature::kDynamicLights] = scene[Feature::kDynamicLights] * shaded / lights;
+    o[Feature::kStaticLights] = scene[Feature::kStaticLights] * shaded / lights;
+  }
+  bool parallel = false;
+  if (starts_with(variant, "physics.cpu.")) {
+    parallel = scene[Feature::kObjects] >= kPhysicsParallelMinBodies;
+  } else if (starts_with(variant, "particles.cpu.")) {
+    // The live count is whole particles: the emitter's burst and cap are rounded.
+    parallel = std::round(scene[Feature::kParticles] * particle_share(variant)) >=
+               kParticlesParallelMinLive;
+  }
+  o[Feature::kSerial] = parallel ? 0 : 1;
+  o[Feature::kParallel] = parallel ? 1 : 0;
+  return o;
+}
+
+}  // namespace frameplan::model
