@@ -6,7 +6,11 @@
 // 120 steps it restores the snapshot (untimed), so all runs time the same stretch of motion.
 // Rates are per wall-clock second (UseRealTime). Accuracy rides along as counters (untimed): pos_err_m = RMS position
 // error after 0.25 s against our very_high at dt/16 (the accuracy report's reference), and
-// for Bullet also self_err_m, against Bullet itself at dt/16.
+// for Bullet also self_err_m, against Bullet itself at dt/16. forks_per_step counts the
+// phases that ran on more than one thread (one OpenMP fork/join each) over those 0.25 s: work
+// that does not depend on the machine's load (world.cpp decides it from the work per phase);
+// serial_share is the share of timed steps that the thread tuner ran on one thread instead
+// (it does depend on the load: world.h).
 //
 //   OMP_WAIT_POLICY=passive physics_benchmark --benchmark_repetitions=5
 //     --benchmark_report_aggregates_only=true   (one command line)
@@ -70,24 +74,31 @@ void BM_Physics(benchmark::State& state) {
   s.threads = static_cast<int>(state.range(2));
   {
     World w = make_sphere_room(scene_for(n), s);
-    for (int k = 0; k < kWarmSteps + kAccuracySteps; ++k) w.step(kDt);
+    for (int k = 0; k < kWarmSteps; ++k) w.step(kDt);
+    w.reset_counters();
+    for (int k = 0; k < kAccuracySteps; ++k) w.step(kDt);
     state.counters["pos_err_m"] = rms_error(w, reference(n));
+    state.counters["forks_per_step"] = static_cast<double>(w.counters().parallel_regions) / kAccuracySteps;
   }
   World start = make_sphere_room(scene_for(n), s);
   for (int k = 0; k < kWarmSteps; ++k) start.step(kDt);
   World w = start;
   int since_reset = 0;
+  std::uint64_t serial_steps = 0;  // steps the thread tuner ran on one thread
   for (auto _ : state) {
     w.step(kDt);
     if (++since_reset == kResetEvery) {
       state.PauseTiming();
+      serial_steps += w.counters().serial_steps - start.counters().serial_steps;
       w = start;
       since_reset = 0;
       state.ResumeTiming();
     }
   }
+  serial_steps += w.counters().serial_steps - start.counters().serial_steps;
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["contacts"] = static_cast<double>(w.contact_count());
+  state.counters["serial_share"] = static_cast<double>(serial_steps) / static_cast<double>(state.iterations());
   state.SetLabel(std::string(to_string(level)) + " threads=" + std::to_string(s.threads));
 }
 

@@ -124,6 +124,7 @@ TEST(UniformGrid, FindsExactlyTheBruteForcePairs) {
       for (int a = 0; a < 3; ++a) o = o && lo[a][i] <= hi[a][j] && lo[a][j] <= hi[a][i];
       if (o) expected.insert({i, j});
     }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> one_thread;
   for (int threads : {1, 2}) {
     UniformGrid grid;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
@@ -132,6 +133,8 @@ TEST(UniformGrid, FindsExactlyTheBruteForcePairs) {
     EXPECT_EQ(got.size(), pairs.size()) << "duplicates";
     EXPECT_EQ(got, expected);
     EXPECT_LT(grid.tests(), n * (n - 1) / 2);
+    if (threads == 1) one_thread = pairs;
+    EXPECT_EQ(pairs, one_thread) << "the order depends on the thread count";
   }
 }
 

@@ -38,11 +38,10 @@ double tilt(const Quat& q) {  // angle between the body's up axis and world up
 }
 
 // A 10000 kg box on a 1 kg box on the floor: plain PGS lets the heavy box sink at nearly g
-// (its convergence factor is M / (M + m)); the shock-propagation sweeps keep it up.
+// (its convergence factor is M / (M + m)); the shock-propagation sweeps keep it up, their
+// one-sided impulses warm started (world.h).
 // Bounds at high and very_high over 10 s: sinks < 1 cm (the slop is 5 mm per contact),
-// drifts sideways < 5 mm, tilts < 5 mrad, moves < 1 cm/s. Low (4 iterations) does not meet
-// them: it creeps 1.1 cm in 5 s and toppled after about 20 s in a 60 s run (a known limit, not
-// tested as a pass).
+// drifts sideways < 5 mm, tilts < 5 mrad, moves < 1 cm/s.
 TEST(HardCases, MassRatio1To10000StackStands) {
   for (PhysicsLevel l : {PhysicsLevel::kHigh, PhysicsLevel::kVeryHigh}) {
     PhysicsSettings s;
@@ -58,6 +57,33 @@ TEST(HardCases, MassRatio1To10000StackStands) {
     EXPECT_LT(tilt(w.orientation(heavy)), 5e-3) << to_string(l);
     EXPECT_LT(length(w.velocity(heavy)), 1e-2) << to_string(l);
   }
+}
+
+// The same stack at low (4 iterations, the last 2 shock sweeps) for 60 s, bounds on the worst
+// value over every step. Measured: sink 0.10 mm, tilt 0.18 mrad, drift 0.28 mm, penetration
+// 0.19 mm. Before the shock impulses were warm started it crept sideways 2.8 cm in 10 s (5.7 cm
+// in 60 s) with a steady 0.01 rad/s spin, sank 5.7 mm and tilted 2.2 mrad.
+TEST(HardCases, MassRatio1To10000StackStandsAtLowFor60s) {
+  PhysicsSettings s;
+  s.level = PhysicsLevel::kLow;
+  World w(s);
+  const BodyId light = w.add_body(crate({0, -49.5, 0}, {0.5, 0.5, 0.5}, 1.0));
+  const BodyId heavy = w.add_body(crate({0, -48.5, 0}, {0.5, 0.5, 0.5}, 10000.0));
+  double sink = 0, worst_tilt = 0, drift = 0, pen = 0;
+  for (int k = 0; k < 3600; ++k) {
+    w.step(1.0 / 60);
+    sink = std::max(sink, -48.5 - w.position(heavy).y);
+    worst_tilt = std::max(worst_tilt, tilt(w.orientation(heavy)));
+    drift = std::max(drift, std::fabs(w.position(heavy).x) + std::fabs(w.position(heavy).z));
+    pen = std::max(pen, w.max_penetration_m());
+  }
+  EXPECT_LT(sink, 1e-3);
+  EXPECT_GT(w.position(light).y, -49.5 - 1e-3);
+  EXPECT_LT(worst_tilt, 2e-3);  // standing: toppling passes 0.79 rad
+  EXPECT_LT(drift, 3e-3);
+  EXPECT_LT(pen, 2e-3);
+  EXPECT_LT(length(w.velocity(heavy)), 1e-3);
+  EXPECT_LT(length(w.angular_velocity(heavy)), 1e-3);
 }
 
 // 200 m/s against a 0.1 m wall: 1.67 m per sub-step at 60 Hz, 16 wall thicknesses. The

@@ -159,6 +159,37 @@ TEST(World, DeterministicForSeedAndThreadCount) {
   EXPECT_NE(sphere_room_bodies(scene)[0].position_m.x, sphere_room_bodies(other)[0].position_m.x);
 }
 
+// Large enough for every phase to have work for two threads (world.cpp): the results do not
+// depend on the thread count, nor on the thread tuner's choices (settings.adapt_threads).
+TEST(World, ParallelPhasesGiveBitwiseTheResultsOfOneThread) {
+  SphereRoomScene scene;
+  scene.bodies = 6000;
+  scene.room_size_m = 40;
+  scene.seed = 5;
+  auto run = [&](int threads, bool adapt, std::uint64_t* parallel) {
+    PhysicsSettings s;
+    s.threads = threads;
+    s.adapt_threads = adapt;
+    World w = make_sphere_room(scene, s);
+    for (int k = 0; k < 40; ++k) w.step(1.0 / 60);
+    *parallel = w.counters().parallel_regions;
+    std::vector<double> state;
+    for (BodyId i = 0; i < w.body_count(); ++i) {
+      const Vec3 p = w.position(i), v = w.velocity(i), a = w.angular_velocity(i);
+      state.insert(state.end(), {p.x, p.y, p.z, v.x, v.y, v.z, a.x, a.y, a.z});
+    }
+    return state;
+  };
+  std::uint64_t p1 = 0, p2 = 0, p2_adapt = 0;
+  const auto one = run(1, false, &p1), two = run(2, false, &p2), tuned = run(2, true, &p2_adapt);
+  EXPECT_EQ(p1, 0u);
+  // 2 sub-steps x the 4 body and pair phases every step, and the solver in most (395 of 400).
+  EXPECT_GT(p2, 40u * 2u * 4u);
+  EXPECT_EQ(p2_adapt, p2);       // counted whether or not the tuner ran them on one thread
+  EXPECT_TRUE(one == two) << "2 threads differ from 1";
+  EXPECT_TRUE(one == tuned) << "the thread tuner changed the results";
+}
+
 // The "fewer calculations" of settings.h, counted: contact solves per step on a scene whose
 // contacts do not change (boxes at rest on the floor).
 TEST(World, ContactSolvesAreQuarterAndThreeQuartersOfVeryHigh) {

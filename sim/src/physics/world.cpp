@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -20,8 +22,30 @@ namespace {
 
 constexpr std::uint32_t kNoBody = 0xFFFFFFFFu;
 constexpr std::uint32_t kMaxBodies = (1u << 24) - 8;  // body ids share 24 bits of a contact key
-constexpr double kShockNormal = 0.7;             // |n . up| above which a contact is "support"
-constexpr std::size_t kParallelMinBodies = 512;  // below this, threads cost more than they save
+constexpr double kShockNormal = 0.7;  // |n . up| above which a contact is "support"
+
+// Threads per phase. A phase is split over threads only when each thread gets at least this
+// much work: about 100 us of serial work, against a fork/join of 3-8 us on two idle cores and
+// far more when other processes share the cores (a late thread holds up the join). Serial
+// costs per sub-step measured on the 10000-sphere scene: 40 ns per body (forces, bounds,
+// solver gather), 20 ns per body (integration), 0.2 us per contact the narrow phase makes,
+// 35 ns per contact and sweep.
+constexpr std::size_t kMinBodiesPerThread = 2500;
+constexpr std::size_t kMinPairsPerThread = 400;
+constexpr std::size_t kMinContactSweepsPerThread = 3000;  // contacts x sweeps
+// Work is handed out in fixed chunks (dynamic schedule): outputs are per chunk and joined in
+// chunk order, so results do not depend on the thread count, and a thread that the scheduler
+// delays holds up only the chunk it has taken, not a fixed share of the phase (the join still
+// waits for it: the thread tuner below covers that).
+constexpr std::int64_t kBodiesPerChunk = 1024;
+constexpr std::int64_t kPairsPerChunk = 256;
+constexpr std::uint32_t kContactsPerChunk = 64;
+// Thread tuner (world.h): in every window of kTuneWindow steps that have parallel work, the
+// last kTuneProbeSteps run in the mode not chosen (one thread or all); the tuner switches when
+// they took less than kTuneSwitch of the two steps before them.
+constexpr std::uint64_t kTuneWindow = 32;
+constexpr std::uint64_t kTuneProbeSteps = 2;
+constexpr double kTuneSwitch = 0.9;
 
 // Symmetric 3x3: xx, yy, zz, xy, xz, yz.
 using Sym3 = std::array<double, 6>;
@@ -47,7 +71,8 @@ struct SolverContact {
   double mu = 0, target_vn = 0, target_pseudo = 0, separation = 0, height = 0, restitution = 0;
   bool bounce_armed = false;  // gets a restitution impulse after the iterations
   bool pull = false;          // pseudo-impulse may be negative (time-of-impact correction)
-  double ln = 0, lt1 = 0, lt2 = 0, lp = 0;
+  double ln = 0, lt1 = 0, lt2 = 0, lp = 0;  // accumulated impulses: both bodies
+  double sn = 0, st1 = 0, st2 = 0;          // accumulated shock-sweep impulses: upper body only
 };
 
 int thread_count(int threads) {
@@ -59,13 +84,15 @@ int thread_count(int threads) {
 #endif
 }
 
-int thread_id() {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
+// Threads for `work` items when each thread should get at least `per_thread` of them.
+int threads_for(int max_threads, std::size_t work, std::size_t per_thread) {
+  return static_cast<int>(std::clamp<std::size_t>(work / per_thread, 1, static_cast<std::size_t>(max_threads)));
 }
+
+template <typename T>
+struct alignas(64) ChunkOut {  // one cache line apart: threads never share a vector's header
+  std::vector<T> items;
+};
 
 Vec3 any_perpendicular(const Vec3& n) {
   const Vec3 t = std::fabs(n.x) < 0.57 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0});
@@ -90,7 +117,6 @@ struct World::Impl {
   std::vector<std::uint8_t> shape, is_static;
   std::vector<double> radius, hx, hy, hz, bound_radius, mass, inv_mass, dyn, inv_ix, inv_iy, inv_iz;
   std::vector<double> px, py, pz, qw, qx, qy, qz, vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz;
-  std::vector<double> pvx, pvy, pvz, pwx, pwy, pwz;  // split-impulse pseudo-velocities
   std::vector<double> v0x, v0y, v0z, w0x, w0y, w0z;  // velocities before this sub-step's forces
   std::vector<double> mu_s, mu_k, rest;
 
@@ -100,15 +126,35 @@ struct World::Impl {
   std::vector<Sym3> inv_i_world;
   UniformGrid grid;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  std::vector<std::vector<SolverContact>> per_thread, per_thread_walls;
+  std::vector<ChunkOut<SolverContact>> chunk_contacts;  // narrow phase: pair chunks, then wall chunks
   std::vector<SolverContact> contacts;
+  std::size_t last_contact_count = 0;
   std::vector<SolverBody> sb;
-  std::vector<std::uint32_t> parent, island_start, island_order, contact_order;
+  std::vector<std::uint32_t> parent, island_start, island_order, contact_order, contact_island, chunk_start;
 
   // Warm start: open-addressing table of the previous sub-step's contacts.
   std::vector<std::uint64_t> ws_keys;  // key + 1; 0 = empty
   std::vector<std::uint32_t> ws_index;
   std::vector<SolverContact> ws_contacts;
+
+  // Threads. want_threads: settings.threads resolved; step_threads: the thread tuner's cap for
+  // this step (World::step), 1 or want_threads.
+  int want_threads = 1, step_threads = 1;
+  bool tuner_serial = false;          // the tuner has chosen one thread
+  std::uint64_t tuner_steps = 0;      // steps with parallel work so far
+  double tuner_chosen[2] = {0, 0};    // wall time of the last two steps in the chosen mode
+  double tuner_probe = 0;             // wall time of the probe steps (the other mode)
+
+  // Threads for a phase of `work` items, each thread wanting at least `per_thread` of them
+  // (and at most `units` threads: the phase's chunks); counts the phase when it has work for
+  // more than one thread, whether or not the tuner lets it run so.
+  int phase_threads(std::size_t work, std::size_t per_thread, std::size_t units = SIZE_MAX) {
+    const int t = std::min<int>(threads_for(want_threads, work, per_thread),
+                                static_cast<int>(std::min<std::size_t>(units, 1u << 30)));
+    if (t <= 1) return 1;
+    ++counters.parallel_regions;
+    return std::min(t, step_threads);
+  }
 
   std::size_t size() const { return px.size(); }
   ShapeInstance instance(std::uint32_t i) const {
@@ -138,7 +184,7 @@ struct World::Impl {
   }
 
   void store_warm_start() {
-    ws_contacts = contacts;
+    ws_contacts.swap(contacts);
     std::size_t cap = 16;
     while (cap < 2 * ws_contacts.size()) cap <<= 1;
     ws_keys.assign(cap, 0);
@@ -153,22 +199,36 @@ struct World::Impl {
     }
   }
 
-  void prepare_geometry(double h, int nt);
+  // Bounds, rotation matrices, world inverse inertia, torques. With `newton`, also the
+  // forces (after keeping the velocities before them) and the solver's body array.
+  void prepare_bodies(double h, int nt, bool newton);
   void make_contact(std::uint32_t a, std::uint32_t b, std::uint32_t b_key, const Vec3& n,
                     const ContactPoint& cp, bool single_point, double h, std::vector<SolverContact>* out) const;
-  void collide_all(double h, int nt);
+  void collide_all(double h);
+  void build_islands();
   void solve_island(std::uint32_t island, std::uint64_t* solves);
+  void integrate(double h, int nt);
+  void tune(double wall_s, bool probe, std::uint64_t window_pos);
   void substep(double h);
   void off_step(double dt);
 };
 
-void World::Impl::prepare_geometry(double h, int nt) {
+void World::Impl::prepare_bodies(double h, int nt, bool newton) {
   const auto n = static_cast<std::int64_t>(size());
   const double slop = s.linear_slop_m;
   const bool spec = plan.speculative_contacts;
-#pragma omp parallel for schedule(static) num_threads(nt)
+  const Vec3 g = s.gravity_mps2;
+  if (newton) sb.resize(size());
+#pragma omp parallel for schedule(dynamic, kBodiesPerChunk) num_threads(nt) if (nt > 1)
   for (std::int64_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
+    if (newton) {
+      v0x[i] = vx[i]; v0y[i] = vy[i]; v0z[i] = vz[i];
+      w0x[i] = wx[i]; w0y[i] = wy[i]; w0z[i] = wz[i];
+      vx[i] += (g.x * dyn[i] + fx[i] * inv_mass[i]) * h;
+      vy[i] += (g.y * dyn[i] + fy[i] * inv_mass[i]) * h;
+      vz[i] += (g.z * dyn[i] + fz[i] * inv_mass[i]) * h;
+    }
     const Mat3 r = Quat{qw[i], qx[i], qy[i], qz[i]}.to_mat3();
     rot[i] = r;
     if (dyn[i] > 0.0) {
@@ -210,6 +270,15 @@ void World::Impl::prepare_geometry(double h, int nt) {
     max_x[i] = px[i] + ext.x + grow + hi.x;
     max_y[i] = py[i] + ext.y + grow + hi.y;
     max_z[i] = pz[i] + ext.z + grow + hi.z;
+    if (newton) {
+      SolverBody& b = sb[i];
+      b.inv_mass = inv_mass[i];
+      b.inv_inertia = inv_i_world[i];
+      b.v = vel(static_cast<std::uint32_t>(i));
+      b.w = ang(static_cast<std::uint32_t>(i));
+      b.pv = Vec3{};
+      b.pw = Vec3{};
+    }
   }
 }
 
@@ -317,64 +386,74 @@ void World::Impl::make_contact(std::uint32_t a, std::uint32_t b, std::uint32_t b
     const Vec3 f = old->t1 * old->lt1 + old->t2 * old->lt2;
     c.lt1 = dot(f, c.t1);
     c.lt2 = dot(f, c.t2);
+    if (c.lower != 0 && old->lower == c.lower) {
+      c.sn = old->sn;
+      const Vec3 fs = old->t1 * old->st1 + old->t2 * old->st2;
+      c.st1 = dot(fs, c.t1);
+      c.st2 = dot(fs, c.t2);
+    }
   }
   out->push_back(c);
 }
 
-void World::Impl::collide_all(double h, int nt) {
+void World::Impl::collide_all(double h) {
   const AabbSoa boxes{min_x.data(), min_y.data(), min_z.data(), max_x.data(), max_y.data(),
                       max_z.data(), is_static.data(), size()};
-  grid.find_pairs(boxes, nt, &pairs);
+  const int broad_threads = phase_threads(size(), kMinBodiesPerThread);
+  grid.find_pairs(boxes, broad_threads, &pairs);
   counters.broad_tests += grid.tests();
-  per_thread.resize(static_cast<std::size_t>(nt));
-  per_thread_walls.resize(static_cast<std::size_t>(nt));
+  // Pair chunks, then chunks of bodies against the room's faces: the same order as one loop
+  // over the pairs followed by one over the bodies.
   const auto n_pairs = static_cast<std::int64_t>(pairs.size());
   const auto n_bodies = static_cast<std::int64_t>(size());
+  const std::int64_t pair_chunks = (n_pairs + kPairsPerChunk - 1) / kPairsPerChunk;
+  const std::int64_t wall_chunks = s.room_walls ? (n_bodies + kBodiesPerChunk - 1) / kBodiesPerChunk : 0;
+  const std::int64_t chunks = pair_chunks + wall_chunks;
+  chunk_contacts.resize(static_cast<std::size_t>(chunks));
+  // The wall test of a body is a few comparisons unless it is near a face: count a quarter.
+  const int nt = phase_threads(pairs.size() + size() / 4, kMinPairsPerThread);
   const double slop = s.linear_slop_m;
   std::uint64_t narrow = 0;
-#pragma omp parallel num_threads(nt) reduction(+ : narrow)
-  {
-    auto& out = per_thread[static_cast<std::size_t>(thread_id())];
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) reduction(+ : narrow) if (nt > 1)
+  for (std::int64_t ch = 0; ch < chunks; ++ch) {
+    std::vector<SolverContact>& out = chunk_contacts[static_cast<std::size_t>(ch)].items;
     out.clear();
     Manifold m;
-#pragma omp for schedule(static) nowait
-    for (std::int64_t k = 0; k < n_pairs; ++k) {
-      auto [i, j] = pairs[static_cast<std::size_t>(k)];
-      if (dyn[i] == 0.0) std::swap(i, j);  // the dynamic body first
-      ++narrow;
-      const double margin = slop + motion[i] + motion[j];
-      if (!collide(instance(i), instance(j), margin, &m)) continue;
-      for (int p = 0; p < m.count; ++p) make_contact(i, j, j, m.normal, m.points[p], m.count == 1, h, &out);
+    if (ch < pair_chunks) {
+      const std::int64_t k_end = std::min(n_pairs, (ch + 1) * kPairsPerChunk);
+      for (std::int64_t k = ch * kPairsPerChunk; k < k_end; ++k) {
+        auto [i, j] = pairs[static_cast<std::size_t>(k)];
+        if (dyn[i] == 0.0) std::swap(i, j);  // the dynamic body first
+        ++narrow;
+        const double margin = slop + motion[i] + motion[j];
+        if (!collide(instance(i), instance(j), margin, &m)) continue;
+        for (int p = 0; p < m.count; ++p) make_contact(i, j, j, m.normal, m.points[p], m.count == 1, h, &out);
+      }
+      continue;
     }
-    auto& walls = per_thread_walls[static_cast<std::size_t>(thread_id())];
-    walls.clear();
-    if (s.room_walls) {
-#pragma omp for schedule(static)
-      for (std::int64_t k = 0; k < n_bodies; ++k) {
-        const auto i = static_cast<std::uint32_t>(k);
-        if (dyn[i] == 0.0) continue;
-        const double margin = slop + motion[i];
-        const double lo[3] = {min_x[i], min_y[i], min_z[i]}, hi[3] = {max_x[i], max_y[i], max_z[i]};
-        for (int w = 0; w < 6; ++w) {
-          const int axis = w / 2;
-          const bool near = (w % 2 == 0) ? lo[axis] <= -half + margin : hi[axis] >= half - margin;
-          if (!near) continue;
-          ++narrow;
-          if (!collide_wall(instance(i), w, half, margin, &m)) continue;
-          for (int p = 0; p < m.count; ++p) {
-            make_contact(i, kNoBody, kMaxBodies + static_cast<std::uint32_t>(w), m.normal, m.points[p], m.count == 1, h,
-                         &walls);
-          }
+    const std::int64_t b0 = (ch - pair_chunks) * kBodiesPerChunk;
+    const std::int64_t b_end = std::min(n_bodies, b0 + kBodiesPerChunk);
+    for (std::int64_t k = b0; k < b_end; ++k) {
+      const auto i = static_cast<std::uint32_t>(k);
+      if (dyn[i] == 0.0) continue;
+      const double margin = slop + motion[i];
+      const double lo[3] = {min_x[i], min_y[i], min_z[i]}, hi[3] = {max_x[i], max_y[i], max_z[i]};
+      for (int w = 0; w < 6; ++w) {
+        const int axis = w / 2;
+        const bool near = (w % 2 == 0) ? lo[axis] <= -half + margin : hi[axis] >= half - margin;
+        if (!near) continue;
+        ++narrow;
+        if (!collide_wall(instance(i), w, half, margin, &m)) continue;
+        for (int p = 0; p < m.count; ++p) {
+          make_contact(i, kNoBody, kMaxBodies + static_cast<std::uint32_t>(w), m.normal, m.points[p], m.count == 1, h,
+                       &out);
         }
       }
     }
   }
   counters.narrow_tests += narrow;
-  // Static schedules hand out contiguous blocks in thread order, so concatenating the
-  // per-thread lists gives the serial order for any thread count: pairs, then room faces.
   contacts.clear();
-  for (const auto& v : per_thread) contacts.insert(contacts.end(), v.begin(), v.end());
-  for (const auto& v : per_thread_walls) contacts.insert(contacts.end(), v.begin(), v.end());
+  for (const auto& c : chunk_contacts) contacts.insert(contacts.end(), c.items.begin(), c.items.end());
 }
 
 void World::Impl::solve_island(std::uint32_t island, std::uint64_t* solves) {
@@ -400,23 +479,33 @@ void World::Impl::solve_island(std::uint32_t island, std::uint64_t* solves) {
     }
     return v;
   };
+  const int iters = plan.velocity_iterations;
+  const int far_iters = std::max(1, static_cast<int>(std::lround(iters * s.far_iteration_fraction)));
+  const bool shock_available = length(s.gravity_mps2) > 0.0 && iters > 1 && end - begin > 1;
+  const int shock_iters = std::max(1, iters / 2);
+  // Warm start. The shock sweeps' impulses are warm started too, on the upper body alone (as
+  // they were applied): without it each step's shock sweeps rebuilt the whole weight of the
+  // upper body from zero in two Gauss-Seidel sweeps over its four corners, whose fixed order
+  // left it a residual spin every step (at low: 0.01 rad/s, a 5 mm/s sideways creep, tilt).
   for (std::uint32_t k = begin; k < end; ++k) {
-    const SolverContact& c = contacts[contact_order[k]];
+    SolverContact& c = contacts[contact_order[k]];
     apply(c, c.n * c.ln + c.t1 * c.lt1 + c.t2 * c.lt2, false, false, false);
+    const bool gets_shock = shock_available && c.lower != 0 && (!c.far || far_iters > iters - shock_iters);
+    if (gets_shock) {
+      apply(c, c.n * c.sn + c.t1 * c.st1 + c.t2 * c.st2, c.lower == 1, c.lower == 2, false);
+    } else {
+      c.sn = c.st1 = c.st2 = 0.0;
+    }
   }
   bool island_pseudo = false;
   for (std::uint32_t k = begin; k < end && !island_pseudo; ++k) {
     const SolverContact& c = contacts[contact_order[k]];
     island_pseudo = c.target_pseudo != 0.0 || c.pull;
   }
-  const int iters = plan.velocity_iterations;
-  const int far_iters = std::max(1, static_cast<int>(std::lround(iters * s.far_iteration_fraction)));
-  const bool shock_available = length(s.gravity_mps2) > 0.0 && iters > 1;
-  const int shock_iters = std::max(1, iters / 2);
   thread_local std::vector<std::uint32_t> by_height;
   std::uint64_t count = 0;
   for (int it = 0; it < iters; ++it) {
-    const bool shock = shock_available && it >= iters - shock_iters && end - begin > 1;
+    const bool shock = shock_available && it >= iters - shock_iters;
     if (shock && it == iters - shock_iters) {
       by_height.assign(contact_order.begin() + begin, contact_order.begin() + end);
       std::stable_sort(by_height.begin(), by_height.end(), [&](std::uint32_t x, std::uint32_t y) {
@@ -458,10 +547,26 @@ void World::Impl::solve_island(std::uint32_t island, std::uint64_t* solves) {
         std::tie(c.lt1, c.lt2) = friction(c.ln);
         c.ln = normal();
       } else {
-        // Shock sweep: normal first, and friction limited by the one-sided normal impulse
-        // (the two-sided one under a heavy body converges slowly). A shock-sweep impulse is
-        // one-sided, so it is not kept for warm starting.
-        friction(normal());
+        // Shock sweep: normal first, then friction limited by the total normal impulse (the
+        // two-sided one under a heavy body converges slowly). Its one-sided impulses are
+        // accumulated apart (sn, st), so that the totals ln + sn and lt + st are clamped.
+        const double vn = dot(rel(c, false), c.n);
+        const double total = std::max(c.ln + c.sn - m_n * (vn - c.target_vn), 0.0);
+        apply(c, c.n * (total - c.ln - c.sn), a_fixed, b_fixed, false);
+        c.sn = total - c.ln;
+        const Vec3 v = rel(c, false);
+        double f1 = c.lt1 + c.st1 - m_t1 * dot(v, c.t1);
+        double f2 = c.lt2 + c.st2 - m_t2 * dot(v, c.t2);
+        const double limit = c.mu * total;
+        const double mag = std::sqrt(f1 * f1 + f2 * f2);
+        if (mag > limit) {
+          const double f = mag > 0.0 ? limit / mag : 0.0;
+          f1 *= f;
+          f2 *= f;
+        }
+        apply(c, c.t1 * (f1 - c.lt1 - c.st1) + c.t2 * (f2 - c.lt2 - c.st2), a_fixed, b_fixed, false);
+        c.st1 = f1 - c.lt1;
+        c.st2 = f2 - c.lt2;
       }
       // Split impulse: pseudo-velocities that push penetrating bodies apart.
       // Every contact of an island takes part once any of them pushes or pulls, so a push
@@ -483,42 +588,9 @@ void World::Impl::solve_island(std::uint32_t island, std::uint64_t* solves) {
   *solves += count;
 }
 
-void World::Impl::substep(double h) {
-  const std::size_t n = size();
-  const int nt = n >= kParallelMinBodies ? thread_count(s.threads) : 1;
-  const auto ni = static_cast<std::int64_t>(n);
-  v0x = vx; v0y = vy; v0z = vz; w0x = wx; w0y = wy; w0z = wz;
-  // Forces (structure of arrays; the compiler vectorises this loop).
-  const Vec3 g = s.gravity_mps2;
-  double* vxp = vx.data(); double* vyp = vy.data(); double* vzp = vz.data();
-  const double* d = dyn.data(); const double* im = inv_mass.data();
-  const double* fxp = fx.data(); const double* fyp = fy.data(); const double* fzp = fz.data();
-#pragma omp parallel for simd schedule(static) num_threads(nt)
-  for (std::int64_t i = 0; i < ni; ++i) {
-    vxp[i] += (g.x * d[i] + fxp[i] * im[i]) * h;
-    vyp[i] += (g.y * d[i] + fyp[i] * im[i]) * h;
-    vzp[i] += (g.z * d[i] + fzp[i] * im[i]) * h;
-  }
-  prepare_geometry(h, nt);  // also adds torques to angular velocities
-  collide_all(h, nt);
-  counters.contacts += contacts.size();
-  max_pen = 0.0;
-  for (const SolverContact& c : contacts) max_pen = std::max(max_pen, -c.separation);
-
-  sb.resize(n);
-#pragma omp parallel for schedule(static) num_threads(nt)
-  for (std::int64_t k = 0; k < ni; ++k) {
-    const auto i = static_cast<std::uint32_t>(k);
-    SolverBody& b = sb[i];
-    b.inv_mass = inv_mass[i];
-    b.inv_inertia = inv_i_world[i];
-    b.v = vel(i);
-    b.w = ang(i);
-    b.pv = Vec3{};
-    b.pw = Vec3{};
-  }
-
+void World::Impl::build_islands() {
   // Islands: union-find over dynamic bodies joined by contacts.
+  const std::size_t n = size();
   parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0u);
   for (const SolverContact& c : contacts) {
@@ -526,10 +598,10 @@ void World::Impl::substep(double h) {
     const std::uint32_t ra = find(c.a), rb = find(c.b);
     if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
   }
-  // Island index per root, in order of body index (deterministic).
+  // Island index per root, in order of first contact (deterministic).
   island_order.assign(n, kNoBody);
   std::uint32_t islands = 0;
-  std::vector<std::uint32_t> contact_island(contacts.size());
+  contact_island.resize(contacts.size());
   for (std::size_t k = 0; k < contacts.size(); ++k) {
     const std::uint32_t r = find(contacts[k].a);
     if (island_order[r] == kNoBody) island_order[r] = islands++;
@@ -539,53 +611,83 @@ void World::Impl::substep(double h) {
   for (std::uint32_t isl : contact_island) ++island_start[isl + 1];
   for (std::uint32_t k = 0; k < islands; ++k) island_start[k + 1] += island_start[k];
   contact_order.resize(contacts.size());
-  {
-    std::vector<std::uint32_t> fill(island_start.begin(), island_start.end() - 1);
-    for (std::uint32_t k = 0; k < contacts.size(); ++k) contact_order[fill[contact_island[k]]++] = k;
+  parent.assign(island_start.begin(), island_start.end() - 1);  // reused as fill pointers
+  for (std::uint32_t k = 0; k < contacts.size(); ++k) contact_order[parent[contact_island[k]]++] = k;
+  // Chunks of whole islands with at least kContactsPerChunk contacts each (the last may have
+  // fewer): the unit of parallel work. Islands share no body, so the results do not depend on
+  // which thread solves which chunk.
+  chunk_start.assign(1, 0);
+  for (std::uint32_t k = 0; k < islands; ++k) {
+    if (island_start[k + 1] - island_start[chunk_start.back()] >= kContactsPerChunk || k + 1 == islands) {
+      chunk_start.push_back(k + 1);
+    }
   }
-  std::uint64_t solves = 0;
-  const auto n_islands = static_cast<std::int64_t>(islands);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) reduction(+ : solves)
-  for (std::int64_t k = 0; k < n_islands; ++k) solve_island(static_cast<std::uint32_t>(k), &solves);
-  counters.contact_solves += solves;
+}
 
-  // Velocities back, then positions and orientations (structure of arrays).
-#pragma omp parallel for schedule(static) num_threads(nt)
-  for (std::int64_t k = 0; k < ni; ++k) {
+void World::Impl::integrate(double h, int nt) {
+  // Velocities back from the solver, then positions and orientations (symplectic Euler, with
+  // the split-impulse pseudo-velocities).
+  const auto n = static_cast<std::int64_t>(size());
+#pragma omp parallel for schedule(dynamic, kBodiesPerChunk) num_threads(nt) if (nt > 1)
+  for (std::int64_t k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     const SolverBody& b = sb[i];
     vx[i] = b.v.x; vy[i] = b.v.y; vz[i] = b.v.z;
     wx[i] = b.w.x; wy[i] = b.w.y; wz[i] = b.w.z;
-    pvx[i] = b.pv.x; pvy[i] = b.pv.y; pvz[i] = b.pv.z;
-    pwx[i] = b.pw.x; pwy[i] = b.pw.y; pwz[i] = b.pw.z;
-  }
-  double* pxp = px.data(); double* pyp = py.data(); double* pzp = pz.data();
-  const double* pvxp = pvx.data(); const double* pvyp = pvy.data(); const double* pvzp = pvz.data();
-#pragma omp parallel for simd schedule(static) num_threads(nt)
-  for (std::int64_t i = 0; i < ni; ++i) {
-    pxp[i] += (vxp[i] + pvxp[i]) * h;
-    pyp[i] += (vyp[i] + pvyp[i]) * h;
-    pzp[i] += (vzp[i] + pvzp[i]) * h;
-  }
-  double* qwp = qw.data(); double* qxp = qx.data(); double* qyp = qy.data(); double* qzp = qz.data();
-  const double* wxp = wx.data(); const double* wyp = wy.data(); const double* wzp = wz.data();
-  const double* pwxp = pwx.data(); const double* pwyp = pwy.data(); const double* pwzp = pwz.data();
-#pragma omp parallel for simd schedule(static) num_threads(nt)
-  for (std::int64_t i = 0; i < ni; ++i) {
+    px[i] += (b.v.x + b.pv.x) * h;
+    py[i] += (b.v.y + b.pv.y) * h;
+    pz[i] += (b.v.z + b.pv.z) * h;
     // q' = q + h/2 (0, w) q, then renormalise.
-    const double ox = (wxp[i] + pwxp[i]) * 0.5 * h, oy = (wyp[i] + pwyp[i]) * 0.5 * h,
-                 oz = (wzp[i] + pwzp[i]) * 0.5 * h;
-    const double w0 = qwp[i], x0 = qxp[i], y0 = qyp[i], z0 = qzp[i];
+    const double ox = (b.w.x + b.pw.x) * 0.5 * h, oy = (b.w.y + b.pw.y) * 0.5 * h, oz = (b.w.z + b.pw.z) * 0.5 * h;
+    const double w0 = qw[i], x0 = qx[i], y0 = qy[i], z0 = qz[i];
     const double w1 = w0 - ox * x0 - oy * y0 - oz * z0;
     const double x1 = x0 + ox * w0 + oy * z0 - oz * y0;
     const double y1 = y0 - ox * z0 + oy * w0 + oz * x0;
     const double z1 = z0 + ox * y0 - oy * x0 + oz * w0;
     const double inv = 1.0 / std::sqrt(w1 * w1 + x1 * x1 + y1 * y1 + z1 * z1);
-    qwp[i] = w1 * inv; qxp[i] = x1 * inv; qyp[i] = y1 * inv; qzp[i] = z1 * inv;
+    qw[i] = w1 * inv; qx[i] = x1 * inv; qy[i] = y1 * inv; qz[i] = z1 * inv;
   }
+}
+
+void World::Impl::substep(double h) {
+  const std::size_t n = size();
+  // Forces (keeping the velocities before them), bounds, inertia, the solver's body array.
+  prepare_bodies(h, phase_threads(n, kMinBodiesPerThread), true);
+  collide_all(h);
+  counters.contacts += contacts.size();
+  last_contact_count = contacts.size();
+  max_pen = 0.0;
+  for (const SolverContact& c : contacts) max_pen = std::max(max_pen, -c.separation);
+
+  build_islands();
+  const std::uint32_t chunks = static_cast<std::uint32_t>(chunk_start.size() - 1);
+  const int solve_threads = phase_threads(contacts.size() * static_cast<std::size_t>(plan.velocity_iterations),
+                                          kMinContactSweepsPerThread, chunks);
+  std::uint64_t solves = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(solve_threads) reduction(+ : solves) if (solve_threads > 1)
+  for (std::int64_t ch = 0; ch < static_cast<std::int64_t>(chunks); ++ch) {
+    for (std::uint32_t isl = chunk_start[ch]; isl < chunk_start[ch + 1]; ++isl) solve_island(isl, &solves);
+  }
+  counters.contact_solves += solves;
+  integrate(h, phase_threads(n, kMinBodiesPerThread));
+  // The contacts become the next sub-step's warm start (swapped, not copied).
   store_warm_start();
   counters.body_updates += n;
   ++counters.substeps;
+}
+
+void World::Impl::tune(double wall_s, bool probe, std::uint64_t window_pos) {
+  if (!probe) {
+    tuner_chosen[window_pos % 2] = wall_s;
+  } else {
+    tuner_probe += wall_s;
+    if (window_pos == kTuneWindow - 1) {
+      // The probes against the two steps just before them, in the chosen mode.
+      if (tuner_probe < kTuneSwitch * (tuner_chosen[0] + tuner_chosen[1])) tuner_serial = !tuner_serial;
+      tuner_probe = 0.0;
+    }
+  }
+  ++tuner_steps;
 }
 
 void World::Impl::off_step(double dt) {
@@ -596,10 +698,10 @@ void World::Impl::off_step(double dt) {
     vx[i] += g.x * dt; vy[i] += g.y * dt; vz[i] += g.z * dt;
     px[i] += vx[i] * dt; py[i] += vy[i] * dt; pz[i] += vz[i] * dt;
   }
-  prepare_geometry(dt, 1);
+  prepare_bodies(dt, 1, false);
   const AabbSoa boxes{min_x.data(), min_y.data(), min_z.data(), max_x.data(), max_y.data(),
                       max_z.data(), is_static.data(), n};
-  grid.find_pairs(boxes, n >= kParallelMinBodies ? thread_count(s.threads) : 1, &pairs);
+  grid.find_pairs(boxes, phase_threads(n, kMinBodiesPerThread), &pairs);
   counters.broad_tests += grid.tests();
   std::size_t touching = 0;
   for (const auto& [i, j] : pairs) {
@@ -652,6 +754,7 @@ void World::Impl::off_step(double dt) {
     }
   }
   contacts.clear();
+  last_contact_count = 0;
   max_pen = 0.0;
   counters.contacts += touching;
   counters.narrow_tests += pairs.size();
@@ -719,7 +822,7 @@ BodyId World::add_body(const BodyDesc& desc) {
   const Vec3 w = stat ? Vec3{} : desc.angular_velocity_radps;
   m.vx.push_back(v.x); m.vy.push_back(v.y); m.vz.push_back(v.z);
   m.wx.push_back(w.x); m.wy.push_back(w.y); m.wz.push_back(w.z);
-  for (auto* a : {&m.fx, &m.fy, &m.fz, &m.tx, &m.ty, &m.tz, &m.pvx, &m.pvy, &m.pvz, &m.pwx, &m.pwy, &m.pwz,
+  for (auto* a : {&m.fx, &m.fy, &m.fz, &m.tx, &m.ty, &m.tz,
                   &m.v0x, &m.v0y, &m.v0z, &m.w0x, &m.w0y, &m.w0z, &m.min_x, &m.min_y, &m.min_z, &m.max_x, &m.max_y, &m.max_z, &m.motion}) {
     a->push_back(0.0);
   }
@@ -743,11 +846,23 @@ void World::step(double dt_s) {
     throw std::invalid_argument("physics step: dt must be finite and positive, got " + std::to_string(dt_s));
   }
   Impl& m = *impl_;
+  m.want_threads = thread_count(m.s.threads);
+  const bool tune = m.want_threads > 1 && m.s.adapt_threads;
+  const std::uint64_t window_pos = m.tuner_steps % kTuneWindow;
+  const bool probe = tune && window_pos >= kTuneWindow - kTuneProbeSteps;
+  const bool serial = tune && m.tuner_serial != probe;
+  m.step_threads = serial ? 1 : m.want_threads;
+  const std::uint64_t parallel_before = m.counters.parallel_regions;
+  const auto t0 = std::chrono::steady_clock::now();
   if (m.plan.newtonian) {
     const double h = dt_s / m.plan.substeps;
     for (int k = 0; k < m.plan.substeps; ++k) m.substep(h);
   } else {
     m.off_step(dt_s);
+  }
+  if (m.counters.parallel_regions != parallel_before) {  // a step with work for several threads
+    if (serial) ++m.counters.serial_steps;
+    if (tune) m.tune(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), probe, window_pos);
   }
   for (auto* a : {&m.fx, &m.fy, &m.fz, &m.tx, &m.ty, &m.tz}) std::fill(a->begin(), a->end(), 0.0);
   m.time += dt_s;
@@ -782,7 +897,7 @@ double World::kinetic_energy_j() const {
   return e;
 }
 
-std::size_t World::contact_count() const { return impl_->contacts.size(); }
+std::size_t World::contact_count() const { return impl_->last_contact_count; }
 double World::max_penetration_m() const { return impl_->max_pen; }
 double World::time_s() const { return impl_->time; }
 const PhysicsSettings& World::settings() const { return impl_->s; }

@@ -58,7 +58,8 @@ struct PhysicsSettings {
   double room_size_m = 100.0;        // edge of the cubic room, centred on the origin
   bool room_walls = true;            // the room's six faces are static half-spaces
   Vec3 gravity_mps2{0.0, -9.81, 0.0};
-  int threads = 0;                   // OpenMP threads; 0 = the OpenMP default (worlds under 512 bodies use 1)
+  int threads = 0;                   // OpenMP threads; 0 = the OpenMP default (phases with little work use 1, world.h)
+  bool adapt_threads = true;         // let the thread tuner run steps on 1 thread when that is faster (world.h)
   double linear_slop_m = 0.005;      // penetration left alone (keeps resting contact quiet)
   double position_correction = 0.2;  // fraction of penetration removed per sub-step (split impulse)
   double bounce_threshold_mps = 0.5; // closing speed below which restitution is ignored

@@ -12,8 +12,11 @@
 //      that remove penetration without adding kinetic energy. The second half of the
 //      iterations are shock-propagation sweeps: contacts in order of height, the lower body of
 //      a supporting contact treated as immovable, which is what keeps a 1:10000 mass-ratio
-//      stack standing (plain PGS converges by a factor M / (M + m) per iteration there);
-//      their one-sided impulses are not kept for warm starting. Restitution follows Poisson's
+//      stack standing (plain PGS converges by a factor M / (M + m) per iteration there).
+//      Their one-sided impulses are accumulated apart and warm started on the upper body
+//      alone, so the upper body's support converges over the steps as a box on the floor
+//      does (even at low, with 2 shock sweeps); the lower body, and the floor under it, feel
+//      only the two-sided part of that support. Restitution follows Poisson's
 //      hypothesis: after the iterations, each bouncing contact gets e times its compression
 //      impulse, which conserves kinetic energy for e = 1 even when contacts collide together;
 //   6. positions and orientations from the new velocities (symplectic Euler).
@@ -28,8 +31,18 @@
 // State is kept as structure of arrays (double precision, 8 bytes per component); the solver
 // gathers the bodies it touches into a compact array (80 bytes of velocity and mass data per
 // body) for locality, as Box2D's b2BodyState does. Gyroscopic torque is not modelled.
-// Results are deterministic for a given scene, time step and thread count (in practice they
-// do not depend on the thread count either: every parallel loop writes to fixed slots).
+//
+// Threads (settings.threads): a sub-step has five phases that can run in parallel (forces and
+// bounds, broad phase, narrow phase, solver over chunks of islands, integration). A phase is
+// split only when every thread gets enough work to outweigh a fork/join (world.cpp: about
+// 100 us of serial work), so small worlds (the 1000-sphere benchmark scene included) run
+// exactly as on one thread; WorkCounters::parallel_regions counts the phases that had the
+// work. With settings.adapt_threads, a thread tuner runs 2 of every 32 such steps in the other
+// mode (one thread, or all) and switches when that was more than 10% faster: on cores shared
+// with other processes a late thread holds up every join, and one thread is then faster.
+// Results are deterministic for a given scene and time step, and do not depend on the thread
+// count or the tuner: work is handed out in fixed chunks whose outputs are joined in chunk
+// order, and islands share no body.
 #ifndef FRAMEPLAN_SIM_PHYSICS_WORLD_H_
 #define FRAMEPLAN_SIM_PHYSICS_WORLD_H_
 
@@ -52,6 +65,8 @@ struct WorkCounters {
   std::uint64_t narrow_tests = 0;     // shape pairs (and body-wall pairs) given to the narrow phase
   std::uint64_t contacts = 0;         // contact points generated (summed over sub-steps)
   std::uint64_t contact_solves = 0;   // contact point x solver sweeps: the "calculations" of settings.h
+  std::uint64_t parallel_regions = 0; // phases with work for more than one thread (one fork/join each)
+  std::uint64_t serial_steps = 0;     // steps with such phases that the thread tuner ran on 1 thread
 };
 
 class World {
