@@ -5,6 +5,10 @@
 //       room, 60 Hz) at n = 25, 125, 1000, 10000: 30 warm-up steps, then a fixed 120 timed
 //       steps (the same 2 s of motion for both paths). GPU steps are followed by glFinish,
 //       so the time is the GPU's work, not its queueing. CPU: OpenMP default thread count.
+//   BM_PhysicsBoxes<Cpu|Gpu>/level/n  the boxes scene: the same sphere-room bodies with every
+//       second one an oriented box of half extents (0.3, 0.3, 0.25) (physics/scenes.h
+//       BoxRoomScene, shared with the accuracy rows and the tests) at n = 25, 125, 1000, timed
+//       as above.
 //   BM_GpuParticles/level/n      the GPU particle system at n = 1500, 9000, 100k, 1M (the
 //       very_high count; the level keeps 1 - reduction of it), immortal particles; each step
 //       reads the live counters back, so it is synchronous. bytes_per_second counts 72 bytes
@@ -18,6 +22,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "frameplan/render/gpu_stream_triad.h"
 #include "frameplan/render/particles/gpu_particles.h"
@@ -77,6 +82,50 @@ void BM_PhysicsGpu(benchmark::State& state) {
   state.counters["overflowed_contacts"] = static_cast<double>(w.overflowed_contacts());
   state.SetLabel(std::string("gpu ") + std::string(sph::to_string(s.level)));
 }
+
+std::vector<sph::BodyDesc> boxes_room_bodies(int n) {
+  sph::BoxRoomScene scene;
+  scene.room = scene_for(n);
+  return sph::box_room_bodies(scene);
+}
+
+void BM_PhysicsBoxesCpu(benchmark::State& state) {
+  sph::PhysicsSettings s;
+  s.level = static_cast<sph::PhysicsLevel>(state.range(0));
+  const int n = static_cast<int>(state.range(1));
+  s.room_size_m = scene_for(n).room_size_m;
+  sph::World w(s);
+  for (const sph::BodyDesc& b : boxes_room_bodies(n)) w.add_body(b);
+  for (int k = 0; k < kWarmSteps; ++k) w.step(kDt);
+  for (auto _ : state) w.step(kDt);
+  state.SetItemsProcessed(state.iterations() * n);
+  state.SetLabel(std::string("cpu boxes ") + std::string(sph::to_string(s.level)));
+}
+
+void BM_PhysicsBoxesGpu(benchmark::State& state) {
+  sph::PhysicsSettings s;
+  s.level = static_cast<sph::PhysicsLevel>(state.range(0));
+  const int n = static_cast<int>(state.range(1));
+  s.room_size_m = scene_for(n).room_size_m;
+  frameplan::render::physics::GpuWorld w(platform(), s, boxes_room_bodies(n));
+  for (int k = 0; k < kWarmSteps; ++k) w.step(kDt);
+  w.finish();
+  for (auto _ : state) {
+    w.step(kDt);
+    w.finish();
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["overflowed_contacts"] = static_cast<double>(w.overflowed_contacts());
+  state.SetLabel(std::string("gpu boxes ") + std::string(sph::to_string(s.level)));
+}
+
+void BoxesArgs(benchmark::internal::Benchmark* b) {
+  for (int level = 0; level < 4; ++level)
+    for (int n : {25, 125, 1000}) b->Args({level, n});
+  b->ArgNames({"level", "n"})->Unit(benchmark::kMicrosecond)->UseRealTime()->Iterations(kTimedSteps);
+}
+BENCHMARK(BM_PhysicsBoxesCpu)->Apply(BoxesArgs);
+BENCHMARK(BM_PhysicsBoxesGpu)->Apply(BoxesArgs);
 
 void PhysicsArgs(benchmark::internal::Benchmark* b) {
   for (int level = 0; level < 4; ++level)

@@ -1,30 +1,57 @@
-// GPU rigid-body physics (issue 5; thesis 4.3.5, claims PH, C10): spheres in the cubic room
-// as GLSL 4.30 compute shaders, at the levels of sim/physics/settings.h.
+// GPU rigid-body physics (issue 5; thesis 4.3.5, claims PH, C10): spheres and oriented boxes
+// in the cubic room as GLSL 4.30 compute shaders, at the levels of sim/physics/settings.h.
 //
 // What the GPU path supports, against the CPU World (sim/physics/world.h):
-//   shapes      spheres only (static spheres with mass 0 included); boxes are rejected
-//               (std::invalid_argument). The room's six faces are walls as on the CPU.
-//   state       float (the CPU keeps doubles), positions, velocities, angular velocities;
-//               orientation is not tracked (a sphere looks the same), no applied forces.
-//   broad phase uniform grid of cell edge 4 r_max + 2 slop, hashed into a power-of-two table
+//   shapes      spheres and oriented boxes, dynamic or static (mass 0: walls, ramps,
+//               floors); inertia of uniform density as on the CPU (box m (b^2 + c^2) / 3),
+//               in world space from the orientation. The room's six faces are walls.
+//   state       float (the CPU keeps doubles): position, velocity, angular velocity and an
+//               orientation quaternion integrated from w and renormalised every sub-step;
+//               no applied forces or torques, no gyroscopic torque (as on the CPU).
+//   broad phase uniform grid of cell edge 4 r_max + 2 slop (r_max: the largest bounding
+//               radius, |half extents| for a box), hashed into a power-of-two table
 //               (>= 2 N buckets): counts by atomic add, one work-group prefix sum, scatter,
 //               then each bucket sorted by body index, so everything after is deterministic.
-//   narrow      sphere-sphere and sphere-wall (faces of the room); contacts per body capped at
-//               kGpuMaxContactsPerBody (overflow counted, overflowed_contacts()).
-//   solver      Jacobi with mass splitting (each body's mass divided among its contacts, so
-//               simultaneous impulses cannot overshoot), Coulomb friction (static below
-//               static_friction_speed_mps, kinetic above), Newton restitution above
-//               bounce_threshold_mps, Baumgarte position correction (position_correction of
-//               the penetration beyond linear_slop_m per sub-step), no warm starting and no
-//               shock propagation (so the 1:10000 mass-ratio stack is a CPU-only case).
+//               Static boxes larger than every dynamic body (walls, ramps) stay out of the
+//               grid on a "large" list that every dynamic body tests (as the CPU's large list).
+//   narrow      sphere-sphere, sphere-box (closest point), box-box by separating axes (15
+//               axes; edge axes of near-parallel edges, |a x b| < 1e-3, skipped: the face axes
+//               cover them) with the CPU's hysteresis towards face axes; a face axis clips the
+//               incident face against the reference face's side planes and keeps at most 4
+//               points (deepest, farthest, largest triangle either side; the CPU keeps up to
+//               8), an edge axis gives one point; box-wall: the vertices within the margin of
+//               each face (at most 4 kept). Sphere-wall as before. Contacts per body are capped
+//               at kGpuMaxContactsPerBody (overflow counted, overflowed_contacts()).
+//   solver      Jacobi with mass splitting: each body's inverse mass and inverse world inertia
+//               are multiplied by its number of contact groups (a group: the points of one
+//               pair or one room face), so simultaneous impulses cannot overshoot. Inside a
+//               group the points are solved Jacobi-style too, on local copies of both bodies'
+//               velocities, each impulse scaled by 1 / points, in 4 passes per sweep (1 for a
+//               single point: sphere contacts are solved as before): symmetric, so a box stack keeps
+//               x, z and orientation exactly; both bodies compute a group identically and take
+//               the sum of its impulses at their true masses.
+//               Angular terms from the contact offsets r_a, r_b; Coulomb friction on two
+//               tangents (static below static_friction_speed_mps, kinetic above); Newton
+//               restitution above bounce_threshold_mps; Baumgarte position correction
+//               (position_correction of the penetration beyond linear_slop_m per sub-step); no
+//               warm starting. Shock propagation in the second half of the iterations (as the
+//               CPU): a group between two dynamic bodies whose normal is within acos 0.7 of
+//               gravity is one-sided there: the upper body sees the lower one as immovable
+//               (masses split among the groups that act on it in those sweeps), the lower one
+//               gets no reaction; in Jacobi form support climbs one layer per iteration. It
+//               keeps the 1:10000 mass-ratio box stack standing at high and very_high
+//               (gpu_box_test.cpp pins it; GpuWorldOptions::shock_propagation = false shows
+//               the same stack sinking).
 //   continuous  speculative contacts at high and very_high, as on the CPU, but a body's
-//               look-ahead against other bodies is capped at r_max per sub-step by the grid
-//               (walls: uncapped), so bodies faster than r_max / h can pass through each other.
+//               look-ahead against other grid bodies is capped at r_max per sub-step by the
+//               grid (walls and large bodies: uncapped), so bodies faster than r_max / h can
+//               pass through each other. A box's look-ahead adds |w| |half extents| h.
 //   levels      sub-steps x iterations exactly as plan_for(level): very_high 2 x 8, high 1 x 12,
-//               low 1 x 4 (discrete), off: the kinematic rules of settings.h, applied to each
-//               body from the pre-rule state of its neighbours (Jacobi order; the CPU applies
-//               pairs one after another).
-// Deterministic: the same scene and time step give the same bits (no atomics decide an order).
+//               low 1 x 4 (discrete), off: the kinematic rules of settings.h on world-space
+//               bounding boxes (no rotation), applied to each body from the pre-rule state of
+//               its neighbours (Jacobi order; the CPU applies pairs one after another).
+// Deterministic: the same scene and time step give the same bits (no atomics decide an order;
+// a pair's manifold is computed by both bodies from the same inputs, lower index first).
 // Every step ends with the GPU's work queued; readers (positions(), ...) wait for it.
 #pragma once
 
@@ -43,7 +70,7 @@ class Platform;
 
 namespace frameplan::render::physics {
 
-inline constexpr int kGpuMaxContactsPerBody = 24;
+inline constexpr int kGpuMaxContactsPerBody = 32;
 
 struct GpuWorkCounters {
   std::uint64_t steps = 0;
@@ -52,13 +79,28 @@ struct GpuWorkCounters {
   std::uint64_t dispatches = 0;    // compute dispatches issued
 };
 
+struct GpuWorldOptions {
+  // false: every iteration is two-sided (plain Jacobi); for tests that show what shock
+  // propagation does.
+  bool shock_propagation = true;
+};
+
+// One contact point of the last sub-step (Newtonian levels), as the solver saw it.
+struct GpuContact {
+  std::uint32_t body_a = 0;  // the lower body index of the pair
+  std::int32_t body_b = 0;   // the other body, or -1 - face for a room face (2 axis + (0: -, 1: +))
+  sim::Vec3 normal{};        // unit, from a towards b (into the face for a room face)
+  double separation_m = 0;   // negative = penetration
+  sim::Vec3 offset_a_m{};    // contact point minus a's centre, at detection
+};
+
 class GpuWorld {
  public:
   // The platform's context must be current whenever this object is used. Throws
-  // std::invalid_argument when the settings or a body are invalid, a body is not a sphere or
-  // lies outside the room.
+  // std::invalid_argument when the settings or a body are invalid (BodyDesc::validate():
+  // NaN or non-positive radius or half extents, ...) or a body lies outside the room.
   GpuWorld(Platform& platform, const sim::physics::PhysicsSettings& settings,
-           const std::vector<sim::physics::BodyDesc>& bodies);
+           const std::vector<sim::physics::BodyDesc>& bodies, const GpuWorldOptions& options = {});
   ~GpuWorld();
   GpuWorld(const GpuWorld&) = delete;
   GpuWorld& operator=(const GpuWorld&) = delete;
@@ -73,12 +115,17 @@ class GpuWorld {
   std::vector<sim::Vec3> positions() const;
   std::vector<sim::Vec3> velocities() const;
   std::vector<sim::Vec3> angular_velocities() const;
-  // Sum of 1/2 m v^2 + 1/2 I w^2 over dynamic bodies.
+  std::vector<sim::Quat> orientations() const;
+  // Sum of 1/2 m v^2 + 1/2 w.I.w over dynamic bodies.
   double kinetic_energy_j() const;
-  // Contact points (one per body per touching neighbour or wall) in the last sub-step, and
-  // how many were dropped because a body had more than kGpuMaxContactsPerBody.
+  // Contact points in the last sub-step, counted in each body's list (a pair's point counts
+  // for both bodies, except against large static boxes; at off: overlapping bounding boxes
+  // and faces per body), and how many were dropped because a body had more than
+  // kGpuMaxContactsPerBody.
   std::size_t contact_count() const;
   std::size_t overflowed_contacts() const;
+  // The last sub-step's contact points, each once (empty at off).
+  std::vector<GpuContact> contacts() const;
 
   double time_s() const;
   const sim::physics::PhysicsSettings& settings() const;
