@@ -41,11 +41,14 @@ struct RepetitionPolicy {
   // Summaries whose interval is wider than this share are flagged noisy.
   double noisy_relative_ci = 0.05;
   // Fresh renderer instances (context, renderer, technique) a frame configuration is
-  // measured in, their frames interleaved in time (frame_harness.h). On this machine a
-  // configuration's speed depends on the instance it runs in more than on time: two
-  // instances of the same work, measured seconds apart, differ by 7.7% at the median
-  // and up to 42%, while one instance's median is stable to 3%. Several instances average
-  // that out and show it. In [1, 16]; the simulation harness ignores it.
+  // measured in, their frames interleaved in time (frame_harness.h), to tell an
+  // instance's own speed (context, memory placement, thread start) from the machine's
+  // speed over time. On the reference machine it does not pay: the same work measured
+  // twice seconds apart differs by 6-8% at the median (p90 20-30%), while 3 instances
+  // interleaved in one window agree to 3-5% (p90 11%), and 3 instances per configuration
+  // did not make twins agree better (8-12% median). There the noise is the machine's
+  // speed drifting over seconds, not the instance. In [1, 16]; the simulation harness
+  // ignores it.
   int instances = 1;
   std::string validate() const;  // what is wrong, or ""
 };
