@@ -76,4 +76,42 @@ World make_sphere_room(const SphereRoomScene& scene, PhysicsSettings settings) {
   return world;
 }
 
+void BoxRoomScene::check() const {
+  room.check();
+  std::ostringstream out;
+  const Vec3& h = half_extents_m;
+  const bool finite = std::isfinite(h.x) && std::isfinite(h.y) && std::isfinite(h.z);
+  if (!(finite && h.x > 0 && h.y > 0 && h.z > 0)) {
+    out << "half_extents_m must be finite and positive\n";
+  } else if (length(h) > room.radius_m) {
+    out << "a box's bounding radius |half_extents_m| = " << length(h) << " m exceeds the spheres' radius "
+        << room.radius_m << " m (the bodies would start overlapping)\n";
+  }
+  if (box_every < 1) out << "box_every must be >= 1\n";
+  const std::string s = out.str();
+  if (!s.empty()) throw std::invalid_argument("box room scene: " + s);
+}
+
+std::vector<BodyDesc> box_room_bodies(const BoxRoomScene& scene) {
+  scene.check();
+  std::vector<BodyDesc> bodies = sphere_room_bodies(scene.room);
+  const auto every = static_cast<std::size_t>(scene.box_every);
+  for (std::size_t i = 0; i < bodies.size(); i += every) {
+    BodyDesc& b = bodies[i];
+    b.shape = Shape::kBox;
+    b.half_extents_m = scene.half_extents_m;
+    b.orientation = Quat::from_axis_angle({1.0, 0.5 + 0.1 * static_cast<double>(i % 7), 0.3},
+                                          0.37 * static_cast<double>(i));
+  }
+  return bodies;
+}
+
+World make_box_room(const BoxRoomScene& scene, PhysicsSettings settings) {
+  const std::vector<BodyDesc> bodies = box_room_bodies(scene);
+  settings.room_size_m = scene.room.room_size_m;
+  World world(settings);
+  for (const BodyDesc& b : bodies) world.add_body(b);
+  return world;
+}
+
 }  // namespace frameplan::sim::physics
