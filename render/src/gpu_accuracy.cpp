@@ -25,16 +25,15 @@ std::uint64_t steps_for(double duration, double dt) {
 
 }  // namespace
 
-std::vector<sim::AccuracyRow> gpu_physics_accuracy(Platform& platform, const sim::PhysicsAccuracyOptions& o) {
+std::vector<sim::AccuracyRow> gpu_physics_accuracy(Platform& platform, const sim::PhysicsAccuracyOptions& o,
+                                                   const sim::PhysicsState* given) {
   o.check();
   const std::uint64_t steps = steps_for(o.duration_s, o.dt_s);
+  const sim::PhysicsState reference = given ? *given : sim::physics_reference(o);
+  const std::vector<sph::BodyDesc> bodies = o.bodies();
   sph::PhysicsSettings base;
   base.threads = o.threads;
-  base.level = sph::PhysicsLevel::kVeryHigh;
-  sph::World reference = sph::make_sphere_room(o.scene, base);
-  for (std::uint64_t k = 0; k < steps * 16; ++k) reference.step(o.dt_s / 16.0);
-  base.room_size_m = o.scene.room_size_m;
-  const std::vector<sph::BodyDesc> bodies = sph::sphere_room_bodies(o.scene);
+  base.room_size_m = o.room_size_m();
 
   std::vector<sim::AccuracyRow> rows;
   for (auto level : {sph::PhysicsLevel::kOff, sph::PhysicsLevel::kLow, sph::PhysicsLevel::kHigh,
@@ -47,23 +46,17 @@ std::vector<sim::AccuracyRow> gpu_physics_accuracy(Platform& platform, const sim
     for (std::uint64_t k = 0; k < steps; ++k) w.step(o.dt_s);
     w.finish();
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    const auto p = w.positions(), v = w.velocities();
-    double ep = 0, ev = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const sim::Vec3 dp = p[i] - reference.position(static_cast<sph::BodyId>(i));
-      const sim::Vec3 dv = v[i] - reference.velocity(static_cast<sph::BodyId>(i));
-      ep += dot(dp, dp);
-      ev += dot(dv, dv);
-    }
-    sim::AccuracyRow r;
+    sim::PhysicsState state;
+    state.positions_m = w.positions();
+    state.velocities_mps = w.velocities();
+    state.orientations = w.orientations();
+    for (const sph::BodyDesc& b : bodies) state.is_box.push_back(b.shape == sph::Shape::kBox);
+    sim::AccuracyRow r = sim::physics_error(state, reference);
     r.level = std::string(sph::to_string(level));
-    const double n = static_cast<double>(p.size());
-    r.position_error_m = p.empty() ? 0.0 : std::sqrt(ep / n);
-    r.velocity_error_mps = p.empty() ? 0.0 : std::sqrt(ev / n);
-    r.error = r.position_error_m;
     r.time_per_step_s = steps ? seconds / static_cast<double>(steps) : 0.0;
     r.steps = steps;
     r.error_measure = "RMS position error (m) against the CPU very_high at dt/16";
+    r.scene = std::string(sim::to_string(o.which));
     rows.push_back(r);
   }
   return rows;
@@ -113,6 +106,7 @@ std::vector<sim::AccuracyRow> gpu_particles_accuracy(Platform& platform, const s
     r.time_per_step_s = steps ? seconds / static_cast<double>(steps) : 0.0;
     r.steps = steps;
     r.error_measure = "largest position error (m) of a live particle against its closed form";
+    r.scene = e.name;
     rows.push_back(r);
   }
   return rows;

@@ -48,10 +48,125 @@ particles::EmitterSettings default_accuracy_fountain() {
   return e;
 }
 
+std::string_view to_string(PhysicsAccuracyScene scene) {
+  return scene == PhysicsAccuracyScene::kBoxRoom ? "box_room" : "sphere_room";
+}
+
+PhysicsAccuracyScene parse_physics_accuracy_scene(std::string_view id) {
+  if (id == "sphere_room") return PhysicsAccuracyScene::kSphereRoom;
+  if (id == "box_room") return PhysicsAccuracyScene::kBoxRoom;
+  throw std::invalid_argument("physics accuracy scene \"" + std::string(id) + "\": expected sphere_room or box_room");
+}
+
 void PhysicsAccuracyOptions::check() const {
-  scene.check();
+  if (which == PhysicsAccuracyScene::kBoxRoom) {
+    box_scene.check();
+  } else if (which == PhysicsAccuracyScene::kSphereRoom) {
+    scene.check();
+  } else {
+    throw std::invalid_argument("physics accuracy: unknown scene");
+  }
   check_time(dt_s, duration_s, "physics accuracy");
   if (threads < 0) throw std::invalid_argument("physics accuracy: threads must be >= 0");
+}
+
+std::vector<physics::BodyDesc> PhysicsAccuracyOptions::bodies() const {
+  return which == PhysicsAccuracyScene::kBoxRoom ? physics::box_room_bodies(box_scene)
+                                                 : physics::sphere_room_bodies(scene);
+}
+
+double PhysicsAccuracyOptions::room_size_m() const {
+  return which == PhysicsAccuracyScene::kBoxRoom ? box_scene.room.room_size_m : scene.room_size_m;
+}
+
+PhysicsAccuracyOptions box_room_accuracy_options() {
+  PhysicsAccuracyOptions o;
+  o.which = PhysicsAccuracyScene::kBoxRoom;
+  return o;
+}
+
+PhysicsState physics_state(const physics::World& world, const std::vector<physics::BodyDesc>& bodies) {
+  PhysicsState s;
+  const std::size_t n = world.body_count();
+  if (bodies.size() != n) {
+    throw std::invalid_argument("physics accuracy: the world has " + std::to_string(n) + " bodies, the list " +
+                                std::to_string(bodies.size()));
+  }
+  s.positions_m.reserve(n);
+  s.velocities_mps.reserve(n);
+  s.orientations.reserve(n);
+  s.is_box.reserve(n);
+  for (physics::BodyId i = 0; i < n; ++i) {
+    s.positions_m.push_back(world.position(i));
+    s.velocities_mps.push_back(world.velocity(i));
+    s.orientations.push_back(world.orientation(i));
+    s.is_box.push_back(bodies[i].shape == physics::Shape::kBox);
+  }
+  return s;
+}
+
+namespace {
+
+physics::World make_world(const PhysicsAccuracyOptions& o, const std::vector<physics::BodyDesc>& bodies,
+                          physics::PhysicsSettings s) {
+  s.room_size_m = o.room_size_m();
+  physics::World w(s);
+  for (const physics::BodyDesc& b : bodies) w.add_body(b);
+  return w;
+}
+
+}  // namespace
+
+PhysicsState physics_reference(const PhysicsAccuracyOptions& o) {
+  o.check();
+  physics::PhysicsSettings s;
+  s.threads = o.threads;
+  s.level = physics::PhysicsLevel::kVeryHigh;
+  const std::vector<physics::BodyDesc> bodies = o.bodies();
+  physics::World reference = make_world(o, bodies, s);
+  const double fine_dt = o.dt_s / 16.0;
+  const std::uint64_t steps = steps_for(o.duration_s, o.dt_s);
+  for (std::uint64_t k = 0; k < steps * 16; ++k) reference.step(fine_dt);
+  return physics_state(reference, bodies);
+}
+
+double orientation_angle_rad(const Quat& a, const Quat& b) {
+  // For unit quaternions on the same side (a.b >= 0; q and -q are one rotation), |a - b| =
+  // 2 sin(angle / 4) and |a + b| = 2 cos(angle / 4): accurate for small angles, and exactly 0
+  // for equal orientations.
+  const double s = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z < 0 ? -1.0 : 1.0;
+  const double dw = a.w - s * b.w, dx = a.x - s * b.x, dy = a.y - s * b.y, dz = a.z - s * b.z;
+  const double pw = a.w + s * b.w, px = a.x + s * b.x, py = a.y + s * b.y, pz = a.z + s * b.z;
+  return 4.0 * std::atan2(std::sqrt(dw * dw + dx * dx + dy * dy + dz * dz),
+                          std::sqrt(pw * pw + px * px + py * py + pz * pz));
+}
+
+AccuracyRow physics_error(const PhysicsState& run, const PhysicsState& reference) {
+  const std::size_t n = reference.positions_m.size();
+  if (run.positions_m.size() != n || run.velocities_mps.size() != n || run.orientations.size() != n ||
+      reference.velocities_mps.size() != n || reference.orientations.size() != n || reference.is_box.size() != n) {
+    throw std::invalid_argument("physics accuracy: the run has " + std::to_string(run.positions_m.size()) +
+                                " bodies, the reference " + std::to_string(n));
+  }
+  double sp = 0, sv = 0, sa = 0;
+  std::size_t boxes = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 dp = run.positions_m[i] - reference.positions_m[i];
+    const Vec3 dv = run.velocities_mps[i] - reference.velocities_mps[i];
+    sp += dot(dp, dp);
+    sv += dot(dv, dv);
+    if (reference.is_box[i]) {
+      const double a = orientation_angle_rad(run.orientations[i], reference.orientations[i]);
+      sa += a * a;
+      ++boxes;
+    }
+  }
+  AccuracyRow r;
+  r.position_error_m = n ? std::sqrt(sp / static_cast<double>(n)) : 0.0;
+  r.velocity_error_mps = n ? std::sqrt(sv / static_cast<double>(n)) : 0.0;
+  if (boxes > 0) r.orientation_error_rad = std::sqrt(sa / static_cast<double>(boxes));
+  r.error = r.position_error_m;
+  return r;
 }
 
 void ParticleAccuracyOptions::check() const {
@@ -66,42 +181,28 @@ void ParticleAccuracyOptions::check() const {
   }
 }
 
-std::vector<AccuracyRow> physics_accuracy(const PhysicsAccuracyOptions& o) {
+std::vector<AccuracyRow> physics_accuracy(const PhysicsAccuracyOptions& o, const PhysicsState* given) {
   o.check();
   using physics::PhysicsLevel;
-  physics::PhysicsSettings base;
-  base.threads = o.threads;
   const std::uint64_t steps = steps_for(o.duration_s, o.dt_s);
-
-  base.level = PhysicsLevel::kVeryHigh;
-  physics::World reference = physics::make_sphere_room(o.scene, base);
-  const double fine_dt = o.dt_s / 16.0;
-  for (std::uint64_t k = 0; k < steps * 16; ++k) reference.step(fine_dt);
+  const PhysicsState reference = given ? *given : physics_reference(o);
+  const std::vector<physics::BodyDesc> bodies = o.bodies();
 
   std::vector<AccuracyRow> rows;
   for (PhysicsLevel level : {PhysicsLevel::kOff, PhysicsLevel::kLow, PhysicsLevel::kHigh, PhysicsLevel::kVeryHigh}) {
-    physics::PhysicsSettings s = base;
+    physics::PhysicsSettings s;
+    s.threads = o.threads;
     s.level = level;
-    physics::World w = physics::make_sphere_room(o.scene, s);
+    physics::World w = make_world(o, bodies, s);
     const auto t0 = Clock::now();
     for (std::uint64_t k = 0; k < steps; ++k) w.step(o.dt_s);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    double sp = 0, sv = 0;
-    const std::size_t n = w.body_count();
-    for (physics::BodyId i = 0; i < n; ++i) {
-      const Vec3 dp = w.position(i) - reference.position(i);
-      const Vec3 dv = w.velocity(i) - reference.velocity(i);
-      sp += dot(dp, dp);
-      sv += dot(dv, dv);
-    }
-    AccuracyRow r;
+    AccuracyRow r = physics_error(physics_state(w, bodies), reference);
     r.level = std::string(physics::to_string(level));
-    r.position_error_m = n ? std::sqrt(sp / static_cast<double>(n)) : 0.0;
-    r.velocity_error_mps = n ? std::sqrt(sv / static_cast<double>(n)) : 0.0;
-    r.error = r.position_error_m;
     r.time_per_step_s = steps ? seconds / static_cast<double>(steps) : 0.0;
     r.steps = steps;
     r.error_measure = "RMS position error (m) against very_high at dt/16";
+    r.scene = std::string(to_string(o.which));
     rows.push_back(r);
   }
   return rows;
@@ -194,6 +295,7 @@ std::vector<AccuracyRow> particles_accuracy(const ParticleAccuracyOptions& o) {
     row.time_per_step_s = steps ? r.seconds / static_cast<double>(steps) : 0.0;
     row.steps = steps;
     row.error_measure = "coverage L1 error against the very_high closed form (fraction)";
+    row.scene = e.name;
     rows.push_back(row);
   }
   return rows;

@@ -336,6 +336,29 @@ TEST(AccuracyCli, PhysicsLevelsTradeErrorForTime) {
   EXPECT_GT(levels[0]["error"].get<double>(), levels[3]["error"].get<double>());
 }
 
+// Both physics scenes, CPU and GPU, every row naming its scene; box rows add the RMS angle.
+TEST(AccuracyCli, PhysicsRowsForTheSphereAndTheBoxRoom) {
+  const Result r = run("accuracy --json --subsystem physics");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  for (const char* key : {"levels", "gpu_levels", "box_levels", "gpu_box_levels"}) {
+    ASSERT_EQ(doc[key].size(), 4u) << key;
+    const bool boxes = std::string(key).find("box") != std::string::npos;
+    for (const auto& row : doc[key]) {
+      EXPECT_EQ(row["scene"], boxes ? "box_room" : "sphere_room") << row.dump();
+      EXPECT_EQ(row.contains("orientation_error_rad"), boxes) << row.dump();
+      EXPECT_GE(row["error"].get<double>(), 0.0) << row.dump();
+    }
+  }
+  EXPECT_LT(doc["box_levels"][3]["error"].get<double>(), doc["box_levels"][1]["error"].get<double>());
+  ASSERT_EQ(doc["scenes"].size(), 2u);
+  EXPECT_EQ(doc["scenes"][1]["boxes"], 63);
+  const Result text = run("accuracy --subsystem physics");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("scene box_room: 125 bodies (63 boxes)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("orientation (rad)"), std::string::npos) << text.out;
+}
+
 TEST(AccuracyCli, ThakurIsBuiltAndMeasured) {
   const Result r = run("accuracy --json --scene " + kData +
                        "/scenes/reference_room.json --resolution 96x54 --variants thakur");

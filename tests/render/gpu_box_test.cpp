@@ -64,18 +64,13 @@ sph::World cpu_world(const sph::PhysicsSettings& s, const std::vector<sph::BodyD
 }
 
 // Spheres of the sphere-room scene, every second one a box of half extents (0.3, 0.3, 0.25)
-// (bounding radius 0.49 < 0.5: no initial overlap) in a deterministic orientation.
+// (bounding radius 0.49 < 0.5: no initial overlap) in a deterministic orientation: the boxes
+// scene of the benchmarks and the accuracy rows (physics/scenes.h BoxRoomScene).
 std::vector<sph::BodyDesc> mixed_room(int n, double room) {
-  sph::SphereRoomScene scene;
-  scene.bodies = n;
-  scene.room_size_m = room;
-  std::vector<sph::BodyDesc> bodies = sph::sphere_room_bodies(scene);
-  for (std::size_t i = 0; i < bodies.size(); i += 2) {
-    bodies[i].shape = sph::Shape::kBox;
-    bodies[i].half_extents_m = {0.3, 0.3, 0.25};
-    bodies[i].orientation = Quat::from_axis_angle({1.0, 0.5 + 0.1 * static_cast<double>(i % 7), 0.3}, 0.37 * static_cast<double>(i));
-  }
-  return bodies;
+  sph::BoxRoomScene scene;
+  scene.room.bodies = n;
+  scene.room.room_size_m = room;
+  return sph::box_room_bodies(scene);
 }
 
 class GpuBoxLevels : public ::testing::TestWithParam<sph::PhysicsLevel> {};
