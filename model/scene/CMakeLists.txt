@@ -3,6 +3,7 @@
 add_library(frameplan_scene
   src/catalog.cpp
   src/features.cpp
+  src/mesh_properties.cpp
   src/scene_json.cpp)
 target_include_directories(frameplan_scene PUBLIC include)
 target_link_libraries(frameplan_scene

@@ -8,7 +8,8 @@ namespace {
 
 constexpr const char* kFeatureNames[kFeatureCount] = {
     "lights", "static_lights", "dynamic_lights", "polygons", "objects", "particles",
-    "pixels", "scene_lights",  "silhouette",     "serial",   "parallel"};
+    "pixels", "scene_lights",  "silhouette",     "serial",   "parallel",
+    "volume_triangles", "raster_triangles"};
 
 std::string feature_list() {
   std::string s;

@@ -13,7 +13,7 @@ namespace {
 Observation observation_of_spec(const scene::SceneSpec& spec) {
   const scene::Features f = scene::features(spec);
   return scene_observation(f.static_lights, f.dynamic_lights, f.polygons, f.objects, f.particles,
-                           f.pixels);
+                           f.pixels, f.mesh);
 }
 
 // Highest first, among the subsystem's variants that have a model.

@@ -25,6 +25,10 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
         form("passes+overhead",
              {"1", "polygons", "pixels", "lights", "lights*polygons", "lights*pixels"},
              "with a fixed cost per light pass"),
+        form("drawn passes",
+             {"1", "raster_triangles", "pixels", "lights*raster_triangles", "lights*pixels"},
+             "as passes, the geometry counted past culling: back faces of a closed mesh are "
+             "culled (half its faces), an open mesh is drawn two-sided (every face)"),
     };
   }
   if (variant == "shadows.shadow_map") {
@@ -52,10 +56,15 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              "every light"),
         form("volumes", {"1", "lights*polygons", "lights*pixels"},
              "per light: silhouettes over the mesh's edges and stencil fill of the volumes"),
+        form("kept static volumes, built triangles",
+             {"1", "lights", "dynamic_lights*polygons", "lights*volume_triangles",
+              "lights*pixels"},
+             "as kept static volumes, with every light's volume triangles drawn (side quads "
+             "per expected silhouette edge and the caps, scene/mesh_properties.h)"),
     };
   }
   if (starts_with(variant, "shadows.")) {
-    return {
+    std::vector<ModelForm> forms = {
         form("volumes", {"1", "lights*polygons", "lights*pixels"},
              "per light: silhouettes over the mesh's edges and stencil fill of the volumes"),
         form("volumes+overhead", {"1", "lights", "lights*polygons", "lights*pixels"},
@@ -66,6 +75,18 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              "mesh), per light"),
         form("fill only", {"1", "lights*pixels"}, "precomputed volumes: only the fill remains"),
     };
+    if (variant == "shadows.depth_fail" || variant == "shadows.chan_durand") {
+      // The CPU builder's volumes (render/src/shadows/shadow_volume.cpp); mccool rebuilds
+      // its volume from a depth map, thakur rasterises an angular table.
+      forms.push_back(form(
+          "volumes, built triangles", {"1", "lights", "lights*volume_triangles", "lights*pixels"},
+          "per light: a fixed pass cost, the volume's expected triangles built on the CPU and "
+          "drawn (two per unit of each silhouette edge's multiplicity plus the caps: the lit "
+          "faces twice for a closed mesh, every face twice for an open one, whose boundary "
+          "edges always extrude; scene/mesh_properties.h; the face test is proportional to "
+          "the caps), and stencil fill"));
+    }
+    return forms;
   }
   if (starts_with(variant, "physics.cpu.")) {
     return {

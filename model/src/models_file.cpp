@@ -90,9 +90,18 @@ CvResult cv_from(const Json& j) {
 Observation observation_of(const measure::ConfigurationRow& c) {
   // One variant per measured configuration: the frame has illumination low only when
   // that is the variant measured.
-  return part_observation(scene_observation(c.lights - c.dynamic_lights, c.dynamic_lights,
-                                            c.polygons, c.objects, c.particles, c.pixels),
-                          c.variant, c.variant == "illumination.low");
+  // The row's mesh: the name its spec gives (features_json), else found by face count.
+  std::string mesh;
+  const Json features = Json::parse(c.features_json, nullptr, false);
+  if (features.is_object() && features.contains("spec") && features["spec"].is_object() &&
+      features["spec"].contains("mesh") && features["spec"]["mesh"].is_string()) {
+    mesh = features["spec"]["mesh"].get<std::string>();
+  }
+  const std::int64_t faces = c.objects > 0 ? c.polygons / c.objects : c.polygons;
+  return part_observation(
+      scene_observation(c.lights - c.dynamic_lights, c.dynamic_lights, c.polygons, c.objects,
+                        c.particles, c.pixels, mesh_for_row(mesh, faces)),
+      c.variant, c.variant == "illumination.low");
 }
 
 namespace {

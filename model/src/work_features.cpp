@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace frameplan::model {
 namespace {
@@ -24,8 +25,31 @@ double particle_share(std::string_view variant) {
   return 1.0;
 }
 
+scene::MeshProperties mesh_for_row(const std::string& mesh, std::int64_t faces_per_object) {
+  if (const scene::MeshProperties* m = scene::find_builtin_mesh_properties(mesh)) return *m;
+  for (const scene::BuiltinMeshProperties& b : scene::builtin_mesh_properties()) {
+    if (b.properties.faces == faces_per_object) return b.properties;
+  }
+  if (!mesh.empty()) {
+    try {
+      scene::MeshProperties p = scene::obj_mesh_properties(mesh);
+      if (p.faces == faces_per_object) return p;
+    } catch (const std::invalid_argument&) {
+      // Not readable here (the row was measured elsewhere): estimated below.
+    }
+  }
+  return scene::estimated_mesh_properties(faces_per_object);
+}
+
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels) {
+  return scene_observation(static_lights, dynamic_lights, polygons, objects, particles, pixels,
+                           mesh_for_row("", objects > 0 ? polygons / objects : polygons));
+}
+
+Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
+                              int objects, int particles, std::int64_t pixels,
+                              const scene::MeshProperties& mesh) {
   Observation o;
   o[Feature::kStaticLights] = static_lights;
   o[Feature::kDynamicLights] = dynamic_lights;
@@ -39,6 +63,8 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
       polygons > 0 && objects > 0 ? std::sqrt(static_cast<double>(polygons) * objects) : 0.0;
   o[Feature::kSerial] = 1;
   o[Feature::kParallel] = 0;
+  o[Feature::kVolumeTriangles] = mesh.volume_triangles * objects;
+  o[Feature::kRasterTriangles] = mesh.raster_triangles * objects;
   return o;
 }
 

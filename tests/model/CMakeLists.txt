@@ -1,6 +1,7 @@
 add_executable(frameplan_model_tests
   calibration_test.cpp
   fit_test.cpp
+  mesh_features_test.cpp
   models_file_test.cpp
   reference_dataset_test.cpp
   work_features_test.cpp)

@@ -9,6 +9,7 @@ add_executable(frameplan_render_tests
   groupings_hard_cases_test.cpp
   groupings_with_shadows_test.cpp
   mesh_test.cpp
+  mesh_properties_test.cpp
   platform_test.cpp
   renderer_test.cpp
   run_test.cpp

@@ -55,8 +55,10 @@ Features features(const SceneSpec& spec) {
   f.lights = spec.lights();
   if (const BuiltinMesh* m = find_builtin_mesh(spec.mesh)) {
     f.polygons_per_object = m->faces;
+    f.mesh = *find_builtin_mesh_properties(spec.mesh);
   } else {
     f.polygons_per_object = count_obj_triangles(spec.mesh);
+    f.mesh = obj_mesh_properties(spec.mesh);
   }
   f.objects = spec.objects;
   f.polygons = f.polygons_per_object * spec.objects;

@@ -29,8 +29,11 @@ enum class Feature : std::uint8_t {
   kSilhouette,   // objects x sqrt(triangles per object): silhouette edges of smooth meshes
   kSerial,       // 1 while the variant's CPU simulation runs on one thread, else 0
   kParallel,     // 1 while it runs on several threads (past its size threshold), else 0
+  // Per-mesh work, the mesh's properties (scene/mesh_properties.h) times the objects:
+  kVolumeTriangles,  // expected shadow-volume triangles per light: side quads and caps
+  kRasterTriangles,  // triangles past culling per geometry pass (open meshes: every face)
 };
-inline constexpr int kFeatureCount = 11;
+inline constexpr int kFeatureCount = 13;
 
 const char* feature_name(Feature f);
 

@@ -16,10 +16,18 @@
 //   work_features.h), and stencil fill of the volumes, which cover a share of the screen
 //   ("lights*pixels"); "lights" adds a fixed cost per light pass (state changes, stencil
 //   clear, draw calls). octree_sse with static lights keeps its volumes: silhouettes are
-//   redone for dynamic lights only ("dynamic_lights*polygons").
-// - shadow_map: per light, six cube faces drawing the casters ("lights*polygons") and a
-//   fixed number of map texels to clear and fill ("lights"), plus the lookups in the lit
-//   pass ("lights*pixels").
+//   redone for dynamic lights only ("dynamic_lights*polygons"). Per mesh, the volume a
+//   light builds and draws is "lights*volume_triangles": two triangles per unit of each
+//   expected silhouette edge's multiplicity plus the caps, which for the open tiger are
+//   every face twice (two-sided volumes, boundary edges always extruded), for a closed
+//   mesh its lit half twice (scene/mesh_properties.h). Offered where the CPU volume
+//   builder runs (depth_fail, chan_durand, octree_sse), not to mccool (volumes rebuilt
+//   from a depth map) or thakur (an angular table).
+// - the base frame per mesh: the triangles past culling per pass ("raster_triangles": an
+//   open mesh is drawn two-sided, every face; a closed one loses its back half).
+// - shadow_map: per light, six cube faces drawing the casters ("lights*polygons", drawn
+//   without culling) and a fixed number of map texels to
+//   clear and fill ("lights"), plus the lookups in the lit pass ("lights*pixels").
 // - shading, illumination, reflection, post: screen-space work ("pixels"), per-light
 //   shading work ("lights*pixels"), a fixed cost per light pass ("lights") and geometry
 //   passes ("polygons"). Illumination low shades only its most important lights, so

@@ -26,12 +26,19 @@
 // - silhouette: objects x sqrt(triangles per object). The silhouette of a smooth mesh
 //   crosses O(sqrt(F)) of its F faces; shadow volumes extrude those edges (the built-in
 //   meshes are scaled to one bounding radius, so screen coverage does not tell them apart).
+// - Per-mesh work: the mesh's expected shadow-volume triangles per light and its triangles
+//   past culling per pass (scene/mesh_properties.h), each times the objects. (Its vertex,
+//   edge and expected silhouette-edge counts were tried as features too and lowered no
+//   held-out error on the reference dataset: data/perf/4abc298f86b6d577/README.md.) A spec's mesh gives them (the built-in table or the OBJ file); a
+//   measured row's mesh is the built-in its spec names or whose face count it has.
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "frameplan/model/basis.h"
+#include "frameplan/scene/mesh_properties.h"
 
 namespace frameplan::model {
 
@@ -43,9 +50,19 @@ inline constexpr int kParticlesParallelMinLive = 4 * 4096;
 // (low 0.25, medium 0.5, high 0.75, very_high 1); 1 for any other variant.
 double particle_share(std::string_view variant);
 
-// A scene's features with every light shaded (no variant's settings applied yet).
+// A scene's features with every light shaded (no variant's settings applied yet); `mesh`
+// is one object's mesh.
+Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
+                              int objects, int particles, std::int64_t pixels,
+                              const scene::MeshProperties& mesh);
+// As above, the mesh found from the face count (mesh_for_row with no name).
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels);
+
+// One object's mesh for a measured row: the built-in mesh `mesh` names, else the built-in
+// with `faces_per_object` faces, else the OBJ file `mesh` when it can be read, else
+// scene::estimated_mesh_properties.
+scene::MeshProperties mesh_for_row(const std::string& mesh, std::int64_t faces_per_object);
 
 // What `variant` (or "frame.base") works on in a frame of that scene; `illumination_low`:
 // the frame has illumination low, so only the most important lights are shaded.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "frameplan/scene/mesh_properties.h"
 #include "frameplan/scene/scene_spec.h"
 
 namespace frameplan::scene {
@@ -26,6 +27,7 @@ struct Features {
   int dynamic_lights = 0;
   int lights = 0;
   std::int64_t polygons_per_object = 0;  // triangles of the chosen mesh
+  MeshProperties mesh;                   // of one object (mesh_properties.h)
   int objects = 0;
   std::int64_t polygons = 0;  // polygons_per_object x objects
   int particles = 0;
@@ -42,6 +44,7 @@ struct Features {
 };
 
 // Throws SpecError when the mesh is an OBJ file that cannot be read.
+// `mesh` comes from the built-in table or is computed from the OBJ file.
 Features features(const SceneSpec& spec);
 
 // Triangles in an OBJ file: each `f` line with n vertices counts n - 2. Throws SpecError

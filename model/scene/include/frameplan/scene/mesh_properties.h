@@ -1,0 +1,77 @@
+// Mesh properties: what the renderer's per-mesh work depends on besides the face count,
+// from the mesh alone (no GL), for the cost models' features (model/work_features.h).
+//
+// - vertices: the vertex shader runs per (shared) vertex per pass.
+// - edges, boundary_edges: edge adjacency as render/edge_adjacency.h builds it (an edge
+//   shared by more than two faces splits into records of at most two faces; a face with
+//   a repeated vertex index adds no edge).
+// - closed: every edge has two faces, none has more, and both run it opposite ways. The
+//   renderer culls back faces of a closed mesh only, and the shadow volumes of a mesh
+//   that is not closed are two-sided (render/shadows/silhouette.h).
+// - silhouette_edges: the expected number of silhouette edges for one light, the light's
+//   direction uniform over the sphere (the mesh is small against the room, so a light is
+//   close to directional, and its objects have random yaws). A face is lit when the light
+//   is on its front side; for a directional light d, two faces with normals n0 and n1
+//   disagree with probability angle(n0, n1) / pi. So an interior edge is a silhouette edge
+//   with that probability (1 minus it when the two faces run the edge the same way, in
+//   two-sided mode), and in two-sided mode a boundary edge always is one.
+// - volume_triangles: the expected shadow-volume triangles for one light
+//   (render/src/shadows/shadow_volume.cpp): two per unit of each silhouette edge's
+//   multiplicity (1 for closed meshes and boundary edges, 2 for a two-sided interior edge)
+//   plus the caps: closed, the lit faces twice (the light and the dark cap: a face is lit
+//   half the time, so F); two-sided, every face twice (2F).
+// - raster_triangles: the expected triangles that reach the rasterizer per geometry pass:
+//   half of a closed mesh's faces face the viewer, an open mesh is drawn without culling.
+//
+// The built-in meshes' properties are a table (builtin_mesh_properties): model/ does not
+// link render, which builds the meshes; tests/render/mesh_properties_test.cpp recomputes
+// every entry from the real meshes, with this file's formulas and with the renderer's own
+// silhouette and volume code over many light directions, so the two cannot drift.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace frameplan::scene {
+
+struct MeshProperties {
+  std::int64_t faces = 0;
+  std::int64_t vertices = 0;
+  std::int64_t edges = 0;
+  std::int64_t boundary_edges = 0;
+  bool closed = false;
+  double silhouette_edges = 0;  // expected per light
+  double volume_triangles = 0;  // expected per light
+  double raster_triangles = 0;  // expected per geometry pass
+};
+
+struct BuiltinMeshProperties {
+  const char* name;
+  MeshProperties properties;
+};
+
+// The table, in scene::kBuiltinMeshes order.
+const std::array<BuiltinMeshProperties, 4>& builtin_mesh_properties();
+
+// The properties of a built-in mesh by name, or nullptr.
+const MeshProperties* find_builtin_mesh_properties(const std::string& name);
+
+// Computed from positions and counter-clockwise triangles (indices into positions). Throws
+// std::invalid_argument for an index out of range.
+MeshProperties mesh_properties(const std::vector<std::array<double, 3>>& positions,
+                               const std::vector<std::array<std::int64_t, 3>>& triangles);
+
+// Computed from an OBJ file (`v` and `f` lines; faces triangulated as fans, indices `v`,
+// `v/vt`, `v//vn`, `v/vt/vn`, negative = relative, as render/mesh.h load_obj reads them).
+// Throws SpecError naming the file and line.
+MeshProperties obj_mesh_properties(const std::string& path);
+
+// For a measured row whose mesh is unknown (neither a built-in name nor face count): a
+// closed, genus-0 mesh of `faces` triangles (V = F/2 + 2, E = 3F/2), its expected
+// silhouette the closed built-ins' mean silhouette_edges / sqrt(faces) times sqrt(faces)
+// (a smooth surface's silhouette crosses O(sqrt(F)) of its faces).
+MeshProperties estimated_mesh_properties(std::int64_t faces);
+
+}  // namespace frameplan::scene

@@ -1,0 +1,219 @@
+#include "frameplan/scene/mesh_properties.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "frameplan/scene/scene_json.h"
+#include "frameplan/scene/scene_spec.h"
+
+namespace frameplan::scene {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+using Vec = std::array<double, 3>;
+
+Vec sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec cross(const Vec& a, const Vec& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// The probability that a directional light uniform over the sphere lights exactly one of
+// two faces: angle(n0, n1) / pi; a zero-area face is never lit, so then 1/2 (or 0 for two).
+double disagree(const Vec& n0, const Vec& n1) {
+  const double l0 = std::sqrt(dot(n0, n0)), l1 = std::sqrt(dot(n1, n1));
+  if (!(l0 > 0) && !(l1 > 0)) return 0.0;
+  if (!(l0 > 0) || !(l1 > 0)) return 0.5;
+  const double c = std::clamp(dot(n0, n1) / (l0 * l1), -1.0, 1.0);
+  return std::acos(c) / kPi;
+}
+
+}  // namespace
+
+// Recomputed from the real meshes by tests/render/mesh_properties_test.cpp (which prints
+// the entries it expects when one is off).
+const std::array<BuiltinMeshProperties, 4>& builtin_mesh_properties() {
+  static const std::array<BuiltinMeshProperties, 4> kTable = {{
+      {"tiger", {599, 337, 935, 73, false, 94.90, 1431.61, 599.0}},
+      {"car", {1628, 816, 2442, 0, true, 94.80, 1817.59, 814.0}},
+      {"shapes", {4136, 2070, 6204, 0, true, 175.68, 4487.37, 2068.0}},
+      {"battleship", {9664, 4834, 14496, 0, true, 376.64, 10417.27, 4832.0}},
+  }};
+  return kTable;
+}
+
+const MeshProperties* find_builtin_mesh_properties(const std::string& name) {
+  for (const BuiltinMeshProperties& b : builtin_mesh_properties()) {
+    if (name == b.name) return &b.properties;
+  }
+  return nullptr;
+}
+
+MeshProperties mesh_properties(const std::vector<Vec>& positions,
+                               const std::vector<std::array<std::int64_t, 3>>& triangles) {
+  const auto n = static_cast<std::int64_t>(positions.size());
+  std::vector<Vec> normals;
+  normals.reserve(triangles.size());
+  for (const auto& t : triangles) {
+    for (std::int64_t i : t) {
+      if (i < 0 || i >= n) {
+        throw std::invalid_argument("mesh_properties: vertex index " + std::to_string(i) +
+                                    " out of range; expected 0 to " + std::to_string(n - 1));
+      }
+    }
+    normals.push_back(cross(sub(positions[static_cast<std::size_t>(t[1])],
+                                positions[static_cast<std::size_t>(t[0])]),
+                            sub(positions[static_cast<std::size_t>(t[2])],
+                                positions[static_cast<std::size_t>(t[0])])));
+  }
+  // Each undirected edge and the faces using it, in the order found, with whether the face
+  // runs it from the smaller to the larger index (as render/edge_adjacency.cpp finds them).
+  struct Use {
+    std::size_t face;
+    bool forward;
+  };
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<Use>> uses;
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const auto& t = triangles[f];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // degenerate: no edge
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t a = t[static_cast<std::size_t>(k)];
+      const std::int64_t b = t[static_cast<std::size_t>((k + 1) % 3)];
+      uses[{std::min(a, b), std::max(a, b)}].push_back({f, a < b});
+    }
+  }
+  MeshProperties p;
+  p.faces = static_cast<std::int64_t>(triangles.size());
+  p.vertices = n;
+  std::int64_t non_manifold = 0, misoriented = 0;
+  // Edge records: pairs of consecutive uses, a lone last use is a boundary edge.
+  struct Record {
+    std::size_t f0, f1;
+    bool boundary, same_way;
+  };
+  std::vector<Record> records;
+  for (const auto& entry : uses) {
+    const std::vector<Use>& list = entry.second;
+    for (std::size_t i = 0; i < list.size(); i += 2) {
+      if (i > 0) ++non_manifold;
+      Record r{list[i].face, list[i].face, i + 1 >= list.size(), false};
+      if (!r.boundary) {
+        r.f1 = list[i + 1].face;
+        r.same_way = list[i].forward == list[i + 1].forward;
+        if (r.same_way) ++misoriented;
+      }
+      records.push_back(r);
+    }
+  }
+  p.edges = static_cast<std::int64_t>(records.size());
+  for (const Record& r : records) p.boundary_edges += r.boundary ? 1 : 0;
+  p.closed = p.boundary_edges == 0 && non_manifold == 0 && misoriented == 0 && p.edges > 0;
+
+  double silhouette = 0, side_triangles = 0;
+  for (const Record& r : records) {
+    if (r.boundary) {
+      // Closed mode never has one; two-sided: multiplicity 1 whatever the light.
+      silhouette += 1;
+      side_triangles += 2;
+      continue;
+    }
+    const double differ = disagree(normals[r.f0], normals[r.f1]);
+    // Consistent winding: a silhouette edge when the faces disagree; the same way round
+    // (two-sided only): when they agree.
+    const double probability = r.same_way ? 1.0 - differ : differ;
+    silhouette += probability;
+    side_triangles += (p.closed ? 2.0 : 4.0) * probability;
+  }
+  p.silhouette_edges = silhouette;
+  if (p.closed) {
+    std::int64_t lit_able = 0;  // faces with an area: lit half the time
+    for (const Vec& nrm : normals) lit_able += dot(nrm, nrm) > 0 ? 1 : 0;
+    p.volume_triangles = side_triangles + static_cast<double>(lit_able);
+    p.raster_triangles = 0.5 * static_cast<double>(p.faces);
+  } else {
+    p.volume_triangles = side_triangles + 2.0 * static_cast<double>(p.faces);
+    p.raster_triangles = static_cast<double>(p.faces);
+  }
+  return p;
+}
+
+MeshProperties obj_mesh_properties(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SpecError(path, "", "cannot open the OBJ file for reading");
+  std::vector<Vec> positions;
+  std::vector<std::array<std::int64_t, 3>> triangles;
+  std::string line;
+  int line_number = 0;
+  auto fail = [&](const std::string& what) {
+    throw SpecError(path, "", "line " + std::to_string(line_number) + ": " + what);
+  };
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
+    std::istringstream words(line.substr(2));
+    if (line[0] == 'v') {
+      Vec v{};
+      if (!(words >> v[0] >> v[1] >> v[2])) fail("expected `v x y z`");
+      positions.push_back(v);
+    } else if (line[0] == 'f') {
+      std::vector<std::int64_t> face;
+      std::string word;
+      while (words >> word) {
+        if (word[0] == '#') break;
+        std::int64_t index = 0;
+        try {
+          std::size_t used = 0;
+          index = std::stoll(word.substr(0, word.find('/')), &used);
+          if (used != word.substr(0, word.find('/')).size()) throw std::invalid_argument(word);
+        } catch (const std::exception&) {
+          fail("expected a vertex index, got \"" + word + "\"");
+        }
+        const auto count = static_cast<std::int64_t>(positions.size());
+        const std::int64_t resolved = index < 0 ? count + index : index - 1;
+        if (index == 0 || resolved < 0 || resolved >= count) {
+          fail("vertex index " + std::to_string(index) + " out of range (" +
+               std::to_string(count) + " vertices so far)");
+        }
+        face.push_back(resolved);
+      }
+      if (face.size() < 3) {
+        fail("expected a face with at least 3 vertices, got " + std::to_string(face.size()));
+      }
+      for (std::size_t k = 1; k + 1 < face.size(); ++k) {
+        triangles.push_back({face[0], face[k], face[k + 1]});
+      }
+    }
+  }
+  if (triangles.empty()) throw SpecError(path, "", "expected at least one face");
+  return mesh_properties(positions, triangles);
+}
+
+MeshProperties estimated_mesh_properties(std::int64_t faces) {
+  double ratio = 0;
+  int closed = 0;
+  for (const BuiltinMeshProperties& b : builtin_mesh_properties()) {
+    if (!b.properties.closed) continue;
+    ratio += b.properties.silhouette_edges / std::sqrt(static_cast<double>(b.properties.faces));
+    ++closed;
+  }
+  ratio /= closed;
+  MeshProperties p;
+  if (faces <= 0) return p;
+  p.faces = faces;
+  const auto f = static_cast<double>(p.faces);
+  p.vertices = p.faces / 2 + 2;
+  p.edges = 3 * p.faces / 2;
+  p.closed = true;
+  p.silhouette_edges = ratio * std::sqrt(f);
+  p.volume_triangles = f + 2 * p.silhouette_edges;
+  p.raster_triangles = 0.5 * f;
+  return p;
+}
+
+}  // namespace frameplan::scene

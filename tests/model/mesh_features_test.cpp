@@ -1,0 +1,174 @@
+// Per-mesh features (scene/mesh_properties.h, work_features.h): the expectations on meshes
+// whose answer is known by hand, OBJ input errors, how a measured row finds its mesh, and
+// a synthetic law in the shadow-volume triangles recovered held out by whole meshes.
+// (tests/render/mesh_properties_test.cpp pins the built-in table to the real meshes.)
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "frameplan/model/composition.h"
+#include "frameplan/model/models_file.h"
+#include "frameplan/model/work_features.h"
+#include "frameplan/scene/features.h"
+#include "frameplan/scene/mesh_properties.h"
+#include "frameplan/scene/scene_json.h"
+
+namespace frameplan::model {
+namespace {
+
+std::string write_obj(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/frameplan_mesh_features_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A unit cube of six quads: 12 triangles, 18 edges (12 cube edges, 6 face diagonals).
+// Every cube edge joins faces at 90 degrees: a silhouette edge for half of all light
+// directions; a diagonal joins coplanar faces: never. So 6 silhouette edges, volume
+// triangles 12 (the lit half of the faces, twice) + 2 x 6, and 6 faces facing a viewer.
+TEST(MeshFeatures, CubeExpectationsAreExact) {
+  const std::string obj = write_obj("cube.obj",
+                                    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                    "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\n"
+                                    "f 3 4 8 7\nf 4 1 5 8\n");
+  const scene::MeshProperties p = scene::obj_mesh_properties(obj);
+  EXPECT_EQ(p.faces, 12);
+  EXPECT_EQ(p.vertices, 8);
+  EXPECT_EQ(p.edges, 18);
+  EXPECT_EQ(p.boundary_edges, 0);
+  EXPECT_TRUE(p.closed);
+  EXPECT_NEAR(p.silhouette_edges, 6.0, 1e-12);
+  EXPECT_NEAR(p.volume_triangles, 24.0, 1e-12);
+  EXPECT_NEAR(p.raster_triangles, 6.0, 1e-12);
+}
+
+// One open quad: the four boundary edges are silhouette edges for every light (two-sided
+// volumes), the coplanar diagonal never; every face is capped twice: 2 x 2 + 2 x 4.
+TEST(MeshFeatures, OpenQuadsBoundaryAlwaysExtrudes) {
+  const scene::MeshProperties p =
+      scene::obj_mesh_properties(write_obj("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  EXPECT_EQ(p.edges, 5);
+  EXPECT_EQ(p.boundary_edges, 4);
+  EXPECT_FALSE(p.closed);
+  EXPECT_NEAR(p.silhouette_edges, 4.0, 1e-12);
+  EXPECT_NEAR(p.volume_triangles, 12.0, 1e-12);
+  EXPECT_NEAR(p.raster_triangles, 2.0, 1e-12);
+  // The second triangle wound the other way: the diagonal is misoriented, its faces face
+  // opposite ways and always disagree, which two-sided volumes count as no silhouette.
+  const scene::MeshProperties flipped = scene::obj_mesh_properties(
+      write_obj("flipped.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 4 3\n"));
+  EXPECT_FALSE(flipped.closed);
+  EXPECT_NEAR(flipped.silhouette_edges, 4.0, 1e-12);
+}
+
+TEST(MeshFeatures, BadObjNamesFileAndLine) {
+  const std::string obj = write_obj("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 7\n");
+  try {
+    scene::obj_mesh_properties(obj);
+    FAIL() << "expected SpecError";
+  } catch (const scene::SpecError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(obj), std::string::npos) << what;
+    EXPECT_NE(what.find("line 4"), std::string::npos) << what;
+  }
+  EXPECT_THROW(scene::obj_mesh_properties(write_obj("empty.obj", "v 0 0 0\n")), scene::SpecError);
+}
+
+// A spec's features carry its mesh's properties; every per-mesh feature scales with the
+// objects.
+TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
+  scene::SceneSpec spec;
+  spec.mesh = "tiger";
+  spec.objects = 3;
+  const scene::Features f = scene::features(spec);
+  const scene::MeshProperties& tiger = *scene::find_builtin_mesh_properties("tiger");
+  EXPECT_EQ(f.mesh.faces, 599);
+  EXPECT_FALSE(f.mesh.closed);
+  EXPECT_GT(f.mesh.boundary_edges, 0);
+  const Observation o = scene_observation(0, 2, f.polygons, f.objects, 0, 57600, f.mesh);
+  EXPECT_DOUBLE_EQ(o[Feature::kVolumeTriangles], 3 * tiger.volume_triangles);
+  EXPECT_DOUBLE_EQ(o[Feature::kRasterTriangles], 3 * 599.0);
+  // A closed mesh: half its faces past culling.
+  EXPECT_DOUBLE_EQ(scene_observation(0, 1, 1628, 1, 0, 1)[Feature::kRasterTriangles], 814.0);
+  // A row by name, by face count, or estimated for an unknown mesh (closed, genus 0).
+  EXPECT_EQ(mesh_for_row("car", 1628).edges, 2442);
+  EXPECT_EQ(mesh_for_row("", 4136).vertices, scene::find_builtin_mesh_properties("shapes")->vertices);
+  const scene::MeshProperties unknown = mesh_for_row("/no/such/mesh.obj", 1000);
+  EXPECT_TRUE(unknown.closed);
+  EXPECT_EQ(unknown.edges, 1500);
+  EXPECT_EQ(unknown.vertices, 502);
+  EXPECT_GT(unknown.silhouette_edges, 0);
+  EXPECT_DOUBLE_EQ(unknown.volume_triangles, 1000 + 2 * unknown.silhouette_edges);
+  EXPECT_EQ(scene::estimated_mesh_properties(0).faces, 0);
+  EXPECT_EQ(scene::estimated_mesh_properties(0).silhouette_edges, 0);
+}
+
+measure::FlatSummary row(const std::string& variant, int lights, std::int64_t pixels,
+                         std::int64_t polygons, double ms) {
+  measure::FlatSummary f;
+  f.machine_key = "m1";
+  f.machine.cpu_model = "test";
+  f.configuration.variant = variant;
+  f.configuration.lights = lights;
+  f.configuration.dynamic_lights = lights;
+  f.configuration.polygons = polygons;
+  f.configuration.objects = 1;
+  f.configuration.pixels = pixels;
+  f.summary.metric = "frame_ms";
+  f.summary.stats.median = ms;
+  f.summary.stats.count = 30;
+  f.summary.stats.mad = 0.002 * ms;
+  return f;
+}
+
+// A stencil-volume algorithm whose per-light cost is the volume's triangles (the open
+// tiger's two-sided caps cost twice its faces) plus fill: exact rows over the four
+// built-in meshes. Held out by whole meshes, a form in polygons cannot know the tiger's
+// volume is as large as the car's; the volume-triangle form is chosen and predicts each
+// held-out mesh within 1% median and 2% p95, and an unmeasured light count within 1%.
+TEST(MeshFeatures, VolumeTriangleLawIsRecoveredHeldOutByMesh) {
+  auto base = [](double lights, double pixels, double polygons) {
+    return 0.4 + 2e-6 * pixels + 1e-6 * lights * pixels + 2e-6 * lights * polygons;
+  };
+  auto volumes = [](double lights, double pixels, double volume_triangles) {
+    return 0.05 * lights + 4e-4 * lights * volume_triangles + 2e-7 * lights * pixels;
+  };
+  std::vector<measure::FlatSummary> rows;
+  for (const scene::BuiltinMeshProperties& b : scene::builtin_mesh_properties()) {
+    const auto faces = static_cast<double>(b.properties.faces);
+    for (int lights : {1, 2, 4, 8, 16}) {
+      for (std::int64_t px : {57600, 230400}) {
+        const double p = static_cast<double>(px);
+        const double frame = base(lights, p, faces);
+        rows.push_back(row("frame.base", lights, px, b.properties.faces, frame));
+        rows.push_back(row("shadows.depth_fail", lights, px, b.properties.faces,
+                           frame + volumes(lights, p, b.properties.volume_triangles)));
+      }
+    }
+  }
+  const ModelsFile m = fit_models(rows, "synthetic");
+  const VariantModel& v = m.variants.at("shadows.depth_fail");
+  bool has_volume_term = false;
+  for (const BasisTerm& t : v.fit.terms) has_volume_term |= t.name == "lights*volume_triangles";
+  EXPECT_TRUE(has_volume_term) << v.form << ": " << v.fit.brief();
+  EXPECT_EQ(v.cv_meshes.folds, 4);
+  EXPECT_LT(v.cv_meshes.median_abs_rel_error, 0.01) << v.fit.brief();
+  EXPECT_LT(v.cv_meshes.p95_abs_rel_error, 0.02) << v.fit.brief();
+  scene::SceneSpec spec;
+  spec.width = 320;
+  spec.height = 180;
+  spec.mesh = "tiger";
+  spec.dynamic_lights = 3;
+  spec.effects[scene::Subsystem::kShadows] = {false, "depth_fail"};
+  const FramePrediction pr = predict_frame(m, spec);
+  const double truth =
+      base(3, 57600, 599) + volumes(3, 57600, scene::find_builtin_mesh_properties("tiger")->volume_triangles);
+  EXPECT_NEAR(pr.frame_ms, truth, 0.01 * truth);
+}
+
+}  // namespace
+}  // namespace frameplan::model
