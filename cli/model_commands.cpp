@@ -257,7 +257,10 @@ int run_plan(const ModelOptions& o) {
   }
   Json limits = Json::array();
   for (const auto& l : plan.limits) {
-    limits.push_back({{"variant", l.variant}, {"quantity", l.quantity}, {"largest", l.largest}});
+    limits.push_back({{"variant", l.variant},
+                      {"quantity", l.quantity},
+                      {"largest", l.largest},
+                      {"at_spec_maximum", l.at_maximum}});
   }
   if (o.json) {
     std::cout << Json{{"target_fps", plan.target_fps},
@@ -283,8 +286,11 @@ int run_plan(const ModelOptions& o) {
   print_prediction(plan.frame);
   std::cout << "largest counts that still meet the target:\n";
   for (const auto& l : plan.limits) {
-    std::printf("  %-34s %-9s %s\n", l.variant.c_str(), l.quantity.c_str(),
-                l.largest < 0 ? "none (even 0 misses)" : std::to_string(l.largest).c_str());
+    const std::string value = l.largest < 0 ? "none (even 0 misses)"
+                              : l.at_maximum ? "no limit (fits at the spec's maximum, " +
+                                                   std::to_string(l.largest) + ")"
+                                             : std::to_string(l.largest);
+    std::printf("  %-34s %-9s %s\n", l.variant.c_str(), l.quantity.c_str(), value.c_str());
   }
   return kExitOk;
 }

@@ -168,24 +168,27 @@ Plan plan_frame(const ModelsFile& models, const scene::SceneSpec& spec, double t
   };
   auto add_limits = [&](const std::string& label,
                         const std::map<scene::Subsystem, std::string>& variants) {
-    plan.limits.push_back({label, "lights",
-                           largest(
-                               variants,
-                               [&](scene::SceneSpec& t, long long n) {
-                                 (static_only ? t.static_lights : t.dynamic_lights) =
-                                     static_cast<int>(n);
-                               },
-                               scene::kMaxLights)});
-    plan.limits.push_back(
-        {label, "objects",
-         largest(
-             variants, [](scene::SceneSpec& t, long long n) { t.objects = static_cast<int>(n); },
-             scene::kMaxObjects)});
-    plan.limits.push_back(
-        {label, "particles",
-         largest(
-             variants, [](scene::SceneSpec& t, long long n) { t.particles = static_cast<int>(n); },
-             scene::kMaxParticles)});
+    auto limit = [&](const char* quantity, long long value, long long cap) {
+      plan.limits.push_back({label, quantity, value, value == cap});
+    };
+    limit("lights",
+          largest(
+              variants,
+              [&](scene::SceneSpec& t, long long n) {
+                (static_only ? t.static_lights : t.dynamic_lights) = static_cast<int>(n);
+              },
+              scene::kMaxLights),
+          scene::kMaxLights);
+    limit("objects",
+          largest(
+              variants, [](scene::SceneSpec& t, long long n) { t.objects = static_cast<int>(n); },
+              scene::kMaxObjects),
+          scene::kMaxObjects);
+    limit("particles",
+          largest(
+              variants, [](scene::SceneSpec& t, long long n) { t.particles = static_cast<int>(n); },
+              scene::kMaxParticles),
+          scene::kMaxParticles);
   };
   if (spec.effects.empty()) add_limits("frame.base", chosen);
   for (const auto& [s, choice] : spec.effects) {

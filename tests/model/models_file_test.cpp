@@ -197,7 +197,16 @@ TEST(Plan, PicksWhatFitsAndFindsCapacity) {
   // Capacity: the largest light count under shadow_map meets the budget, one more does not.
   long long lights = -2;
   for (const auto& l : q.limits) {
-    if (l.variant == "shadows.shadow_map" && l.quantity == "lights") lights = l.largest;
+    if (l.variant == "shadows.shadow_map" && l.quantity == "lights") {
+      lights = l.largest;
+      EXPECT_FALSE(l.at_maximum);
+    }
+    // No model here grows with the particle count: it fits at the spec's maximum, which
+    // is said as such rather than given as a limit.
+    if (l.quantity == "particles") {
+      EXPECT_TRUE(l.at_maximum) << l.variant;
+      EXPECT_EQ(l.largest, scene::kMaxParticles) << l.variant;
+    }
   }
   ASSERT_GT(lights, 4);
   std::map<scene::Subsystem, std::string> v = {{scene::Subsystem::kShadows, "shadow_map"}};

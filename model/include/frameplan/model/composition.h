@@ -66,6 +66,9 @@ struct CapacityLimit {
   std::string variant;
   std::string quantity;    // "lights", "objects", "particles"
   long long largest = -1;  // -1: not even 0 fits
+  // The count fits at the spec's maximum (scene_spec.h kMax*): no model in the frame
+  // grows with it enough to miss the target, so `largest` is that maximum, not a limit.
+  bool at_maximum = false;
 };
 
 struct Plan {
