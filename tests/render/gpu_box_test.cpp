@@ -418,6 +418,70 @@ TEST(GpuBoxes, SameSceneSameBits) {
   }
 }
 
+
+// Zero gravity: a sphere (1 kg, r 0.25 m, 2 m/s into the face, 3 m/s along it) hits a cube
+// (1 kg, half extent 0.5 m) 0.3 m off the face's centre, 1 mm deep, e = 0.5, mu_k = 0.4. One
+// contact point, sliding all through the compression: by Poisson's hypothesis (the CPU's
+// semantics) the impulse is P = j (n - mu t) + e j n, j the compression impulse that stops the
+// closing, w' = w + I^-1 (r x P) on each body. The GPU (every level) and the CPU World match it
+// within 1% of the speed plus 1e-3, 3 steps after the impact. Before the fix the GPU solved the
+// rebound as a target -e vn0 in the sweeps, so friction braked the rebound too: cube -0.83 rad/s
+// (60% of -1.38), sphere 5.49 (3.66).
+TEST(GpuBoxes, OffCentreSlidingImpactMatchesTheImpulseResponse) {
+  const double ms = 1.0, rs = 0.25, mb = 1.0, he = 0.5, e = 0.5, mu = 0.4, depth = 0.001, off = 0.3;
+  const Vec3 v0{2.0, -3.0, 0.0};
+  // Analytic response at the contact point midway between the surfaces.
+  const Vec3 n{1, 0, 0};
+  const Vec3 ra{rs - 0.5 * depth, 0, 0}, rb{-he + 0.5 * depth, off, 0};
+  const double inv_is = 1.0 / (0.4 * ms * rs * rs), inv_ib = 1.0 / (mb * (he * he + he * he) / 3.0);
+  auto response = [&](const Vec3& p) {  // change of the relative contact velocity for impulse p on the cube
+    return p * (1.0 / ms + 1.0 / mb) + cross(cross(ra, p) * inv_is, ra) + cross(cross(rb, p) * inv_ib, rb);
+  };
+  const Vec3 u0 = Vec3{} - v0;  // cube at rest
+  const Vec3 t = normalized(u0 - n * dot(u0, n));
+  const Vec3 dir = n - t * mu;
+  const double j = -dot(u0, n) / dot(response(dir), n);
+  ASSERT_GT(dot(u0 + response(dir * j), t), 0.0) << "still sliding when the compression ends";
+  const Vec3 p = dir * j + n * (e * j);
+  const Vec3 wb = cross(rb, p) * inv_ib, ws = cross(ra, p) * (-inv_is);
+  const Vec3 vb = p * (1.0 / mb), vs = v0 - p * (1.0 / ms);
+  std::cout << "[ gpu boxes ] analytic: cube w " << wb.z << " rad/s v " << vb.x << " " << vb.y << ", sphere w "
+            << ws.z << " rad/s\n";
+
+  sph::BodyDesc ball_desc = ball({-he - rs + depth, off, 0}, rs, ms);
+  ball_desc.velocity_mps = v0;
+  sph::BodyDesc cube = box({0, 0, 0}, {he, he, he}, mb);
+  ball_desc.material = cube.material = {0.6, mu, e};
+  auto expect_near = [](const Vec3& got, const Vec3& want, const std::string& what) {
+    const double tol = 0.01 * length(want) + 1e-3;
+    EXPECT_LT(length(got - want), tol) << what << ": " << got.x << " " << got.y << " " << got.z << " want "
+                                       << want.x << " " << want.y << " " << want.z;
+  };
+  for (auto level : {sph::PhysicsLevel::kLow, sph::PhysicsLevel::kHigh, sph::PhysicsLevel::kVeryHigh}) {
+    sph::PhysicsSettings s;
+    s.level = level;
+    s.gravity_mps2 = {};
+    s.room_size_m = 20.0;
+    GpuWorld g(*platform(), s, {ball_desc, cube});
+    sph::World c = cpu_world(s, {ball_desc, cube});
+    for (int k = 0; k < 3; ++k) {  // 50 ms: the impact is over, the bodies are apart
+      g.step(kDt);
+      c.step(kDt);
+    }
+    const std::string name(sph::to_string(level));
+    const auto w = g.angular_velocities();
+    const auto v = g.velocities();
+    std::cout << "[ gpu boxes ] " << name << ": cube w gpu " << w[1].z << " cpu " << c.angular_velocity(1).z
+              << " rad/s, sphere w gpu " << w[0].z << " cpu " << c.angular_velocity(0).z << "\n";
+    expect_near(w[1], wb, name + " gpu cube w");
+    expect_near(w[0], ws, name + " gpu sphere w");
+    expect_near(v[1], vb, name + " gpu cube v");
+    expect_near(v[0], vs, name + " gpu sphere v");
+    expect_near(c.angular_velocity(1), wb, name + " cpu cube w");
+    expect_near(c.angular_velocity(0), ws, name + " cpu sphere w");
+  }
+}
+
 TEST(GpuBoxes, RejectsInvalidBoxes) {
   sph::PhysicsSettings s;
   s.room_size_m = 10.0;

@@ -37,8 +37,8 @@ struct BodyConst { vec4 a; vec4 b; vec4 c; vec4 d; };
 struct BodyState { vec4 p; vec4 v; vec4 w; vec4 v0; vec4 q; };
 struct Contact {
   vec4 n_sep;  // unit normal from lo towards hi (into the wall), separation
-  vec4 ra;     // contact point - lo's centre
-  vec4 rb;     // contact point - hi's centre (0 for a wall)
+  vec4 ra;     // contact point - lo's centre; w: restitution of a bouncing contact (0: none)
+  vec4 rb;     // contact point - hi's centre (0 for a wall); w: its rebound impulse e ln
   vec4 t1;     // first tangent (the second is n x t1)
   vec4 lam;    // accumulated impulses: normal, t1, t2
   ivec4 ids;   // lo, hi (hi < 0: wall -1 - face), lower body of a support contact (0 none, 1 lo,
@@ -75,6 +75,8 @@ uniform float u_static_speed;
 uniform uint u_walls;
 uniform uint u_large;     // bodies on the large list
 uniform uint u_shock;     // this sweep is a shock-propagation sweep
+uniform uint u_rest;      // bit 0: the last two-sided sweep (keeps the rebound impulses e ln),
+                          // bit 1: the last sweep (applies them)
 
 ivec3 cell_of(vec3 p) {
   return clamp(ivec3(floor((p + vec3(u_half)) / u_cell)), ivec3(0), ivec3(u_cells - 1));
@@ -606,14 +608,26 @@ void main() {
     float pre_vn = dot(pre, n);
     float pre_vt = length(pre - n * pre_vn);
     bool bounce = pre_vn < -u_bounce && vn0 < 0.0;
-    float target;
+    // Restitution by Poisson's hypothesis, as on the CPU: the sweeps solve the compression
+    // (the contact stops closing, friction bounded by that impulse), the last sweep adds e
+    // times the compression impulse along the normal. (A rebound target -e vn0 in the sweeps
+    // let friction act through the rebound too: sliding impacts stuck and boxes kept about half
+    // the CPU's spin.)
+    float target = 0.0, rest = 0.0;
     if (sep > 0.0) {
       target = -sep / u_h;
-      if (bounce && vn0 * u_h + sep < 0.0) target = -e * vn0;
+      if (bounce && vn0 * u_h + sep < 0.0) {  // it hits within this sub-step
+        target = 0.0;
+        rest = e;
+      }
     } else {
-      target = bounce ? -e * vn0 : 0.0;
-      if (sep < -u_slop) target = max(target, u_beta * (-sep - u_slop) / u_h);
+      rest = bounce ? e : 0.0;
+      // No push out of a bouncing contact: the rebound does it (the CPU pushes by
+      // pseudo-velocities, which leave the velocities as they are).
+      if (sep < -u_slop && rest == 0.0) target = u_beta * (-sep - u_slop) / u_h;
     }
+    c.ra.w = rest;
+    c.rb.w = 0.0;
     c.t1 = vec4(t1, 0.0);
     c.lam = vec4(0.0);
     c.par = vec4(both, target);
@@ -652,6 +666,18 @@ void main() {
     bool i_lo = int(i) == lo;
     bool one_sided = shock && lower != 0;
     if (one_sided && ((lower == 1) == i_lo)) {  // the lower body gets no reaction
+      // ... but its share of the rebound, kept by both bodies in the last two-sided sweep.
+      for (uint q = k; q < end && (u_rest & 2u) != 0u; ++q) {
+        vec4 ns = contacts[first + q].n_sep;
+        vec3 pr = ns.xyz * contacts[first + q].rb.w;
+#if HAS_BOXES
+        vec3 r = i_lo ? contacts[first + q].ra.xyz : contacts[first + q].rb.xyz;
+#else
+        vec3 r = i_lo ? ns.xyz * (bc[lo].a.x + 0.5 * ns.w) : -ns.xyz * (bc[hi].a.x + 0.5 * ns.w);
+#endif
+        dv += (i_lo ? -pr : pr) * inv_m;
+        dw += inv_i * cross(r, i_lo ? -pr : pr);
+      }
       k = end;
       continue;
     }
@@ -694,6 +720,7 @@ void main() {
         if (mag > limit) lt *= mag > 0.0 ? limit / mag : 0.0;
         vec3 dp = n * (ln - c.lam.x) + t1 * (lt.x - c.lam.y) + t2 * (lt.y - c.lam.z);
         contacts[first + q].lam = vec4(ln, lt, 0.0);
+        float rest = c.ra.w, rebound = c.rb.w;
 #else
         // Spheres only: the offsets lie along the normal and the tangent mass is the same in
         // every direction, so friction is one 3-D impulse (lam.yzw) and the contact's
@@ -714,11 +741,23 @@ void main() {
         if (mag > limit) lt *= mag > 0.0 ? limit / mag : 0.0;
         vec3 dp = n * (ln - lam.x) + (lt - lam.yzw);
         contacts[first + q].lam = vec4(ln, lt);
+        float rest = 0.0, rebound = 0.0;
+        if (u_rest != 0u && pass == passes - 1) {
+          rest = contacts[first + q].ra.w;
+          rebound = contacts[first + q].rb.w;
+        }
 #endif
         dvlo -= dp * wl;
         dwlo -= il * cross(ra, dp);
         dvhi += dp * wh;
         dwhi += ih * cross(rb, dp);
+        if (u_rest != 0u && pass == passes - 1) {
+          if ((u_rest & 1u) != 0u) {  // both bodies keep the same rebound impulse
+            rebound = rest * ln;
+            contacts[first + q].rb.w = rebound;
+          }
+          if ((u_rest & 2u) != 0u) dp += n * rebound;  // body i only: no pass follows
+        }
         if (i_lo) {
           dv -= dp * inv_m;
           dw -= inv_i * cross(ra, dp);
@@ -938,6 +977,7 @@ struct GpuWorld::Impl {
     u1ui("u_walls", s.room_walls ? 1u : 0u);
     u1ui("u_large", static_cast<GLuint>(large_count));
     u1ui("u_shock", 0u);
+    u1ui("u_rest", 0u);
   }
 
   // Uniform values live in the program objects: all are set once (set_uniforms), the
@@ -946,6 +986,8 @@ struct GpuWorld::Impl {
   double last_h[kKernelCount] = {};
   GLint shock_location = -1;
   bool last_shock = false;
+  GLint rest_location = -1;
+  GLuint last_rest = 0;
 
   void dispatch(Kernel k, std::size_t items, std::size_t local, double h) {
     const gl::Functions& g = gl();
@@ -965,6 +1007,14 @@ struct GpuWorld::Impl {
     g.UseProgram(programs[kKSolve]);
     g.Uniform1ui(shock_location, on ? 1u : 0u);
     last_shock = on;
+  }
+
+  void set_rest(GLuint bits) {
+    if (bits == last_rest || rest_location < 0) return;
+    const gl::Functions& g = gl();
+    g.UseProgram(programs[kKSolve]);
+    g.Uniform1ui(rest_location, bits);
+    last_rest = bits;
   }
 
   void bind_velocities(bool a_is_source) const {
@@ -1008,9 +1058,12 @@ struct GpuWorld::Impl {
     const int iters = plan.velocity_iterations;
     const bool shock = options.shock_propagation && length(s.gravity_mps2) > 0.0 && iters > 1;
     const int shock_from = iters - std::max(1, iters / 2);
+    // The rebound impulses: kept in the last two-sided sweep, applied in the last sweep.
+    const int last_two_sided = shock ? shock_from - 1 : iters - 1;
     bool a_source = true;
     for (int it = 0; it < iters; ++it) {
       set_shock(shock && it >= shock_from);
+      set_rest((it == last_two_sided ? 1u : 0u) | (it == iters - 1 ? 2u : 0u));
       bind_velocities(a_source);
       dispatch(kKSolve, n, kLocal, h);
       a_source = !a_source;
@@ -1180,6 +1233,7 @@ GpuWorld::GpuWorld(Platform& platform, const sph::PhysicsSettings& settings, con
     m.h_location[k] = g.GetUniformLocation(m.programs[k], "u_h");
   }
   m.shock_location = g.GetUniformLocation(m.programs[kKSolve], "u_shock");
+  m.rest_location = g.GetUniformLocation(m.programs[kKSolve], "u_rest");
   g.UseProgram(0);
   g.GenBuffers(Impl::kBufferCount, m.buffers);
   const std::size_t nb = std::max<std::size_t>(m.n, 1);

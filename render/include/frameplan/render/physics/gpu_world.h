@@ -31,8 +31,11 @@
 //               x, z and orientation exactly; both bodies compute a group identically and take
 //               the sum of its impulses at their true masses.
 //               Angular terms from the contact offsets r_a, r_b; Coulomb friction on two
-//               tangents (static below static_friction_speed_mps, kinetic above); Newton
-//               restitution above bounce_threshold_mps; Baumgarte position correction
+//               tangents (static below static_friction_speed_mps, kinetic above);
+//               restitution above bounce_threshold_mps by Poisson's hypothesis as on the CPU
+//               (the sweeps solve the compression, friction bounded by that impulse; the last
+//               sweep adds e times the last two-sided sweep's normal impulse, on both bodies,
+//               along the normal only); Baumgarte position correction
 //               (position_correction of the penetration beyond linear_slop_m per sub-step); no
 //               warm starting. Shock propagation in the second half of the iterations (as the
 //               CPU): a group between two dynamic bodies whose normal is within acos 0.7 of
