@@ -88,7 +88,9 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
     p.low_ms /= speed;
     p.high_ms /= speed;
     part.cost = p;
-    const double half = 0.5 * (p.high_ms - p.low_ms);
+    // The part's interval is symmetric before its low end is clipped at 0 ms: its
+    // half-width is high - centre (half of high - low would shrink it when clipped).
+    const double half = p.high_ms - p.frame_ms;
     (part.cpu_side ? cpu : gpu) += p.frame_ms;
     (part.cpu_side ? var_cpu : var_gpu) += half * half;
     out.parts.push_back(part);

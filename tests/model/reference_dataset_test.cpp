@@ -103,6 +103,27 @@ TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
   EXPECT_GE(median_of(max_errors), 0.25);
 }
 
+// A frame's interval combines its parts' half-widths. A tiny frame has parts whose
+// intervals reach below 0 ms and are clipped there; the frame's interval must still be at
+// least as wide above its centre as each part's (measured before the fix: base up to
+// 0.088 ms, frame up to 0.074 ms for a 16x16 frame with post low).
+TEST(ReferenceDataset, FrameIntervalIsAsWideAsItsWidestPartWhenClippedAtZero) {
+  const ModelsFile models = read_models_file(kModels);
+  const scene::SceneSpec spec = scene::parse_scene(
+      R"({"resolution": [16, 16], "mesh": "tiger", "objects": 1,
+          "lights": {"static": 0, "dynamic": 0}, "effects": {"post": "low"}})",
+      "tiny");
+  const FramePrediction p = predict_frame(models, spec);
+  ASSERT_EQ(p.parts.size(), 2u);
+  bool clipped = false;
+  for (const PartPrediction& part : p.parts) {
+    ASSERT_TRUE(part.modelled) << part.variant;
+    clipped = clipped || part.cost.low_ms == 0.0;
+    EXPECT_GE(p.high_ms - p.frame_ms, part.cost.high_ms - part.cost.frame_ms - 1e-12) << part.variant;
+  }
+  EXPECT_TRUE(clipped) << "the case needs a part clipped at 0 ms";
+}
+
 TEST(ReferenceDataset, NoiseFloorAndHeldOutErrorsAreStored) {
   const ModelsFile m = read_models_file(kModels);
   const VariantModel& base = m.variants.at("frame.base");
