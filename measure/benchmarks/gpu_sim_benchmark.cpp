@@ -54,60 +54,38 @@ sph::SphereRoomScene scene_for(int n) {
   return s;
 }
 
-void BM_PhysicsCpu(benchmark::State& state) {
-  sph::PhysicsSettings s;
-  s.level = static_cast<sph::PhysicsLevel>(state.range(0));
-  const int n = static_cast<int>(state.range(1));
-  sph::World w = sph::make_sphere_room(scene_for(n), s);
-  for (int k = 0; k < kWarmSteps; ++k) w.step(kDt);
-  for (auto _ : state) w.step(kDt);
-  state.SetItemsProcessed(state.iterations() * n);
-  state.SetLabel(std::string("cpu ") + std::string(sph::to_string(s.level)));
-}
-
-void BM_PhysicsGpu(benchmark::State& state) {
-  sph::PhysicsSettings s;
-  s.level = static_cast<sph::PhysicsLevel>(state.range(0));
-  const int n = static_cast<int>(state.range(1));
-  const sph::SphereRoomScene scene = scene_for(n);
-  s.room_size_m = scene.room_size_m;
-  frameplan::render::physics::GpuWorld w(platform(), s, sph::sphere_room_bodies(scene));
-  for (int k = 0; k < kWarmSteps; ++k) w.step(kDt);
-  w.finish();
-  for (auto _ : state) {
-    w.step(kDt);
-    w.finish();
-  }
-  state.SetItemsProcessed(state.iterations() * n);
-  state.counters["overflowed_contacts"] = static_cast<double>(w.overflowed_contacts());
-  state.SetLabel(std::string("gpu ") + std::string(sph::to_string(s.level)));
-}
-
-std::vector<sph::BodyDesc> boxes_room_bodies(int n) {
+// The bodies of one benchmark: the sphere room of n bodies, or the box room over it.
+std::vector<sph::BodyDesc> bodies_for(int n, bool boxes) {
+  if (!boxes) return sph::sphere_room_bodies(scene_for(n));
   sph::BoxRoomScene scene;
   scene.room = scene_for(n);
   return sph::box_room_bodies(scene);
 }
 
-void BM_PhysicsBoxesCpu(benchmark::State& state) {
+// Level and n from the arguments; the room of scene_for(n).
+sph::PhysicsSettings settings_for(const benchmark::State& state) {
   sph::PhysicsSettings s;
   s.level = static_cast<sph::PhysicsLevel>(state.range(0));
+  s.room_size_m = scene_for(static_cast<int>(state.range(1))).room_size_m;
+  return s;
+}
+
+void time_cpu(benchmark::State& state, bool boxes) {
+  const sph::PhysicsSettings s = settings_for(state);
   const int n = static_cast<int>(state.range(1));
-  s.room_size_m = scene_for(n).room_size_m;
   sph::World w(s);
-  for (const sph::BodyDesc& b : boxes_room_bodies(n)) w.add_body(b);
+  for (const sph::BodyDesc& b : bodies_for(n, boxes)) w.add_body(b);
   for (int k = 0; k < kWarmSteps; ++k) w.step(kDt);
   for (auto _ : state) w.step(kDt);
   state.SetItemsProcessed(state.iterations() * n);
-  state.SetLabel(std::string("cpu boxes ") + std::string(sph::to_string(s.level)));
+  state.SetLabel(std::string(boxes ? "cpu boxes " : "cpu ") +
+                 std::string(sph::to_string(s.level)));
 }
 
-void BM_PhysicsBoxesGpu(benchmark::State& state) {
-  sph::PhysicsSettings s;
-  s.level = static_cast<sph::PhysicsLevel>(state.range(0));
+void time_gpu(benchmark::State& state, bool boxes) {
+  const sph::PhysicsSettings s = settings_for(state);
   const int n = static_cast<int>(state.range(1));
-  s.room_size_m = scene_for(n).room_size_m;
-  frameplan::render::physics::GpuWorld w(platform(), s, boxes_room_bodies(n));
+  frameplan::render::physics::GpuWorld w(platform(), s, bodies_for(n, boxes));
   for (int k = 0; k < kWarmSteps; ++k) w.step(kDt);
   w.finish();
   for (auto _ : state) {
@@ -116,8 +94,14 @@ void BM_PhysicsBoxesGpu(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["overflowed_contacts"] = static_cast<double>(w.overflowed_contacts());
-  state.SetLabel(std::string("gpu boxes ") + std::string(sph::to_string(s.level)));
+  state.SetLabel(std::string(boxes ? "gpu boxes " : "gpu ") +
+                 std::string(sph::to_string(s.level)));
 }
+
+void BM_PhysicsCpu(benchmark::State& state) { time_cpu(state, false); }
+void BM_PhysicsGpu(benchmark::State& state) { time_gpu(state, false); }
+void BM_PhysicsBoxesCpu(benchmark::State& state) { time_cpu(state, true); }
+void BM_PhysicsBoxesGpu(benchmark::State& state) { time_gpu(state, true); }
 
 void BoxesArgs(benchmark::internal::Benchmark* b) {
   for (int level = 0; level < 4; ++level)

@@ -8,16 +8,12 @@
 
 #include "frameplan/model/cross_validation.h"
 #include "frameplan/model/fit.h"
+#include "synthetic_rows.h"
 
 namespace frameplan::model {
 namespace {
 
-ModelForm form_of(std::initializer_list<const char*> terms) {
-  ModelForm f;
-  f.name = "test";
-  for (const char* t : terms) f.terms.push_back(parse_basis_term(t));
-  return f;
-}
+using test_rows::form_of;
 
 Observation obs(int lights, double pixels, double ms) {
   Observation o;

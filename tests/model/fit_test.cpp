@@ -6,16 +6,12 @@
 #include <random>
 
 #include "frameplan/model/cross_validation.h"
+#include "synthetic_rows.h"
 
 namespace frameplan::model {
 namespace {
 
-ModelForm form_of(std::initializer_list<const char*> terms) {
-  ModelForm f;
-  f.name = "test";
-  for (const char* t : terms) f.terms.push_back(parse_basis_term(t));
-  return f;
-}
+using test_rows::form_of;
 
 Observation obs(double lights, double pixels, double ms, double polygons = 0) {
   Observation o;

@@ -15,9 +15,12 @@
 #include "frameplan/scene/features.h"
 #include "frameplan/scene/mesh_properties.h"
 #include "frameplan/scene/scene_json.h"
+#include "synthetic_rows.h"
 
 namespace frameplan::model {
 namespace {
+
+using test_rows::synthetic_row;
 
 std::string write_obj(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "/frameplan_mesh_features_" + name;
@@ -107,24 +110,6 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   EXPECT_EQ(scene::estimated_mesh_properties(0).silhouette_edges, 0);
 }
 
-measure::FlatSummary row(const std::string& variant, int lights, std::int64_t pixels,
-                         std::int64_t polygons, double ms) {
-  measure::FlatSummary f;
-  f.machine_key = "m1";
-  f.machine.cpu_model = "test";
-  f.configuration.variant = variant;
-  f.configuration.lights = lights;
-  f.configuration.dynamic_lights = lights;
-  f.configuration.polygons = polygons;
-  f.configuration.objects = 1;
-  f.configuration.pixels = pixels;
-  f.summary.metric = "frame_ms";
-  f.summary.stats.median = ms;
-  f.summary.stats.count = 30;
-  f.summary.stats.mad = 0.002 * ms;
-  return f;
-}
-
 // A stencil-volume algorithm whose per-light cost is the volume's triangles (the open
 // tiger's two-sided caps cost twice its faces) plus fill: exact rows over the four
 // built-in meshes. Held out by whole meshes, a form in polygons cannot know the tiger's
@@ -144,8 +129,8 @@ TEST(MeshFeatures, VolumeTriangleLawIsRecoveredHeldOutByMesh) {
       for (std::int64_t px : {57600, 230400}) {
         const double p = static_cast<double>(px);
         const double frame = base(lights, p, faces);
-        rows.push_back(row("frame.base", lights, px, b.properties.faces, frame));
-        rows.push_back(row("shadows.depth_fail", lights, px, b.properties.faces,
+        rows.push_back(synthetic_row("frame.base", lights, px, b.properties.faces, frame));
+        rows.push_back(synthetic_row("shadows.depth_fail", lights, px, b.properties.faces,
                            frame + volumes(lights, p, b.properties.volume_triangles)));
       }
     }

@@ -8,33 +8,23 @@
 #include <fstream>
 
 #include "frameplan/model/composition.h"
+#include "synthetic_rows.h"
 
 namespace frameplan::model {
 namespace {
+
+// This file's rows are weighed by a 0.5% spread.
+measure::FlatSummary row(const std::string& variant, int lights, double pixels, int polygons,
+                         double ms) {
+  return test_rows::synthetic_row(variant, lights, static_cast<std::int64_t>(pixels), polygons, ms,
+                                  {.relative_mad = 0.005});
+}
 
 double base_ms(int lights, double pixels, double polygons) {
   return 0.5 + 1e-6 * pixels + 2e-8 * lights * pixels + 1e-6 * lights * polygons;
 }
 double shadow_map_ms(int lights, double polygons) {
   return 0.1 * lights + 1e-5 * lights * polygons;
-}
-
-measure::FlatSummary row(const std::string& variant, int lights, double pixels, int polygons,
-                         double ms) {
-  measure::FlatSummary f;
-  f.machine_key = "m1";
-  f.machine.cpu_model = "test";
-  f.configuration.variant = variant;
-  f.configuration.lights = lights;
-  f.configuration.dynamic_lights = lights;
-  f.configuration.polygons = polygons;
-  f.configuration.objects = 1;
-  f.configuration.pixels = static_cast<std::int64_t>(pixels);
-  f.summary.metric = "frame_ms";
-  f.summary.stats.median = ms;
-  f.summary.stats.count = 30;
-  f.summary.stats.mad = 0.005 * ms;
-  return f;
 }
 
 std::vector<measure::FlatSummary> dataset() {
@@ -144,8 +134,8 @@ TEST(Models, OnePointVariantAndNegativeIncrementsStayFiniteAndNonNegative) {
   auto rows = dataset();
   rows.push_back(row("shadows.mccool", 4, 640 * 360, 1628, base_ms(4, 640 * 360, 1628) + 3));
   for (int lights : {1, 4, 16}) {
-    rows.push_back(
-        row("shadows.depth_fail", lights, 320 * 180, 599, 0.8 * base_ms(lights, 320 * 180, 599)));
+    rows.push_back(row("shadows.depth_fail", lights, 320 * 180, 599,
+                       0.8 * base_ms(lights, 320 * 180, 599)));
   }
   const ModelsFile m = fit_models(rows, "synthetic");
   const VariantModel& one = m.variants.at("shadows.mccool");

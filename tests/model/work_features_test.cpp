@@ -9,9 +9,12 @@
 #include "frameplan/model/composition.h"
 #include "frameplan/model/models_file.h"
 #include "frameplan/render/lighting/illumination.h"
+#include "synthetic_rows.h"
 
 namespace frameplan::model {
 namespace {
+
+using test_rows::synthetic_row;
 
 // The model's N is the renderer's: the frame harness renders with the default settings.
 TEST(WorkFeatures, IlluminationLowLightCapIsTheRenderersDefault) {
@@ -70,25 +73,6 @@ TEST(WorkFeatures, SilhouetteGrowsWithTheSquareRootOfTheFaces) {
   EXPECT_DOUBLE_EQ(four[Feature::kSilhouette], 4 * std::sqrt(9664.0));
 }
 
-measure::FlatSummary row(const std::string& variant, int lights, std::int64_t pixels,
-                         std::int64_t polygons, int objects, int particles, double ms) {
-  measure::FlatSummary f;
-  f.machine_key = "m1";
-  f.machine.cpu_model = "test";
-  f.configuration.variant = variant;
-  f.configuration.lights = lights;
-  f.configuration.dynamic_lights = lights;
-  f.configuration.polygons = polygons;
-  f.configuration.objects = objects;
-  f.configuration.particles = particles;
-  f.configuration.pixels = pixels;
-  f.summary.metric = "frame_ms";
-  f.summary.stats.median = ms;
-  f.summary.stats.count = 30;
-  f.summary.stats.mad = 0.002 * ms;
-  return f;
-}
-
 double base_ms(double lights, double pixels, double polygons) {
   return 0.4 + 2e-6 * pixels + 1e-6 * lights * pixels + 2e-6 * lights * polygons;
 }
@@ -106,7 +90,7 @@ TEST(WorkFeatures, IlluminationLowLawIsRecovered) {
     for (int lights : {1, 2, 4, 8, 16}) {
       for (std::int64_t px : {57600, 230400}) {
         rows.push_back(
-            row("frame.base", lights, px, polygons, 1, 0,
+            synthetic_row("frame.base", lights, px, polygons,
                 base_ms(lights, static_cast<double>(px), static_cast<double>(polygons))));
       }
     }
@@ -115,7 +99,7 @@ TEST(WorkFeatures, IlluminationLowLawIsRecovered) {
     for (std::int64_t px : {57600, 230400}) {
       const double shaded = std::min(lights, kIlluminationLowMaxLights);
       const double p = static_cast<double>(px);
-      rows.push_back(row("illumination.low", lights, px, 1628, 1, 0,
+      rows.push_back(synthetic_row("illumination.low", lights, px, 1628,
                          base_ms(shaded, p, 1628) + increment(shaded, p)));
     }
   }
@@ -146,8 +130,8 @@ TEST(WorkFeatures, IlluminationLowCapsEveryPartsLights) {
     for (int lights : {1, 2, 4, 8, 16}) {
       for (std::int64_t px : {57600, 230400}) {
         const double b = base_ms(lights, static_cast<double>(px), static_cast<double>(polygons));
-        rows.push_back(row("frame.base", lights, px, polygons, 1, 0, b));
-        rows.push_back(row("shadows.shadow_map", lights, px, polygons, 1, 0,
+        rows.push_back(synthetic_row("frame.base", lights, px, polygons, b));
+        rows.push_back(synthetic_row("shadows.shadow_map", lights, px, polygons,
                            b + 0.1 * lights + 1e-5 * lights * static_cast<double>(polygons)));
       }
     }
@@ -180,9 +164,10 @@ TEST(WorkFeatures, PhysicsThreadingStepIsRecovered) {
   auto truth = [](int n) { return n < 512 ? 0.005 + 1e-4 * n : 0.7 + 6e-5 * n; };
   std::vector<measure::FlatSummary> rows;
   // One frame.base row: fit_models needs the base, though simulations do not use it.
-  rows.push_back(row("frame.base", 1, 57600, 1628, 1, 0, 1.0));
+  rows.push_back(synthetic_row("frame.base", 1, 57600, 1628, 1.0));
   for (int n : {25, 50, 75, 100, 125, 250, 500, 1000, 2000}) {
-    rows.push_back(row("physics.cpu.high", 1, 1920 * 1080, 4136LL * n, n, 0, truth(n)));
+    rows.push_back(
+        synthetic_row("physics.cpu.high", 1, 1920 * 1080, 4136LL * n, truth(n), {.objects = n}));
   }
   const ModelsFile m = fit_models(rows, "synthetic");
   const VariantModel& v = m.variants.at("physics.cpu.high");

@@ -85,6 +85,13 @@ uint bucket_of(ivec3 c) {
   uint h = uint(c.x) * 73856093u ^ uint(c.y) * 19349663u ^ uint(c.z) * 83492791u;
   return h & (u_buckets - 1u);
 }
+// Body i at p: its grid cell and bucket, counted in the bucket (the sort's first pass).
+void enter_grid(uint i, vec3 p) {
+  ivec3 c = cell_of(p);
+  uint b = bucket_of(c);
+  body_cell[i] = ivec4(c, int(b));
+  atomicAdd(bucket_count[b], 1u);
+}
 vec3 face_normal(int f) {
   vec3 n = vec3(0.0);
   n[f / 2] = (f % 2 == 0) ? -1.0 : 1.0;
@@ -135,10 +142,7 @@ void main() {
   if (is_box(i)) speed += length(s.w.xyz) * bc[i].a.x;  // a box's corners sweep too
   s.v0.w = u_spec != 0u ? speed * u_h : 0.0;
   bs[i] = s;
-  ivec3 c = cell_of(s.p.xyz);
-  uint b = bucket_of(c);
-  body_cell[i] = ivec4(c, int(b));
-  atomicAdd(bucket_count[b], 1u);
+  enter_grid(i, s.p.xyz);
 }
 )glsl";
 
@@ -812,10 +816,7 @@ void main() {
     s.p.xyz += s.v.xyz * u_h;
   }
   bs[i] = s;
-  ivec3 c = cell_of(s.p.xyz);
-  uint b = bucket_of(c);
-  body_cell[i] = ivec4(c, int(b));
-  atomicAdd(bucket_count[b], 1u);
+  enter_grid(i, s.p.xyz);
 }
 )glsl";
 
