@@ -19,7 +19,8 @@ add_executable(frameplan
   validate_command.cpp
   accuracy_command.cpp
   accuracy_sim.cpp
-  report_command.cpp)
+  report_command.cpp
+  llvmpipe_env.cpp)
 add_dependencies(frameplan frameplan_version)
 target_include_directories(frameplan PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
                                              "${CMAKE_CURRENT_BINARY_DIR}/generated")

@@ -20,7 +20,7 @@ namespace {
 
 struct BenchCliOptions {
   std::string sweep, db, shard = "0/1", platform = "osmesa", command_line, pin;
-  int lp_threads = 0;
+  int lp_threads = -1;  // -1: leave LP_NUM_THREADS as it is
   bool resume = false, quick = false, json = false;
   std::string timeline;
   bool time_passes = false;
@@ -55,7 +55,7 @@ cpu_set_t parse_cpu_list(const std::string& text) {
 // DESIGN.md decision 2: split the cores between the "GPU" (llvmpipe's rasterizer threads)
 // and the rest, before the first GL context exists; the machine row records both.
 void apply_core_split(const BenchCliOptions& o) {
-  if (o.lp_threads > 0) setenv("LP_NUM_THREADS", std::to_string(o.lp_threads).c_str(), 1);
+  if (o.lp_threads >= 0) setenv("LP_NUM_THREADS", std::to_string(o.lp_threads).c_str(), 1);
   if (!o.pin.empty()) {
     const cpu_set_t set = parse_cpu_list(o.pin);
     if (sched_setaffinity(0, sizeof set, &set) != 0) {
@@ -124,8 +124,9 @@ void add_bench_command(CLI::App& app, Action& action, const std::string& command
       ->check(CLI::IsMember({"osmesa", "egl"}))
       ->capture_default_str();
   cmd->add_option("--lp-threads", o->lp_threads,
-                  "llvmpipe rasterizer threads (sets LP_NUM_THREADS; recorded with the rows)")
-      ->check(CLI::Range(1, 64));
+                  "llvmpipe rasterizer threads (sets LP_NUM_THREADS; recorded with the rows); 0 "
+                  "rasterizes in the calling thread, the most repeatable on a small shared machine")
+      ->check(CLI::Range(0, 64));
   cmd->add_option("--pin", o->pin, "Pin the process to these CPUs, e.g. 0-1 or 1 (recorded)");
   cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
   cmd->callback([o, &action] { action = [o] { return run_bench_command(*o); }; });

@@ -17,6 +17,7 @@
 #include "frameplan/scene/scene_json.h"
 #include "frameplan/sim/accuracy.h"
 #include "frameplan_version.h"
+#include "llvmpipe_env.h"
 #include "report_data.h"
 
 namespace frameplan::cli {
@@ -86,6 +87,7 @@ int run_report(const ReportOptions& o) {
   try {
     models = model::read_models_file(o.models);
     have_models = true;
+    match_models_llvmpipe_threads(models, std::cerr);
   } catch (const std::invalid_argument& e) {
     // The shipped default is optional here (its predicted columns only); a file the user
     // named must be readable.

@@ -11,6 +11,7 @@
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/report.h"
 #include "frameplan_version.h"
+#include "llvmpipe_env.h"
 #include "report_data.h"
 
 namespace frameplan::cli {
@@ -62,6 +63,7 @@ int run_validate(const ValidateOptions& o) {
   if (r.mode != validate::Mode::kReal) {
     models = model::read_models_file(o.models);
     r.models = &models;
+    if (r.mode == validate::Mode::kBoth) match_models_llvmpipe_threads(models, std::cerr);
   }
   const auto scenarios = validate::load_scenarios(o.scenarios);
   const validate::ReplayReport report = validate::replay(scenarios, r);

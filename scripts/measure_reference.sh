@@ -9,7 +9,10 @@ cd "$(dirname "$0")/.."
 fp="${1:-build/release}/cli/frameplan"
 db="$(mktemp -d)/reference.sqlite"
 for sweep in reference groupings physics particles; do
-  OMP_WAIT_POLICY=passive "$fp" bench --sweep "data/sweeps/$sweep.json" --db "$db" || status=$?
+  # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
+  # thread per core) makes the same configuration differ by 8% at the median between runs
+  # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).
+  OMP_WAIT_POLICY=passive "$fp" bench --sweep "data/sweeps/$sweep.json" --db "$db" --lp-threads 0 || status=$?
   # Exit 1 means some configurations were refused (a variant this build cannot run, named
   # on stderr); anything else is an error.
   if [[ "${status:-0}" != 0 && "${status:-0}" != 1 ]]; then exit "$status"; fi

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include "frameplan/measure/system_monitor.h"
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/renderer.h"
+#include "frameplan/render/scene_script.h"
 #include "frameplan/render/shadows/factory.h"
 
 namespace frameplan::measure {
@@ -16,6 +18,15 @@ namespace {
 double cpu_seconds() { return read_cpu_clock().process_cpu_s; }
 
 }  // namespace
+
+std::int64_t sampled_frame(int j) {
+  // The golden-ratio (Kronecker) sequence: in every prefix of n frames the largest gap is
+  // within 2x of an even spacing of 240 / n frames, and the first 120 are all distinct.
+  constexpr double kInverseGolden = 0.61803398874989484820;
+  const double u = static_cast<double>(j) * kInverseGolden;
+  const double phase = u - std::floor(u);
+  return static_cast<std::int64_t>(phase * render::kCameraSwingPeriodFrames);
+}
 
 std::unique_ptr<render::ShadowTechnique> shadow_technique_for(const scene::SceneSpec& spec) {
   std::unique_ptr<render::ShadowTechnique> technique;
@@ -50,7 +61,6 @@ struct Instance {
   std::unique_ptr<render::Platform> platform;
   std::unique_ptr<render::ShadowTechnique> technique;
   std::unique_ptr<render::Renderer> renderer;
-  std::int64_t next_frame = 0;
   std::vector<double> times;
 
   Instance(const scene::SceneSpec& spec, const render::Mesh& mesh, const HarnessOptions& options)
@@ -88,7 +98,6 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
     Instance& in = *instances.back();
     in.platform->make_current();
     for (std::int64_t f = 0; f < rep.warmup_frames; ++f) in.renderer->render_frame(f, stats);
-    in.next_frame = rep.warmup_frames + k;
   }
 
   ConfigMeasurement out;
@@ -107,7 +116,8 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
       if (k_count > 1) in.platform->make_current();
       const double cpu0 = cpu_seconds();
       const auto wall0 = std::chrono::steady_clock::now();
-      in.renderer->render_frame(in.next_frame, stats);
+      const std::int64_t frame = sampled_frame(static_cast<int>(out.frames.size()));
+      in.renderer->render_frame(frame, stats);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const double cpu = cpu_seconds() - cpu0;
@@ -121,12 +131,11 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
       s.post_ms = stats.post_ms;
       s.cpu_utilisation = wall > 0 ? std::min(1.0, cpu / (wall * cores)) : 0;
       s.instance = turn;
-      s.frame_index = in.next_frame;
+      s.frame_index = frame;
       s.counters = stats.counters;
       out.frames.push_back(s);
       times.push_back(s.frame_ms);
       in.times.push_back(s.frame_ms);
-      in.next_frame += k_count;
       turn = (turn + 1) % k_count;
     }
     out.frame_ms = summarize(times);

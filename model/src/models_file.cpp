@@ -240,7 +240,12 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     if (r.summary.metric != "frame_ms") continue;
     if (out.machine.empty()) {
       out.machine = r.machine.cpu_model + ", " + std::to_string(r.machine.cores) + " cores, " +
-                    (r.machine.renderer.empty() ? "no GL" : r.machine.renderer);
+                    (r.machine.renderer.empty() ? "no GL" : r.machine.renderer) +
+                    (r.machine.lp_num_threads.empty()
+                         ? std::string()
+                         : ", LP_NUM_THREADS=" + r.machine.lp_num_threads);
+      out.lp_num_threads = r.machine.lp_num_threads;
+      out.core_pinning = r.machine.core_pinning;
       out.git_revision = r.run.git_revision;
       renderer = r.machine.renderer;
       cores = r.machine.cores;
@@ -526,6 +531,8 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
                     {"version", 1},
                     {"machine_key", models.machine_key},
                     {"machine", models.machine},
+                    {"lp_num_threads", models.lp_num_threads},
+                    {"core_pinning", models.core_pinning},
                     {"source", models.source},
                     {"source_rows", models.source_rows},
                     {"created_at", models.created_at},
@@ -572,6 +579,10 @@ ModelsFile read_models_file(const std::string& path) {
     where = "machine_key";
     m.machine_key = doc.at("machine_key").get<std::string>();
     m.machine = doc.value("machine", "");
+    where = "lp_num_threads";
+    m.lp_num_threads = doc.value("lp_num_threads", "");
+    where = "core_pinning";
+    m.core_pinning = doc.value("core_pinning", "");
     m.source = doc.value("source", "");
     m.source_rows = doc.value("source_rows", 0);
     m.created_at = doc.value("created_at", "");

@@ -147,7 +147,8 @@ CameraState SceneScript::camera(std::int64_t frame) const {
   CameraState c;
   if (camera_scripted_) {
     const float swing = glm::radians(15.0f) *
-                        std::sin(2.0f * kPi * static_cast<float>(frame % 240) / 240.0f);
+                        std::sin(2.0f * kPi * static_cast<float>(frame % kCameraSwingPeriodFrames) /
+                                 static_cast<float>(kCameraSwingPeriodFrames));
     const glm::vec3 offset =
         glm::vec3(glm::rotate(glm::mat4(1.0f), swing, glm::vec3(0.0f, 1.0f, 0.0f)) *
                   glm::vec4(camera_offset_, 0.0f));

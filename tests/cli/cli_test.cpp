@@ -18,12 +18,13 @@ struct Result {
   std::string err;  // stderr
 };
 
-Result run(const std::string& args) {
+// `env`: a prefix for the shell, e.g. "env -u LP_NUM_THREADS" or "LP_NUM_THREADS=1".
+Result run(const std::string& args, const std::string& env = "") {
   const std::string err_file =
       (std::filesystem::temp_directory_path() / ("frameplan_cli_err_" + std::to_string(::getpid())))
           .string();
   const std::string command =
-      std::string(FRAMEPLAN_BIN) + " " + args + " 2>" + err_file + " </dev/null";
+      env + " " + std::string(FRAMEPLAN_BIN) + " " + args + " 2>" + err_file + " </dev/null";
   Result r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
@@ -387,6 +388,49 @@ TEST_F(DbCli, BenchRecordsTheCoreSplit) {
   EXPECT_NE(row.find(",1,0,"), std::string::npos) << row;
   EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("t.sqlite") + " --pin x").status,
             2);
+}
+
+TEST_F(DbCli, BenchLpThreadsZeroIsRecorded) {
+  // 0: llvmpipe rasterizes in the calling thread (the reference dataset's set-up).
+  std::ofstream(p("sweep.json")) << R"({"name": "split", "axes": {"lights": [1],
+    "mesh": ["car"], "resolution": [[64, 36]]},
+    "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
+  ASSERT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("s.sqlite") +
+                " --lp-threads 0 --pin 0 --json")
+                .status,
+            0);
+  ASSERT_EQ(run("db export " + p("s.sqlite") + " --csv " + p("s.csv")).status, 0);
+  std::ifstream in(p("s.csv"));
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  EXPECT_NE(row.find(",0,0,"), std::string::npos) << row;
+  EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("t.sqlite") + " --lp-threads -1")
+                .status,
+            2);
+}
+
+TEST_F(DbCli, ValidateRendersWithTheModelsLlvmpipeThreads) {
+  // Real runs beside models run the way the models' rows were measured.
+  std::ifstream shipped(kData + "/models/default.json");
+  nlohmann::json models = nlohmann::json::parse(shipped);
+  models["lp_num_threads"] = "0";
+  std::ofstream(p("models.json")) << models.dump();
+  std::filesystem::create_directories(p("scenarios"));
+  std::filesystem::copy_file(kData + "/scenarios/X-LI.json", p("scenarios/X-LI.json"));
+  const std::string args = "validate --mode both --resolution 64x36 --json --scenarios " +
+                           p("scenarios") + " --models " + p("models.json");
+  const Result set = run(args, "env -u LP_NUM_THREADS");
+  ASSERT_EQ(set.status, 0) << set.err;
+  EXPECT_NE(set.err.find("real runs: LP_NUM_THREADS=0, as the models' rows were measured"),
+            std::string::npos)
+      << set.err;
+  const Result other = run(args, "LP_NUM_THREADS=1");
+  ASSERT_EQ(other.status, 0) << other.err;
+  EXPECT_NE(other.err.find("LP_NUM_THREADS=1 here, the models' rows were measured with "
+                           "LP_NUM_THREADS=0"),
+            std::string::npos)
+      << other.err;
 }
 
 // Physics and particle variants in a sweep are measured by stepping the real simulation

@@ -1,12 +1,14 @@
 // The frame harness (measure/frame_harness.h) in the real renderer (OSMesa llvmpipe at
-// 96x54): frames split among several fresh instances show the same animation frames, with
-// the same work, as one instance does, and each instance's median is kept.
+// 96x54): timed frames sample the whole animation cycle in any prefix; frames split among
+// several fresh instances show the same animation frames, with the same work, as one
+// instance does, and each instance's median is kept.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "frameplan/measure/frame_harness.h"
 
@@ -35,12 +37,37 @@ HarnessOptions options(int instances, int frames) {
   return o;
 }
 
-TEST(FrameHarness, OneInstanceShowsFramesAfterTheWarmUpInOrder) {
+TEST(FrameHarness, EveryPrefixOfTheScheduleSpreadsOverTheWholeSwing) {
+  // The stopping rule may end after any batch: each prefix of n timed frames leaves no gap
+  // in the 240-frame swing wider than twice an even spacing (the worst n up to 120 reaches
+  // 1.98x), and the first 120 frames are all different frames.
+  std::vector<std::int64_t> frames;
+  for (int n = 0; n < 120; ++n) {
+    const std::int64_t f = sampled_frame(n);
+    ASSERT_GE(f, 0) << n;
+    ASSERT_LT(f, 240) << n;
+    frames.push_back(f);
+    if (n < 1) continue;
+    std::vector<std::int64_t> sorted = frames;
+    std::sort(sorted.begin(), sorted.end());
+    std::int64_t widest = sorted.front() + 240 - sorted.back();  // across the wrap
+    for (std::size_t i = 1; i < sorted.size(); ++i) widest = std::max(widest, sorted[i] - sorted[i - 1]);
+    const double even = 240.0 / static_cast<double>(frames.size());
+    EXPECT_LE(static_cast<double>(widest), 2.0 * even) << "after " << frames.size() << " frames";
+  }
+  EXPECT_EQ(std::set<std::int64_t>(frames.begin(), frames.end()).size(), frames.size());
+  // Fifteen frames (the reference sweeps' batch) reach both ends of the swing's range.
+  const auto [lo, hi] = std::minmax_element(frames.begin(), frames.begin() + 15);
+  EXPECT_LT(*lo, 20);
+  EXPECT_GT(*hi, 220);
+}
+
+TEST(FrameHarness, OneInstanceShowsTheScheduledFramesInOrder) {
   const ConfigMeasurement m = measure_configuration(small_scene(), options(1, 6));
   ASSERT_EQ(m.frames.size(), 6u);
   for (std::size_t i = 0; i < m.frames.size(); ++i) {
     EXPECT_EQ(m.frames[i].instance, 0);
-    EXPECT_EQ(m.frames[i].frame_index, static_cast<std::int64_t>(2 + i));
+    EXPECT_EQ(m.frames[i].frame_index, sampled_frame(static_cast<int>(i)));
   }
   ASSERT_EQ(m.instance_medians.size(), 1u);
   EXPECT_DOUBLE_EQ(m.instance_medians[0], m.frame_ms.median);
@@ -56,10 +83,11 @@ TEST(FrameHarness, InstancesInterleaveAndCoverTheSameAnimationAsOne) {
   for (std::size_t i = 0; i < three.frames.size(); ++i) {
     const FrameSample& s = three.frames[i];
     EXPECT_EQ(s.instance, static_cast<int>(i % 3)) << "round-robin, frame " << i;
+    EXPECT_EQ(s.frame_index, sampled_frame(static_cast<int>(i))) << "one schedule, frame " << i;
     EXPECT_TRUE(by_index.emplace(s.frame_index, &s).second) << "frame index twice: " << s.frame_index;
   }
-  // The pooled frames are frames 2..10, as one instance renders them, and each shows the
-  // same work (the renderer is deterministic per frame index).
+  // The pooled frames are the ones one instance renders, and each shows the same work
+  // (the renderer is deterministic per frame index).
   ASSERT_EQ(by_index.size(), one.frames.size());
   for (const FrameSample& s : one.frames) {
     ASSERT_EQ(by_index.count(s.frame_index), 1u) << s.frame_index;

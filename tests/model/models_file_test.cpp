@@ -103,6 +103,30 @@ TEST(Models, FileRoundTrip) {
   }
 }
 
+TEST(Models, RecordTheRowsLlvmpipeThreadsAndPinning) {
+  std::vector<measure::FlatSummary> rows = dataset();
+  for (measure::FlatSummary& r : rows) {
+    r.machine.lp_num_threads = "0";
+    r.machine.core_pinning = "0";
+  }
+  const ModelsFile m = fit_models(rows, "synthetic");
+  EXPECT_EQ(m.lp_num_threads, "0");
+  EXPECT_EQ(m.core_pinning, "0");
+  EXPECT_NE(m.machine.find("LP_NUM_THREADS=0"), std::string::npos) << m.machine;
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("frameplan_models_lp_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  write_models_file(m, path);
+  const ModelsFile back = read_models_file(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.lp_num_threads, "0");
+  EXPECT_EQ(back.core_pinning, "0");
+  // Unset when measured: the machine says nothing about it, and the file keeps "".
+  const ModelsFile unset = fit_models(dataset(), "synthetic");
+  EXPECT_EQ(unset.lp_num_threads, "");
+  EXPECT_EQ(unset.machine.find("LP_NUM_THREADS"), std::string::npos) << unset.machine;
+}
+
 TEST(Models, BadModelsFileNamesThePath) {
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("frameplan_badmodels_" + std::to_string(::getpid()) + ".json"))

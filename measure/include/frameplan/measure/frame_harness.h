@@ -10,11 +10,19 @@
 // is within `target_relative_ci` of it or `max_frames` is reached; a summary still wider
 // than `noisy_relative_ci` is flagged noisy.
 //
+// Which frames: the scene is animated (scene_script.h: the camera swings over 240 frames,
+// dynamic lights circle), and a frame's cost follows the view; the battleship's frames
+// differ by over 10% across the swing. Consecutive frames from the start would make the
+// median depend on how many frames the stopping rule happened to take (15 frames see a
+// sixteenth of the swing, 60 a quarter), so the n-th timed frame shows animation frame
+// sampled_frame(n), a low-discrepancy sequence over the swing period: any prefix samples
+// the whole animation, and the median estimates the median over the whole cycle.
+//
 // With `instances` K > 1 the configuration lives in K fresh instances at once (each its
 // own context, renderer and shadow technique, each warmed up), and every batch is split
-// round-robin among them: instance k renders frames warmup + k, warmup + k + K, ..., so
-// the pooled frames cover the same animation as one instance would, and each instance's
-// frames are spread over the whole measuring window (drift in time falls on all alike).
+// round-robin among them (timed frame n in instance n mod K), so the pooled frames follow
+// the same schedule as one instance's would, and each instance's frames are spread over
+// the whole measuring window (drift in time falls on all alike).
 // The summary is over the pooled frames; each instance's own median is kept, and the
 // configuration is also flagged noisy when those medians spread (max - min) by more than
 // twice `noisy_relative_ci` of the pooled median: the frames' interval cannot see that.
@@ -67,6 +75,10 @@ struct ConfigMeasurement {
   std::string gl_renderer;
   std::string gl_version;
 };
+
+// The animation frame the n-th timed frame (0-based) of a configuration shows: the
+// golden-ratio sequence over render::kCameraSwingPeriodFrames, in [0, 240).
+std::int64_t sampled_frame(int n);
 
 // The shadow technique the spec calls for (nullptr for none). Subsystems this build cannot
 // render yet are refused by name (std::invalid_argument) rather than measured as

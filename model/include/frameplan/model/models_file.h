@@ -84,7 +84,12 @@ struct SubsystemAccuracy {
 
 struct ModelsFile {
   std::string machine_key;
-  std::string machine;  // human description (CPU, cores, renderer)
+  std::string machine;  // human description (CPU, cores, renderer, llvmpipe threads)
+  // The rows' LP_NUM_THREADS ("" when it was unset: llvmpipe's default, one thread per
+  // core) and CPU pinning: how GL ran when they were measured, so that real runs compared
+  // with these models can run the same way (cli/llvmpipe_env.h).
+  std::string lp_num_threads;
+  std::string core_pinning;
   std::string source;   // database path or dataset name
   int source_rows = 0;
   std::string created_at;

@@ -31,6 +31,11 @@
 
 namespace frameplan::render {
 
+// The scripted camera's swing period. Every animated quantity repeats within it or (the
+// dynamic lights, 90-210 frames) has gone round at least once, so frames spread over one
+// period sample the scene's whole animation.
+inline constexpr int kCameraSwingPeriodFrames = 240;
+
 struct CameraState {
   glm::vec3 position{0.0f};
   glm::vec3 target{0.0f, 0.0f, 1.0f};

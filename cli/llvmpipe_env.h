@@ -1,0 +1,24 @@
+// Real runs next to models: render the way the models' rows were measured.
+//
+// llvmpipe's thread count (LP_NUM_THREADS) is part of the machine a model describes: on
+// the reference machine one rasterizing thread makes frames about 30% slower than the
+// default of one per core, and measured frames 4-8x more repeatable (data/perf/README).
+// Mesa reads the variable once, when the process's first GL context is made, so this is
+// called before that.
+#pragma once
+
+#include <iosfwd>
+
+namespace frameplan::model {
+struct ModelsFile;
+}
+
+namespace frameplan::cli {
+
+// LP_NUM_THREADS unset here and recorded in the models: sets it to the models' value and
+// says so on `log`. Set here to a different value, or the models' rows pinned to other
+// CPUs than this process may use: says on `log` that real and model frame times are from
+// different set-ups. Otherwise silent.
+void match_models_llvmpipe_threads(const model::ModelsFile& models, std::ostream& log);
+
+}  // namespace frameplan::cli
