@@ -64,10 +64,26 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
   double gpu = 0, cpu = 0, var_gpu = 0, var_cpu = 0;
   // Increments were fitted over the base frame's prediction (models_file.h): their
   // residual scatter is relative to the whole frame, so they see the base as offset.
-  double base_ms = 0;
+  // A variant whose passes do some of the base's work instead (replaces_base) takes that
+  // work out of the frame's base part; each increment's offset is the base it was fitted
+  // over.
+  const VariantModel* base_model = nullptr;
   if (auto b = models.variants.find("frame.base");
       b != models.variants.end() && b->second.fit.usable()) {
-    base_ms = predict(b->second.fit, part_observation(x, "frame.base", illumination_low)).frame_ms;
+    base_model = &b->second;
+  }
+  const Observation base_x = part_observation(x, "frame.base", illumination_low);
+  auto base_without = [&](std::span<const std::string> terms) {
+    return base_model == nullptr ? 0.0
+                                 : predict(without_terms(base_model->fit, terms), base_x).frame_ms;
+  };
+  std::vector<std::string> replaced;
+  for (const std::string& v : variants) {
+    auto it = models.variants.find(v);
+    if (it == models.variants.end() || !it->second.fit.usable()) continue;
+    for (const std::string& t : it->second.replaces_base) {
+      if (std::find(replaced.begin(), replaced.end(), t) == replaced.end()) replaced.push_back(t);
+    }
   }
   for (const std::string& v : variants) {
     PartPrediction part;
@@ -81,8 +97,9 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
     }
     part.modelled = true;
     Observation part_x = part_observation(x, v, illumination_low);
-    if (it->second.on_base) part_x.offset_ms = base_ms;
-    Prediction p = predict(it->second.fit, part_x);
+    if (it->second.on_base) part_x.offset_ms = base_without(it->second.replaces_base);
+    Prediction p = predict(v == "frame.base" ? without_terms(it->second.fit, replaced) : it->second.fit,
+                           part_x);
     const double speed = part.cpu_side ? scaling.cpu_speed : scaling.gpu_speed;
     p.frame_ms /= speed;
     p.low_ms /= speed;

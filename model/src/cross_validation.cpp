@@ -109,7 +109,8 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
 
 CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observation> rows,
                                 const ModelForm& base_form, std::span<const Observation> base_rows,
-                                const FitOptions& options, double base_interval_scale) {
+                                const FitOptions& options, double base_interval_scale,
+                                std::span<const std::string> replaces_base) {
   CvResult out;
   std::set<std::string> groups;
   for (const Observation& r : rows) groups.insert(r.group);
@@ -120,8 +121,9 @@ CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observati
     for (const Observation& r : base_rows) {
       if (r.group != g) base_train.push_back(r);
     }
-    const FitResult base = fit(base_form, base_train, options);
-    if (!base.usable()) continue;
+    const FitResult whole_base = fit(base_form, base_train, options);
+    if (!whole_base.usable()) continue;
+    const FitResult base = without_terms(whole_base, replaces_base);
     train.clear();
     for (const Observation& r : rows) {
       if (r.group == g) continue;

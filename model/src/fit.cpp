@@ -275,6 +275,29 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows, const Fi
   return result;
 }
 
+FitResult without_terms(const FitResult& model, std::span<const std::string> names) {
+  if (names.empty()) return model;
+  const std::size_t p = model.terms.size();
+  std::vector<std::size_t> kept;
+  for (std::size_t k = 0; k < p; ++k) {
+    if (std::find(names.begin(), names.end(), model.terms[k].name) == names.end()) kept.push_back(k);
+  }
+  if (kept.size() == p) return model;
+  FitResult out = model;
+  out.terms.clear();
+  out.theta.clear();
+  out.covariance.assign(kept.size() * kept.size(), 0.0);
+  for (std::size_t u = 0; u < kept.size(); ++u) {
+    out.terms.push_back(model.terms[kept[u]]);
+    out.theta.push_back(model.theta[kept[u]]);
+    for (std::size_t v = 0; v < kept.size(); ++v) {
+      out.covariance[u * kept.size() + v] =
+          model.covariance.size() == p * p ? model.covariance[kept[u] * p + kept[v]] : 0.0;
+    }
+  }
+  return out;
+}
+
 Prediction predict(const FitResult& model, const Observation& x, double level) {
   Prediction out;
   out.level = level;

@@ -385,20 +385,36 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     std::vector<Observation> obs = observations(list, false);
     const std::vector<Observation> by_mesh = observations(list, true);
     const std::vector<ModelForm> candidates = candidate_forms(variant);
+    // Each form as an increment over the whole base and, when both have per-light
+    // per-pixel shading, as the variant's light passes instead of the base's
+    // (VariantModel::replaces_base): held-out frames decide.
+    const std::vector<std::string> light_shading = {"lights*pixels"};
+    auto has_term = [](const ModelForm& f, const std::string& name) {
+      return std::any_of(f.terms.begin(), f.terms.end(),
+                         [&](const BasisTerm& t) { return t.name == name; });
+    };
     int best = -1;
+    std::vector<std::string> replaces;
     double best_variant_score = 0;
     CvResult best_lights, best_meshes;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
-      CvResult a =
-          cross_validate_on_base(candidates[k], obs, base_form, base_lights, options, base_scale);
-      CvResult b = cross_validate_on_base(candidates[k], by_mesh, base_form, base_meshes, options,
-                                          base_scale);
-      const double score = distance_to_target(a, b);
-      if (best < 0 || score < best_variant_score - 1e-12) {
-        best = static_cast<int>(k);
-        best_variant_score = score;
-        best_lights = std::move(a);
-        best_meshes = std::move(b);
+      std::vector<std::vector<std::string>> ways = {{}};
+      if (has_term(candidates[k], light_shading[0]) && has_term(base_form, light_shading[0])) {
+        ways.push_back(light_shading);
+      }
+      for (const std::vector<std::string>& way : ways) {
+        CvResult a = cross_validate_on_base(candidates[k], obs, base_form, base_lights, options,
+                                            base_scale, way);
+        CvResult b = cross_validate_on_base(candidates[k], by_mesh, base_form, base_meshes,
+                                            options, base_scale, way);
+        const double score = distance_to_target(a, b);
+        if (best < 0 || score < best_variant_score - 1e-12) {
+          best = static_cast<int>(k);
+          replaces = way;
+          best_variant_score = score;
+          best_lights = std::move(a);
+          best_meshes = std::move(b);
+        }
       }
     }
     const ModelForm& form = candidates[static_cast<std::size_t>(best)];
@@ -410,16 +426,19 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       auto rerun = [&](const std::string& g) {
         std::vector<double> sc =
             cross_validate_on_base(form, without(obs, *labels, g), base_form,
-                                   without(base_lights, base_labels, g), options, base_scale)
+                                   without(base_lights, base_labels, g), options, base_scale,
+                                   replaces)
                 .scores;
         append(sc, cross_validate_on_base(form, without(by_mesh, *labels, g), base_form,
-                                          without(base_meshes, base_labels, g), options, base_scale)
+                                          without(base_meshes, base_labels, g), options,
+                                          base_scale, replaces)
                        .scores);
         return sc;
       };
       calibrate_nested(labels == &labels_l ? best_lights : best_meshes, *labels, rerun);
     }
-    for (Observation& o : obs) o.offset_ms = predict(base_fit, o).frame_ms;
+    const FitResult offset_base = without_terms(base_fit, replaces);
+    for (Observation& o : obs) o.offset_ms = predict(offset_base, o).frame_ms;
     VariantModel m;
     m.variant = variant;
     m.form = form.name;
@@ -430,6 +449,7 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     m.cv_meshes = std::move(best_meshes);
     m.candidates = static_cast<int>(candidates.size());
     m.on_base = true;
+    m.replaces_base = replaces;
     m.noise = noise_floor(list, false);
     m.worst = worst_rows(list, m.cv_lights, "by lights");
     for (auto& w : worst_rows(list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
@@ -516,6 +536,7 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
         {"cv_meshes", cv_json(m.cv_meshes)},
         {"heldout_errors_of", m.on_base ? "composed frame (frame.base + increment)" : "frame"},
         {"on_base", m.on_base},
+        {"replaces_base", m.replaces_base},
         {"noise_floor", noise_json(m.noise)},
         {"worst_heldout", m.worst},
     };
@@ -626,6 +647,8 @@ ModelsFile read_models_file(const std::string& path) {
       if (v.contains("cv_lights")) vm.cv_lights = cv_from(v["cv_lights"]);
       if (v.contains("cv_meshes")) vm.cv_meshes = cv_from(v["cv_meshes"]);
       vm.on_base = v.value("on_base", false);
+      where = "variants." + name + ".replaces_base";
+      vm.replaces_base = v.value("replaces_base", std::vector<std::string>{});
       if (v.contains("noise_floor")) vm.noise = noise_from(v["noise_floor"]);
       vm.worst = v.value("worst_heldout", std::vector<std::string>{});
       m.variants[name] = std::move(vm);

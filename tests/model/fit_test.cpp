@@ -327,6 +327,53 @@ TEST(CrossValidation, OnBaseJudgesTheComposedFrame) {
   EXPECT_GT(bad.median_abs_rel_error, 0.05);
 }
 
+TEST(FitOffset, WithoutTermsTakesOutTheTermAndItsCovariance) {
+  std::vector<Observation> rows;
+  for (int l : {1, 2, 4, 8}) {
+    for (double px : {1e4, 4e4, 9e4}) rows.push_back(obs(l, px, 0.3 + 2e-6 * px + 1e-6 * l * px));
+  }
+  const FitResult all = fit(form_of({"1", "pixels", "lights*pixels"}), rows);
+  ASSERT_EQ(all.terms.size(), 3u);
+  const std::vector<std::string> names = {"lights*pixels", "not a term"};
+  const FitResult rest = without_terms(all, names);
+  ASSERT_EQ(rest.terms.size(), 2u);
+  EXPECT_EQ(rest.terms[0].name, "1");
+  EXPECT_EQ(rest.terms[1].name, "pixels");
+  EXPECT_EQ(rest.theta[1], all.theta[1]);
+  ASSERT_EQ(rest.covariance.size(), 4u);
+  EXPECT_EQ(rest.covariance[0 * 2 + 1], all.covariance[0 * 3 + 1]);
+  EXPECT_EQ(rest.covariance[1 * 2 + 1], all.covariance[1 * 3 + 1]);
+  // The rest of the work: the frame without its per-light shading.
+  const Observation x = obs(4, 4e4, 0);
+  EXPECT_NEAR(predict(rest, x).frame_ms, 0.3 + 2e-6 * 4e4, 1e-6);
+  EXPECT_EQ(without_terms(all, {}).terms.size(), 3u);
+}
+
+// A variant that shades the lights more cheaply than the base (its own light passes
+// instead of the base's) is below the base frame: an increment over the whole base cannot
+// follow it, one over the base without its per-light shading can.
+TEST(CrossValidation, OnBaseWithReplacedTermsFollowsACheaperLightPass) {
+  std::vector<Observation> base, variant;
+  for (int l : {1, 2, 4, 8, 16}) {
+    for (double px : {57600.0, 230400.0}) {
+      Observation b = obs(l, px, 0.5 + 1e-6 * px + 4e-6 * l * px);
+      b.group = "lights=" + std::to_string(l);
+      base.push_back(b);
+      Observation v = b;
+      v.frame_ms = 0.5 + 1e-6 * px + 1.5e-6 * l * px + 0.1;
+      variant.push_back(v);
+    }
+  }
+  const ModelForm base_form = form_of({"1", "pixels", "lights*pixels"});
+  const ModelForm form = form_of({"1", "lights*pixels"});
+  const std::vector<std::string> replaced = {"lights*pixels"};
+  const CvResult cheaper = cross_validate_on_base(form, variant, base_form, base, {}, 1, replaced);
+  EXPECT_EQ(cheaper.folds, 5);
+  EXPECT_LT(cheaper.p95_abs_rel_error, 1e-4);
+  const CvResult over_whole = cross_validate_on_base(form, variant, base_form, base);
+  EXPECT_GT(over_whole.median_abs_rel_error, 0.3);
+}
+
 TEST(StudentT, KnownQuantiles) {
   // Two-sided 95%: t(1) = 12.7062, t(10) = 2.2281; 90%: t(5) = 2.0150; large dof -> 1.96.
   EXPECT_NEAR(student_t_quantile(0.95, 1), 12.7062, 1e-4);

@@ -127,6 +127,50 @@ TEST(Models, RecordTheRowsLlvmpipeThreadsAndPinning) {
   EXPECT_EQ(unset.machine.find("LP_NUM_THREADS"), std::string::npos) << unset.machine;
 }
 
+// A grouping drawing the lights with cheaper light passes of its own (illumination low's
+// Lambert-only passes on the reference machine): the fit finds that it replaces the base's
+// per-light shading, and a frame with it, alone or beside a shadow algorithm, composes
+// from the base without that work.
+TEST(Models, AVariantWithCheaperLightPassesReplacesTheBasesLightShading) {
+  auto rows = dataset();
+  auto cheap_ms = [](int lights, double pixels, double polygons) {
+    // The base's per-light shading at 0.3e-8 ms per lit pixel instead of 2e-8: 6 lights
+    // at 640x360 cost 3% less than the base frame.
+    return 0.5 + 1e-6 * pixels + 0.3e-8 * lights * pixels + 1e-6 * lights * polygons;
+  };
+  for (int lights : {1, 2, 4, 8, 12, 16}) {
+    for (double pixels : {320.0 * 180, 640.0 * 360}) {
+      rows.push_back(row("illumination.high", lights, pixels, 1628, cheap_ms(lights, pixels, 1628)));
+    }
+  }
+  const ModelsFile m = fit_models(rows, "synthetic");
+  const VariantModel& v = m.variants.at("illumination.high");
+  EXPECT_EQ(v.replaces_base, std::vector<std::string>{"lights*pixels"});
+  EXPECT_TRUE(m.variants.at("shadows.shadow_map").replaces_base.empty());
+  EXPECT_LT(v.cv_lights.p95_abs_rel_error, 0.01);
+  scene::SceneSpec spec;
+  spec.width = 640;
+  spec.height = 360;
+  spec.mesh = "car";
+  spec.dynamic_lights = 6;
+  spec.effects[scene::Subsystem::kIllumination] = {false, "high"};
+  const double alone = cheap_ms(6, 640 * 360, 1628);
+  ASSERT_LT(alone, 0.975 * base_ms(6, 640 * 360, 1628));
+  EXPECT_NEAR(predict_frame(m, spec).frame_ms, alone, 0.01 * alone);
+  spec.effects[scene::Subsystem::kShadows] = {false, "shadow_map"};
+  const double with_shadows = alone + shadow_map_ms(6, 1628);
+  EXPECT_NEAR(predict_frame(m, spec).frame_ms, with_shadows, 0.01 * with_shadows);
+  // The file keeps it.
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("frameplan_models_rep_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  write_models_file(m, path);
+  const ModelsFile back = read_models_file(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.variants.at("illumination.high").replaces_base, v.replaces_base);
+  EXPECT_NEAR(predict_frame(back, spec).frame_ms, with_shadows, 0.01 * with_shadows);
+}
+
 TEST(Models, BadModelsFileNamesThePath) {
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("frameplan_badmodels_" + std::to_string(::getpid()) + ".json"))

@@ -1,5 +1,5 @@
-// The committed reference dataset (data/perf/4abc298f86b6d577/reference.csv) and the
-// models file fitted from it (data/models/4abc298f86b6d577.json): the file is the fit of
+// The committed reference dataset (data/perf/84017e46351272e3/reference.csv) and the
+// models file fitted from it (data/models/84017e46351272e3.json): the file is the fit of
 // the data, frames on this machine are the sum of their parts, and the held-out errors
 // and noise floor the file reports are the ones the data give.
 #include <gtest/gtest.h>
@@ -19,8 +19,8 @@ namespace frameplan::model {
 namespace {
 
 const std::string kData = std::string(FRAMEPLAN_SOURCE_DIR) + "/data";
-const std::string kCsv = kData + "/perf/4abc298f86b6d577/reference.csv";
-const std::string kModels = kData + "/models/4abc298f86b6d577.json";
+const std::string kCsv = kData + "/perf/84017e46351272e3/reference.csv";
+const std::string kModels = kData + "/models/84017e46351272e3.json";
 
 const std::vector<measure::FlatSummary>& reference_rows() {
   static const std::vector<measure::FlatSummary> rows = [] {
@@ -41,8 +41,15 @@ const std::vector<measure::FlatSummary>& reference_rows() {
 
 double median_of(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
+// The fit of the committed rows, once (about 7 s): it keeps every held-out error, which
+// the file keeps only summarised.
+const ModelsFile& refitted() {
+  static const ModelsFile m = fit_models(reference_rows(), "reference.csv");
+  return m;
+}
+
 TEST(ReferenceDataset, CommittedModelsFileIsTheFitOfTheCommittedDataset) {
-  const ModelsFile fitted = fit_models(reference_rows(), "reference.csv");
+  const ModelsFile& fitted = refitted();
   const ModelsFile committed = read_models_file(kModels);
   EXPECT_EQ(committed.machine_key, fitted.machine_key);
   ASSERT_EQ(committed.variants.size(), fitted.variants.size());
@@ -192,12 +199,18 @@ TEST(ReferenceDataset, HeldOutIntervalsAreCalibrated) {
 
 // Illumination low shades at most 8 lights (work_features.h): its held-out frames at 12
 // to 65 lights are predicted from the base at the shaded count, not the base at every
-// light plus a non-negative increment (which missed by several hundred percent).
+// light plus a non-negative increment (which missed by several hundred percent). Its
+// Lambert-only light passes cost less per lit pixel than the base's (3.7 ms against the
+// base's 5.1 ms at 8 lights, 320x180): its increment is over the base without the base's
+// per-light shading (VariantModel::replaces_base); over the whole base it missed every
+// held-out frame by 44-46%.
 TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
   const ModelsFile m = read_models_file(kModels);
   const VariantModel& low = m.variants.at("illumination.low");
   EXPECT_TRUE(low.on_base);
-  EXPECT_LT(low.cv_lights.p95_abs_rel_error, 0.5);
+  EXPECT_EQ(low.replaces_base, std::vector<std::string>{"lights*pixels"});
+  EXPECT_LT(low.cv_lights.median_abs_rel_error, 0.05);
+  EXPECT_LT(low.cv_lights.p95_abs_rel_error, 0.15);
   scene::SceneSpec spec;
   spec.width = 320;
   spec.height = 180;
@@ -210,6 +223,30 @@ TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
   // Only the ranking of the extra lights may add to the frame: within 20% of 8 lights'.
   EXPECT_LE(at65, 1.2 * at8);
   EXPECT_GE(at65, at8);
+}
+
+// Where the reference dataset meets issue 8's accuracy targets (held out, median <= 5%,
+// p95 <= 15%; composed full frames <= 8% median), pinned so a change to the models that
+// loses them shows. The shadow algorithms (p95 16-17%), physics and particles do not
+// meet them yet: data/perf/84017e46351272e3/README.md.
+TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
+  const ModelsFile& m = refitted();
+  for (const char* name : {"frame", "shading", "illumination", "reflection", "post"}) {
+    const SubsystemAccuracy& a = m.subsystems.at(name);
+    EXPECT_LE(a.lights.median_abs_rel_error, 0.05) << name;
+    EXPECT_LE(a.lights.p95_abs_rel_error, 0.15) << name;
+    if (a.meshes.predictions > 0) {
+      EXPECT_LE(a.meshes.median_abs_rel_error, 0.05) << name;
+      EXPECT_LE(a.meshes.p95_abs_rel_error, 0.15) << name;
+    }
+  }
+  std::vector<double> composed;
+  for (const auto& [name, v] : m.variants) {
+    if (!v.on_base) continue;
+    for (double e : v.cv_lights.abs_rel_errors) composed.push_back(e);
+  }
+  ASSERT_EQ(composed.size(), 430u);
+  EXPECT_LE(median_of(composed), 0.08);
 }
 
 }  // namespace

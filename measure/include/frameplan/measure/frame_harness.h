@@ -11,8 +11,8 @@
 // than `noisy_relative_ci` is flagged noisy.
 //
 // Which frames: the scene is animated (scene_script.h: the camera swings over 240 frames,
-// dynamic lights circle), and a frame's cost follows the view; the battleship's frames
-// differ by over 10% across the swing. Consecutive frames from the start would make the
+// dynamic lights circle), and a frame's cost follows the view: the battleship's frames
+// (640x360, 2 lights) differ by 5-7% across the swing. Consecutive frames from the start would make the
 // median depend on how many frames the stopping rule happened to take (15 frames see a
 // sixteenth of the swing, 60 a quarter), so the n-th timed frame shows animation frame
 // sampled_frame(n), a low-discrepancy sequence over the swing period: any prefix samples

@@ -80,10 +80,13 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
 // held-out row's frame_ms as base + increment, the interval's halves combined in
 // quadrature as predict_frame does. Groups are matched by name across the two row sets.
 // The base's half-width is taken at `base_interval_scale` (its calibrated scale) for the
-// scores; the raw coverage uses both covariance intervals as they are.
+// scores; the raw coverage uses both covariance intervals as they are. `replaces_base`:
+// base terms whose work the variant does instead (models_file.h): the base's cost without
+// them is the offset and the base part.
 CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observation> rows,
                                 const ModelForm& base_form, std::span<const Observation> base_rows,
-                                const FitOptions& options = {}, double base_interval_scale = 1);
+                                const FitOptions& options = {}, double base_interval_scale = 1,
+                                std::span<const std::string> replaces_base = {});
 
 struct FormChoice {
   int index = -1;                 // into the candidates; -1 when none could be fitted

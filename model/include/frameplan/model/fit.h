@@ -79,6 +79,10 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows,
 // the fit; the cost alone is returned.
 Prediction predict(const FitResult& model, const Observation& x, double level = 0.90);
 
+// The model with the named terms (and their rows and columns of the covariance) taken
+// out: the cost of the rest of its work. Names it does not hold are ignored.
+FitResult without_terms(const FitResult& model, std::span<const std::string> names);
+
 // The two-sided Student-t quantile: P(|T| <= t) = level for `dof` degrees of freedom.
 double student_t_quantile(double level, int dof);
 

@@ -71,6 +71,12 @@ struct VariantModel {
   // true: the model is an increment over frame.base and cv_* are errors of the composed
   // frame (base + increment); false: a whole-frame model (frame.base itself).
   bool on_base = false;
+  // Base terms whose work this variant's own passes do instead (on_base only): its
+  // increment is over the base without them, and a frame with it has its base part
+  // without them. The groupings draw the lights with programs of their own: illumination
+  // low's Lambert-only light passes cost less per lit pixel than the base's, which no
+  // non-negative increment over the whole base can say. Chosen by cross-validation.
+  std::vector<std::string> replaces_base;
   NoiseFloor noise;
   std::vector<std::string> worst;  // the worst held-out rows, described, worst first
 };

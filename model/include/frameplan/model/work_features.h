@@ -29,7 +29,7 @@
 // - Per-mesh work: the mesh's expected shadow-volume triangles per light and its triangles
 //   past culling per pass (scene/mesh_properties.h), each times the objects. (Its vertex,
 //   edge and expected silhouette-edge counts were tried as features too and lowered no
-//   held-out error on the reference dataset: data/perf/4abc298f86b6d577/README.md.) A spec's mesh gives them (the built-in table or the OBJ file); a
+//   held-out error on the reference dataset: data/perf/84017e46351272e3/README.md.) A spec's mesh gives them (the built-in table or the OBJ file); a
 //   measured row's mesh is the built-in its spec names or whose face count it has.
 #pragma once
 
