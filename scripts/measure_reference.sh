@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 fp="${1:-build/release}/cli/frameplan"
 db="$(mktemp -d)/reference.sqlite"
-for sweep in reference groupings physics particles; do
+for sweep in reference objects groupings physics particles; do
   # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
   # thread per core) makes the same configuration differ by 8% at the median between runs
   # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).

@@ -6,7 +6,7 @@
 # set-up measured 4 times, the set-ups alternating; prints, per set-up, how the same
 # configuration differs between runs (every pair of runs) and between its twins (static
 # and dynamic lights, the same work for the base frame, seconds apart in one run).
-# About 3 minutes; run it on a quiet machine.
+# About a minute and a half; run it on a quiet machine.
 #   scripts/measure_repeatability.sh [build-dir]     (default build/release)
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -9,7 +9,8 @@ namespace {
 constexpr const char* kFeatureNames[kFeatureCount] = {
     "lights", "static_lights", "dynamic_lights", "polygons", "objects", "particles",
     "pixels", "scene_lights",  "silhouette",     "serial",   "parallel",
-    "volume_triangles", "raster_triangles"};
+    "volume_triangles", "raster_triangles", "visible_triangles",
+    "object_pixels"};
 
 std::string feature_list() {
   std::string s;

@@ -13,7 +13,7 @@ namespace {
 Observation observation_of_spec(const scene::SceneSpec& spec) {
   const scene::Features f = scene::features(spec);
   return scene_observation(f.static_lights, f.dynamic_lights, f.polygons, f.objects, f.particles,
-                           f.pixels, f.mesh);
+                           f.pixels, f.mesh, f.visible_objects, f.object_pixels);
 }
 
 // Highest first, among the subsystem's variants that have a model.

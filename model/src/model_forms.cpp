@@ -29,6 +29,17 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              {"1", "raster_triangles", "pixels", "lights*raster_triangles", "lights*pixels"},
              "as passes, the geometry counted past culling: back faces of a closed mesh are "
              "culled (half its faces), an open mesh is drawn two-sided (every face)"),
+        form("drawn passes, in view",
+             {"1", "raster_triangles", "visible_triangles", "pixels", "lights*raster_triangles",
+              "lights*visible_triangles", "lights*pixels"},
+             "as drawn passes, each pass's triangles split: every object's vertices are shaded, "
+             "only the objects in the camera's view reach the rasterizer (the rest are clipped)"),
+        form("drawn passes, in view, covered",
+             {"1", "raster_triangles", "visible_triangles", "pixels", "object_pixels",
+              "lights*raster_triangles", "lights*visible_triangles", "lights*pixels",
+              "lights*object_pixels"},
+             "as drawn passes, in view, with the objects' own fragments rasterized and "
+             "depth-tested in every pass on top of the screen's"),
     };
   }
   if (variant == "shadows.shadow_map") {

@@ -13,6 +13,8 @@
 
 #include "frameplan/model/model_forms.h"
 #include "frameplan/model/work_features.h"
+#include "frameplan/scene/features.h"
+#include "frameplan/scene/scene_json.h"
 
 namespace frameplan::model {
 namespace {
@@ -91,16 +93,26 @@ Observation observation_of(const measure::ConfigurationRow& c) {
   // One variant per measured configuration: the frame has illumination low only when
   // that is the variant measured.
   // The row's mesh: the name its spec gives (features_json), else found by face count.
+  // The objects in view: from the layout of its spec (scene::visible_objects), else all.
   std::string mesh;
+  double visible = -1, covered = 0;
   const Json features = Json::parse(c.features_json, nullptr, false);
-  if (features.is_object() && features.contains("spec") && features["spec"].is_object() &&
-      features["spec"].contains("mesh") && features["spec"]["mesh"].is_string()) {
-    mesh = features["spec"]["mesh"].get<std::string>();
+  if (features.is_object() && features.contains("spec") && features["spec"].is_object()) {
+    const Json& spec = features["spec"];
+    if (spec.contains("mesh") && spec["mesh"].is_string()) mesh = spec["mesh"].get<std::string>();
+    try {
+      const scene::SceneSpec parsed = scene::parse_scene(spec.dump(), "row");
+      visible = scene::visible_objects(parsed);
+      covered = scene::object_pixels(parsed);
+    } catch (const std::exception&) {
+      visible = -1;  // a spec this build cannot read: every object counts, none covers
+      covered = 0;
+    }
   }
   const std::int64_t faces = c.objects > 0 ? c.polygons / c.objects : c.polygons;
   return part_observation(
       scene_observation(c.lights - c.dynamic_lights, c.dynamic_lights, c.polygons, c.objects,
-                        c.particles, c.pixels, mesh_for_row(mesh, faces)),
+                        c.particles, c.pixels, mesh_for_row(mesh, faces), visible, covered),
       c.variant, c.variant == "illumination.low");
 }
 

@@ -49,7 +49,8 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
 
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels,
-                              const scene::MeshProperties& mesh) {
+                              const scene::MeshProperties& mesh, double visible_objects,
+                              double object_pixels) {
   Observation o;
   o[Feature::kStaticLights] = static_lights;
   o[Feature::kDynamicLights] = dynamic_lights;
@@ -65,6 +66,9 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kParallel] = 0;
   o[Feature::kVolumeTriangles] = mesh.volume_triangles * objects;
   o[Feature::kRasterTriangles] = mesh.raster_triangles * objects;
+  o[Feature::kVisibleTriangles] =
+      mesh.raster_triangles * (visible_objects < 0 ? objects : std::min<double>(visible_objects, objects));
+  o[Feature::kObjectPixels] = std::max(object_pixels, 0.0);
   return o;
 }
 

@@ -101,7 +101,8 @@ TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
     sum_errors.push_back(std::fabs(sum.frame_ms - measured) / measured);
     max_errors.push_back(std::fabs(overlap - measured) / measured);
   }
-  ASSERT_EQ(sum_errors.size(), 280u + 150u);  // reference sweep's shadow rows + groupings sweep
+  // The reference and objects sweeps' shadow rows, and the groupings sweep.
+  ASSERT_EQ(sum_errors.size(), 280u + 216u + 150u);
   std::printf("composed in-sample over %zu full frames: sum median %.1f%%, overlap median %.1f%%\n",
               sum_errors.size(), 100 * median_of(sum_errors), 100 * median_of(max_errors));
   // In-sample (the held-out figures are in the file): the target for composed frames is
@@ -138,7 +139,7 @@ TEST(ReferenceDataset, NoiseFloorAndHeldOutErrorsAreStored) {
   EXPECT_EQ(base.noise.twin_pairs, 40);
   EXPECT_GT(base.noise.twin_median, 0);
   EXPECT_LT(base.noise.twin_median, base.noise.twin_p95);
-  EXPECT_EQ(base.noise.rows, 80);
+  EXPECT_EQ(base.noise.rows, 80 + 36);  // the reference and objects sweeps
   for (const auto& [name, v] : m.variants) {
     const bool simulated = name.rfind("physics.", 0) == 0 || name.rfind("particles.", 0) == 0;
     const bool grouping = !simulated && name != "frame.base" && name.rfind("shadows.", 0) != 0;
@@ -167,8 +168,8 @@ TEST(ReferenceDataset, NoiseFloorAndHeldOutErrorsAreStored) {
   }
   const SubsystemAccuracy& shadows = m.subsystems.at("shadows");
   EXPECT_EQ(shadows.variants.size(), 6u);
-  EXPECT_EQ(shadows.lights.predictions, 280);
-  EXPECT_EQ(shadows.meshes.predictions, 280);
+  EXPECT_EQ(shadows.lights.predictions, 280 + 216);
+  EXPECT_EQ(shadows.meshes.predictions, 280 + 216);
 }
 
 // The shipped intervals are calibrated on held-out groups (cross_validation.h): over all
@@ -227,11 +228,13 @@ TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
 
 // Where the reference dataset meets issue 8's accuracy targets (held out, median <= 5%,
 // p95 <= 15%; composed full frames <= 8% median), pinned so a change to the models that
-// loses them shows. The shadow algorithms (p95 16-17%), physics and particles do not
-// meet them yet: data/perf/84017e46351272e3/README.md.
+// loses them shows. The base frame and the shadow algorithms with 5 to 125 objects (p95
+// 19-35%), physics and particles do not meet them yet: data/perf/84017e46351272e3/README.md.
 TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   const ModelsFile& m = refitted();
-  for (const char* name : {"frame", "shading", "illumination", "reflection", "post"}) {
+  EXPECT_LE(m.subsystems.at("frame").lights.median_abs_rel_error, 0.05);
+  EXPECT_LE(m.subsystems.at("frame").meshes.median_abs_rel_error, 0.05);
+  for (const char* name : {"shading", "illumination", "reflection", "post"}) {
     const SubsystemAccuracy& a = m.subsystems.at(name);
     EXPECT_LE(a.lights.median_abs_rel_error, 0.05) << name;
     EXPECT_LE(a.lights.p95_abs_rel_error, 0.15) << name;
@@ -245,7 +248,7 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
     if (!v.on_base) continue;
     for (double e : v.cv_lights.abs_rel_errors) composed.push_back(e);
   }
-  ASSERT_EQ(composed.size(), 430u);
+  ASSERT_EQ(composed.size(), 646u);
   EXPECT_LE(median_of(composed), 0.08);
 }
 

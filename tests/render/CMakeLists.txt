@@ -16,7 +16,8 @@ add_executable(frameplan_render_tests
   shadows_accuracy_test.cpp
   shadows_hard_cases_test.cpp
   shadows_kernels_test.cpp
-  shadows_render_test.cpp)
+  shadows_render_test.cpp
+  visible_objects_test.cpp)
 target_link_libraries(frameplan_render_tests PRIVATE
   frameplan_render GTest::gtest_main nlohmann_json::nlohmann_json frameplan_options)
 # White-box: the test shadow technique in renderer_test.cpp draws with the GL table.

@@ -1,7 +1,11 @@
 #include "frameplan/scene/features.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "frameplan/scene/scene_json.h"
 
@@ -48,6 +52,50 @@ std::map<std::string, double> Features::facts() const {
   };
 }
 
+double visible_objects(const SceneSpec& spec) {
+  const int n = spec.objects;
+  if (n <= 0) return 0;
+  if (spec.camera.has_value()) return n;
+  const double room = spec.room_size;
+  const double r = 0.04 * room;
+  const double distance = std::max(spec.caster_distance, 1.2 * r);
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const double spacing = std::min(2.6 * r, 0.8 * room / std::max(side, 1));
+  std::vector<std::pair<double, double>> cells;
+  cells.reserve(static_cast<std::size_t>(side) * side);
+  const double middle = 0.5 * (side - 1);
+  for (int j = 0; j < side; ++j) {
+    for (int i = 0; i < side; ++i) cells.emplace_back(i - middle, j - middle);
+  }
+  std::stable_sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
+    return a.first * a.first + a.second * a.second < b.first * b.first + b.second * b.second;
+  });
+  constexpr double kHalfFovRadians = 30.0 * 3.14159265358979323846 / 180.0;
+  const double half_height = distance * std::tan(kHalfFovRadians);
+  const double half_width = half_height * spec.width / std::max(spec.height, 1);
+  auto inside = [&](double offset, double half) {
+    return std::clamp((half + r - std::fabs(offset)) / (2 * r), 0.0, 1.0);
+  };
+  double visible = 0;
+  for (int k = 0; k < n; ++k) {
+    const double x = (cells[static_cast<std::size_t>(k)].first - cells[0].first) * spacing;
+    const double y = (cells[static_cast<std::size_t>(k)].second - cells[0].second) * spacing;
+    visible += inside(x, half_width) * inside(y, half_height);
+  }
+  return visible;
+}
+
+double object_pixels(const SceneSpec& spec) {
+  if (spec.objects <= 0 || spec.width <= 0 || spec.height <= 0) return 0;
+  const double r = 0.04 * spec.room_size;
+  const double distance = std::max(spec.caster_distance, 1.2 * r);
+  constexpr double kTanHalfFov = 0.57735026918962576;  // tan 30 degrees
+  const double aspect = static_cast<double>(spec.width) / spec.height;
+  const double radius_share = std::min(1.0, r / (distance * kTanHalfFov));  // of half the height
+  const double share = 3.14159265358979323846 * radius_share * radius_share / (4 * aspect);
+  return visible_objects(spec) * share * static_cast<double>(spec.width) * spec.height;
+}
+
 Features features(const SceneSpec& spec) {
   Features f;
   f.static_lights = spec.static_lights;
@@ -61,6 +109,8 @@ Features features(const SceneSpec& spec) {
     f.mesh = obj_mesh_properties(spec.mesh);
   }
   f.objects = spec.objects;
+  f.visible_objects = visible_objects(spec);
+  f.object_pixels = object_pixels(spec);
   f.polygons = f.polygons_per_object * spec.objects;
   f.particles = spec.particles;
   f.pixels = static_cast<std::int64_t>(spec.width) * spec.height;

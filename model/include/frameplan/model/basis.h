@@ -32,8 +32,12 @@ enum class Feature : std::uint8_t {
   // Per-mesh work, the mesh's properties (scene/mesh_properties.h) times the objects:
   kVolumeTriangles,  // expected shadow-volume triangles per light: side quads and caps
   kRasterTriangles,  // triangles past culling per geometry pass (open meshes: every face)
+  // Those of the objects in the camera's view (scene::visible_objects): the ones that
+  // reach the rasterizer; the rest are clipped away after their vertices are shaded.
+  kVisibleTriangles,
+  kObjectPixels,  // the pixels the objects in view cover (scene::object_pixels)
 };
-inline constexpr int kFeatureCount = 13;
+inline constexpr int kFeatureCount = 15;
 
 const char* feature_name(Feature f);
 

@@ -29,6 +29,8 @@ struct Features {
   std::int64_t polygons_per_object = 0;  // triangles of the chosen mesh
   MeshProperties mesh;                   // of one object (mesh_properties.h)
   int objects = 0;
+  double visible_objects = 0;  // of them, in the camera's view (visible_objects())
+  double object_pixels = 0;    // the pixels they cover (object_pixels())
   std::int64_t polygons = 0;  // polygons_per_object x objects
   int particles = 0;
   std::int64_t pixels = 0;
@@ -42,6 +44,21 @@ struct Features {
   // base's output for the particle subsystem already has that name), polygons, pixels.
   std::map<std::string, double> facts() const;
 };
+
+// Objects in the scripted camera's view at the middle of its swing, from the layout of
+// render/scene_script.h: copies on a grid in the plane facing the camera around object 0,
+// nearest the centre first, spacing min(2.6 r, 0.8 room / side) with r = 4% of the room
+// edge, seen through a 60-degree vertical field of view from caster_distance (at least
+// 1.2 r). An object straddling the view's edge counts by the share of its bounding square
+// inside. With a fixed camera (spec.camera) every object counts. A test renders the
+// layout and pins the two together (tests/render/visible_objects_test.cpp).
+double visible_objects(const SceneSpec& spec);
+
+// The pixels the objects in view cover, each by its bounding disc seen from
+// caster_distance: visible_objects x pi (r / (d tan 30 degrees))^2 / (4 aspect) x pixels,
+// overlaps counted each time (every object's fragments are rasterized and depth-tested in
+// every geometry pass, the walls' behind them too).
+double object_pixels(const SceneSpec& spec);
 
 // Throws SpecError when the mesh is an OBJ file that cannot be read.
 // `mesh` comes from the built-in table or is computed from the OBJ file.
