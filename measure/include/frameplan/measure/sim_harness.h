@@ -11,7 +11,11 @@
 //              (1 - reduction) of them (sim/particles/settings.h).
 // Warm-up steps are dropped; steps are then taken in batches of min_frames until the
 // median's 95% interval is within target_relative_ci or max_frames is reached, like the
-// frame harness. GPU variants run the compute-shader paths (render/physics/gpu_world.h,
+// frame harness. The physics scene is not steady: the spheres fall and pile up, and a
+// step's cost doubles over the first 120 steps (2000 spheres at high: 0.27 to 0.63 ms), so
+// a row's median would depend on where the stopping rule ended; data/sweeps/physics.json
+// measures a fixed window (min_frames = max_frames = 120 after 10 warm-up steps), which
+// took its run-to-run differences from p90 16% (max 42%) to p90 4% (max 11%). GPU variants run the compute-shader paths (render/physics/gpu_world.h,
 // render/particles/gpu_particles.h) on `platform`, each step timed to its end on the GPU;
 // the GPU physics path simulates spheres only (the sweep scene is spheres).
 #pragma once
