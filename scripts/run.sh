@@ -21,7 +21,7 @@ set -x
 "$fp" select --scene data/scenes/every_subsystem.json --explain \
   --facts gpu_load=0.6,cpu_load=0.5,cpu_can_help=1,others_need_resources=0,higher_overburdens=0,smoothness_drop=0
 "$fp" run --scene data/scenes/reference_room.json --frames 30 --png "$work"/reference_room.png
-"$fp" bench --sweep data/sweeps/reference.json --db "$work"/perf.sqlite --quick
+"$fp" bench --sweep data/sweeps/reference.json --db "$work"/perf.sqlite --quick --lp-threads 0
 "$fp" db export "$work"/perf.sqlite --csv "$work"/perf.csv
 "$fp" fit --db "$work"/perf.sqlite --out "$work"/models.json
 "$fp" predict --models "$work"/models.json --scene data/scenes/reference_room.json
