@@ -96,6 +96,11 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
           "faces twice for a closed mesh, every face twice for an open one, whose boundary "
           "edges always extrude; scene/mesh_properties.h; the face test is proportional to "
           "the caps), and stencil fill"));
+      forms.push_back(form("volumes, built triangles, covered",
+                           {"1", "lights", "lights*volume_triangles", "lights*pixels",
+                            "lights*object_pixels"},
+                           "as volumes, built triangles, with the fill growing with the "
+                           "screen the casters in view cover (their volumes start there)"));
     }
     return forms;
   }
