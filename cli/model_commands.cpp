@@ -73,6 +73,11 @@ Json noise_json(const model::NoiseFloor& n) {
     j["twin_median"] = n.twin_median;
     j["twin_p95"] = n.twin_p95;
   }
+  if (n.repeated > 0) {
+    j["repeated"] = n.repeated;
+    j["repeat_median"] = n.repeat_median;
+    j["repeat_p95"] = n.repeat_p95;
+  }
   return j;
 }
 
@@ -103,6 +108,11 @@ std::string noise_text(const model::NoiseFloor& n) {
     s += "; repeatability from " + std::to_string(n.twin_pairs) +
          " twin rows (same work measured twice) median " + percent(n.twin_median) + ", p95 " +
          percent(n.twin_p95);
+  }
+  if (n.repeated > 0) {
+    s += "; " + std::to_string(n.repeated) +
+         " rows measured in several runs (the fastest kept) disagree by median " +
+         percent(n.repeat_median) + ", p95 " + percent(n.repeat_p95);
   }
   return s;
 }

@@ -3,20 +3,25 @@
 # (issue 8): every sweep in data/sweeps/ that the reference is made of, into one database,
 # exported as CSV summaries under data/perf/<machine-id>/. Run it on a quiet machine: the
 # summaries record their spread, and noisy ones are flagged, not hidden.
-#   scripts/measure_reference.sh [build-dir]     (default build/release; about 10 minutes)
+#   scripts/measure_reference.sh [build-dir]     (default build/release; about 25 minutes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fp="${1:-build/release}/cli/frameplan"
 db="$(mktemp -d)/reference.sqlite"
-for sweep in reference objects groupings physics particles; do
-  # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
-  # thread per core) makes the same configuration differ by 8% at the median between runs
-  # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).
-  OMP_WAIT_POLICY=passive "$fp" bench --sweep "data/sweeps/$sweep.json" --db "$db" --lp-threads 0 || status=$?
-  # Exit 1 means some configurations were refused (a variant this build cannot run, named
-  # on stderr); anything else is an error.
-  if [[ "${status:-0}" != 0 && "${status:-0}" != 1 ]]; then exit "$status"; fi
-  unset status
+# Two passes, minutes apart: the fit keeps each configuration's faster median (a slow
+# stretch of the machine lasts seconds and only slows a row down) and reports how far the
+# passes disagree (model/include/frameplan/model/models_file.h, NoiseFloor::repeated).
+for pass in 1 2; do
+  for sweep in reference objects groupings physics particles; do
+    # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
+    # thread per core) makes the same configuration differ by 8% at the median between runs
+    # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).
+    OMP_WAIT_POLICY=passive "$fp" bench --sweep "data/sweeps/$sweep.json" --db "$db" --lp-threads 0 || status=$?
+    # Exit 1 means some configurations were refused (a variant this build cannot run, named
+    # on stderr); anything else is an error.
+    if [[ "${status:-0}" != 0 && "${status:-0}" != 1 ]]; then exit "$status"; fi
+    unset status
+  done
 done
 machine="$("$fp" db info "$db" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["machines"][0])')"
 mkdir -p "data/perf/$machine"

@@ -37,7 +37,10 @@ Json noise_json(const NoiseFloor& n) {
           {"ci_half_median", n.ci_half_median},
           {"twin_pairs", n.twin_pairs},
           {"twin_median", n.twin_median},
-          {"twin_p95", n.twin_p95}};
+          {"twin_p95", n.twin_p95},
+          {"repeated", n.repeated},
+          {"repeat_median", n.repeat_median},
+          {"repeat_p95", n.repeat_p95}};
 }
 
 NoiseFloor noise_from(const Json& j) {
@@ -49,6 +52,9 @@ NoiseFloor noise_from(const Json& j) {
   n.twin_pairs = j.value("twin_pairs", 0);
   n.twin_median = j.value("twin_median", 0.0);
   n.twin_p95 = j.value("twin_p95", 0.0);
+  n.repeated = j.value("repeated", 0);
+  n.repeat_median = j.value("repeat_median", 0.0);
+  n.repeat_p95 = j.value("repeat_p95", 0.0);
   return n;
 }
 
@@ -133,9 +139,13 @@ std::string describe(const measure::FlatSummary& r) {
   return s;
 }
 
-NoiseFloor noise_floor(const std::vector<const measure::FlatSummary*>& list, bool twins) {
+// Kept row -> (slowest - fastest) / fastest of its configuration's runs.
+using RepeatSpread = std::map<const measure::FlatSummary*, double>;
+
+NoiseFloor noise_floor(const std::vector<const measure::FlatSummary*>& list, bool twins,
+                       const RepeatSpread& repeats) {
   NoiseFloor n;
-  std::vector<double> spread, half;
+  std::vector<double> spread, half, repeat;
   std::map<std::tuple<int, std::int64_t, int, int, std::int64_t>, std::vector<double>> by_work;
   for (const measure::FlatSummary* r : list) {
     const measure::Summary& st = r->summary.stats;
@@ -146,6 +156,12 @@ NoiseFloor noise_floor(const std::vector<const measure::FlatSummary*>& list, boo
     half.push_back(0.5 * (st.ci_high - st.ci_low) / st.median);
     const auto& c = r->configuration;
     by_work[{c.lights, c.polygons, c.objects, c.particles, c.pixels}].push_back(st.median);
+    if (auto it = repeats.find(r); it != repeats.end()) repeat.push_back(it->second);
+  }
+  n.repeated = static_cast<int>(repeat.size());
+  if (!repeat.empty()) {
+    n.repeat_median = quantile(repeat, 0.5);
+    n.repeat_p95 = quantile(repeat, 0.95);
   }
   n.spread_median = quantile(spread, 0.5);
   n.ci_half_median = quantile(half, 0.5);
@@ -239,6 +255,33 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
   }
   out.machine_key = machine_key.empty() ? *machines.begin() : machine_key;
 
+  // A configuration measured in several runs keeps its fastest median: a slow stretch of
+  // the machine (seconds long, steady within a row, so the row's interval cannot see it)
+  // only slows a row down and rarely hits two runs minutes apart. Undisturbed, the
+  // fastest of two is low by about half a row's own spread (1-2% here).
+  std::map<std::string, std::pair<const measure::FlatSummary*, double>> fastest;  // + slowest
+  for (const auto& r : rows) {
+    if (r.machine_key != out.machine_key || r.summary.metric != "frame_ms") continue;
+    if (r.configuration.config_key.empty()) continue;  // no key: a row of its own
+    auto [it, fresh] = fastest.try_emplace(r.configuration.config_key, &r, r.summary.stats.median);
+    if (fresh) continue;
+    auto& [best, slowest] = it->second;
+    slowest = std::max(slowest, r.summary.stats.median);
+    if (r.summary.stats.median < best->summary.stats.median) best = &r;
+  }
+  RepeatSpread repeats;
+  std::map<std::string, int> runs_of;
+  for (const auto& r : rows) {
+    if (r.machine_key == out.machine_key && r.summary.metric == "frame_ms" &&
+        !r.configuration.config_key.empty()) {
+      ++runs_of[r.configuration.config_key];
+    }
+  }
+  for (const auto& [key, kept] : fastest) {
+    const double best = kept.first->summary.stats.median;
+    if (runs_of[key] > 1 && best > 0) repeats[kept.first] = (kept.second - best) / best;
+  }
+
   std::map<std::string, std::vector<const measure::FlatSummary*>> by_variant;
   std::string renderer;
   int cores = 0, timed_passes = 0;
@@ -250,6 +293,10 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       ++timed_passes;
     }
     if (r.summary.metric != "frame_ms") continue;
+    if (!r.configuration.config_key.empty() &&
+        fastest.at(r.configuration.config_key).first != &r) {
+      continue;  // a slower repeat of a configuration
+    }
     if (out.machine.empty()) {
       out.machine = r.machine.cpu_model + ", " + std::to_string(r.machine.cores) + " cores, " +
                     (r.machine.renderer.empty() ? "no GL" : r.machine.renderer) +
@@ -350,7 +397,7 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       calibrate_nested(labels == &base_labels_l ? m.cv_lights : m.cv_meshes, *labels, rerun);
     }
     m.candidates = static_cast<int>(base_candidates.size());
-    m.noise = noise_floor(base_list, true);
+    m.noise = noise_floor(base_list, true, repeats);
     m.worst = worst_rows(base_list, m.cv_lights, "by lights");
     for (auto& w : worst_rows(base_list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
     out.variants["frame.base"] = m;
@@ -389,7 +436,7 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       });
       m.candidates = static_cast<int>(candidates.size());
       m.on_base = false;
-      m.noise = noise_floor(list, false);
+      m.noise = noise_floor(list, false, repeats);
       m.worst = worst_rows(list, m.cv_lights, physics ? "by objects" : "by particles");
       out.variants[variant] = std::move(m);
       continue;
@@ -462,7 +509,7 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     m.candidates = static_cast<int>(candidates.size());
     m.on_base = true;
     m.replaces_base = replaces;
-    m.noise = noise_floor(list, false);
+    m.noise = noise_floor(list, false, repeats);
     m.worst = worst_rows(list, m.cv_lights, "by lights");
     for (auto& w : worst_rows(list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
     out.variants[variant] = std::move(m);
@@ -487,7 +534,7 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     }
     a.lights = pool(lights, lists);
     a.meshes = pool(meshes, lists);
-    a.noise = noise_floor(list, subsystem == "frame");
+    a.noise = noise_floor(list, subsystem == "frame", repeats);
     out.subsystems[subsystem] = std::move(a);
   }
 

@@ -171,6 +171,44 @@ TEST(Models, AVariantWithCheaperLightPassesReplacesTheBasesLightShading) {
   EXPECT_NEAR(predict_frame(back, spec).frame_ms, with_shadows, 0.01 * with_shadows);
 }
 
+// The reference is measured twice, minutes apart: a configuration in several runs keeps
+// its fastest median, so a row slowed by a stretch of a busy machine in one run does not
+// move the fit, and the runs' disagreement is reported. Rows without a configuration key
+// are each their own.
+TEST(Models, RepeatedConfigurationsKeepTheFastestRunAndReportTheDisagreement) {
+  std::vector<measure::FlatSummary> once = dataset();
+  for (std::size_t i = 0; i < once.size(); ++i) once[i].configuration.config_key = "c" + std::to_string(i);
+  std::vector<measure::FlatSummary> twice = once;
+  for (std::size_t i = 0; i < once.size(); ++i) {
+    measure::FlatSummary again = once[i];
+    again.run.run_key = "second";
+    // Every fourth base row (the dataset alternates base and shadow_map rows) ran 30% slow
+    // the second time, everything else 1% slow.
+    again.summary.stats.median *= i % 8 == 0 ? 1.3 : 1.01;
+    twice.push_back(again);
+  }
+  const ModelsFile a = fit_models(once, "once");
+  const ModelsFile b = fit_models(twice, "twice");
+  EXPECT_EQ(b.source_rows, a.source_rows);
+  for (const auto& [name, m] : a.variants) {
+    const VariantModel& n = b.variants.at(name);
+    ASSERT_EQ(n.fit.theta.size(), m.fit.theta.size()) << name;
+    for (std::size_t k = 0; k < m.fit.theta.size(); ++k) {
+      EXPECT_NEAR(n.fit.theta[k], m.fit.theta[k], 1e-6 * (m.fit.theta[k] + 1e-9)) << name;
+    }
+  }
+  const NoiseFloor& noise = b.variants.at("frame.base").noise;
+  EXPECT_EQ(noise.repeated, noise.rows);
+  EXPECT_NEAR(noise.repeat_median, 0.01, 1e-9);
+  EXPECT_NEAR(noise.repeat_p95, 0.3, 1e-9);
+  EXPECT_EQ(a.variants.at("frame.base").noise.repeated, 0);
+  // Without keys (synthetic or imported rows) nothing is merged.
+  std::vector<measure::FlatSummary> keyless = dataset();
+  const std::size_t n = keyless.size();
+  for (std::size_t i = 0; i < n; ++i) keyless.push_back(keyless[i]);
+  EXPECT_EQ(fit_models(keyless, "keyless").source_rows, 2 * a.source_rows);
+}
+
 TEST(Models, BadModelsFileNamesThePath) {
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("frameplan_badmodels_" + std::to_string(::getpid()) + ".json"))

@@ -101,8 +101,9 @@ TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
     sum_errors.push_back(std::fabs(sum.frame_ms - measured) / measured);
     max_errors.push_back(std::fabs(overlap - measured) / measured);
   }
-  // The reference and objects sweeps' shadow rows, and the groupings sweep.
-  ASSERT_EQ(sum_errors.size(), 280u + 216u + 150u);
+  // The reference and objects sweeps' shadow rows, and the groupings sweep, each measured
+  // in two passes (scripts/measure_reference.sh).
+  ASSERT_EQ(sum_errors.size(), 2 * (280u + 216u + 150u));
   std::printf("composed in-sample over %zu full frames: sum median %.1f%%, overlap median %.1f%%\n",
               sum_errors.size(), 100 * median_of(sum_errors), 100 * median_of(max_errors));
   // In-sample (the held-out figures are in the file): the target for composed frames is

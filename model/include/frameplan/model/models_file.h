@@ -45,6 +45,12 @@ struct NoiseFloor {
   int twin_pairs = 0;
   double twin_median = 0;
   double twin_p95 = 0;
+  // Configurations measured in more than one run (scripts/measure_reference.sh measures
+  // the reference twice, minutes apart): the fit keeps each one's fastest median, and
+  // these are the runs' disagreement, (slowest - fastest) / fastest, over them.
+  int repeated = 0;
+  double repeat_median = 0;
+  double repeat_p95 = 0;
 };
 
 // Held-out accuracy pooled over several models' rows (a subsystem's variants).
