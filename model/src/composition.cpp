@@ -73,9 +73,11 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
     base_model = &b->second;
   }
   const Observation base_x = part_observation(x, "frame.base", illumination_low);
+  const double whole_base_ms = base_model == nullptr ? 0.0 : predict(base_model->fit, base_x).frame_ms;
   auto base_without = [&](std::span<const std::string> terms) {
-    return base_model == nullptr ? 0.0
-                                 : predict(without_terms(base_model->fit, terms), base_x).frame_ms;
+    if (base_model == nullptr) return 0.0;
+    if (terms.empty()) return whole_base_ms;
+    return predict(without_terms(base_model->fit, terms), base_x).frame_ms;
   };
   std::vector<std::string> replaced;
   for (const std::string& v : variants) {
@@ -98,8 +100,9 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
     part.modelled = true;
     Observation part_x = part_observation(x, v, illumination_low);
     if (it->second.on_base) part_x.offset_ms = base_without(it->second.replaces_base);
-    Prediction p = predict(v == "frame.base" ? without_terms(it->second.fit, replaced) : it->second.fit,
-                           part_x);
+    Prediction p = v == "frame.base" && !replaced.empty()
+                       ? predict(without_terms(it->second.fit, replaced), part_x)
+                       : predict(it->second.fit, part_x);
     const double speed = part.cpu_side ? scaling.cpu_speed : scaling.gpu_speed;
     p.frame_ms /= speed;
     p.low_ms /= speed;

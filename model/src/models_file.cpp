@@ -107,9 +107,9 @@ Observation observation_of(const measure::ConfigurationRow& c) {
     const Json& spec = features["spec"];
     if (spec.contains("mesh") && spec["mesh"].is_string()) mesh = spec["mesh"].get<std::string>();
     try {
-      const scene::SceneSpec parsed = scene::parse_scene(spec.dump(), "row");
-      visible = scene::visible_objects(parsed);
-      covered = scene::object_pixels(parsed);
+      const scene::Features f = scene::features(scene::parse_scene(spec.dump(), "row"));
+      visible = f.visible_objects;
+      covered = f.object_pixels;
     } catch (const std::exception&) {
       visible = -1;  // a spec this build cannot read: every object counts, none covers
       covered = 0;
@@ -259,27 +259,27 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
   // the machine (seconds long, steady within a row, so the row's interval cannot see it)
   // only slows a row down and rarely hits two runs minutes apart. Undisturbed, the
   // fastest of two is low by about half a row's own spread (1-2% here).
-  std::map<std::string, std::pair<const measure::FlatSummary*, double>> fastest;  // + slowest
+  struct Runs {
+    const measure::FlatSummary* fastest;
+    double slowest_ms;
+    int count;
+  };
+  std::map<std::string, Runs> runs;  // by config_key
   for (const auto& r : rows) {
     if (r.machine_key != out.machine_key || r.summary.metric != "frame_ms") continue;
     if (r.configuration.config_key.empty()) continue;  // no key: a row of its own
-    auto [it, fresh] = fastest.try_emplace(r.configuration.config_key, &r, r.summary.stats.median);
+    const double ms = r.summary.stats.median;
+    auto [it, fresh] = runs.try_emplace(r.configuration.config_key, Runs{&r, ms, 1});
     if (fresh) continue;
-    auto& [best, slowest] = it->second;
-    slowest = std::max(slowest, r.summary.stats.median);
-    if (r.summary.stats.median < best->summary.stats.median) best = &r;
+    Runs& k = it->second;
+    ++k.count;
+    k.slowest_ms = std::max(k.slowest_ms, ms);
+    if (ms < k.fastest->summary.stats.median) k.fastest = &r;
   }
   RepeatSpread repeats;
-  std::map<std::string, int> runs_of;
-  for (const auto& r : rows) {
-    if (r.machine_key == out.machine_key && r.summary.metric == "frame_ms" &&
-        !r.configuration.config_key.empty()) {
-      ++runs_of[r.configuration.config_key];
-    }
-  }
-  for (const auto& [key, kept] : fastest) {
-    const double best = kept.first->summary.stats.median;
-    if (runs_of[key] > 1 && best > 0) repeats[kept.first] = (kept.second - best) / best;
+  for (const auto& [key, k] : runs) {
+    const double best = k.fastest->summary.stats.median;
+    if (k.count > 1 && best > 0) repeats[k.fastest] = (k.slowest_ms - best) / best;
   }
 
   std::map<std::string, std::vector<const measure::FlatSummary*>> by_variant;
@@ -293,8 +293,7 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       ++timed_passes;
     }
     if (r.summary.metric != "frame_ms") continue;
-    if (!r.configuration.config_key.empty() &&
-        fastest.at(r.configuration.config_key).first != &r) {
+    if (!r.configuration.config_key.empty() && runs.at(r.configuration.config_key).fastest != &r) {
       continue;  // a slower repeat of a configuration
     }
     if (out.machine.empty()) {

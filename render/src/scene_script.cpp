@@ -9,6 +9,8 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "frameplan/scene/features.h"
+
 namespace frameplan::render {
 namespace {
 
@@ -57,7 +59,9 @@ glm::vec3 albedo_for(Rng& rng) {
 
 }  // namespace
 
-float object_radius_for_room(float room_size) { return 0.04f * room_size; }
+float object_radius_for_room(float room_size) {
+  return static_cast<float>(scene::kObjectRadiusShare) * room_size;
+}
 
 void fit_mesh_to_room(Mesh& mesh, float room_size) {
   const Bounds b = bounds(mesh);
@@ -90,27 +94,17 @@ SceneScript::SceneScript(const scene::SceneSpec& spec)
   camera_offset_ = camera0 - mesh_position_;
 
   // Copies on a grid in the plane facing the camera, nearest the centre first.
+  // (scene/features.h: the layout the cost models count the objects in view from.)
   const int n = spec.objects;
-  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-  const float spacing =
-      std::min(2.6f * object_radius_, 0.8f * room_size_ / static_cast<float>(std::max(side, 1)));
+  const float spacing = static_cast<float>(scene::object_grid_spacing(n, spec.room_size));
   const glm::vec3 forward = glm::normalize(-camera_offset_);
   const glm::vec3 right = glm::normalize(glm::cross(forward, glm::vec3(0.0f, 1.0f, 0.0f)));
   const glm::vec3 up = glm::cross(right, forward);
-  std::vector<glm::vec2> cells;
-  cells.reserve(static_cast<std::size_t>(side) * side);
-  const float middle = 0.5f * static_cast<float>(side - 1);
-  for (int j = 0; j < side; ++j) {
-    for (int i = 0; i < side; ++i) {
-      cells.emplace_back(static_cast<float>(i) - middle, static_cast<float>(j) - middle);
-    }
-  }
-  std::stable_sort(cells.begin(), cells.end(), [](glm::vec2 a, glm::vec2 b) {
-    return glm::dot(a, a) < glm::dot(b, b);
-  });
+  const std::vector<std::pair<double, double>> cells = scene::object_grid_offsets(n);
   objects_.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
-    const glm::vec2 cell = (cells[static_cast<std::size_t>(k)] - cells[0]) * spacing;
+    const auto [cx, cy] = cells[static_cast<std::size_t>(k)];
+    const glm::vec2 cell = glm::vec2(static_cast<float>(cx), static_cast<float>(cy)) * spacing;
     const glm::vec3 p = clamp_into_room(mesh_position_ + right * cell.x + up * cell.y, half,
                                         object_radius_);
     const float yaw = rng.uniform(0.0f, 2.0f * kPi);

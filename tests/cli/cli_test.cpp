@@ -376,35 +376,23 @@ TEST_F(DbCli, BenchRecordsTheCoreSplit) {
   std::ofstream(p("sweep.json")) << R"({"name": "split", "axes": {"lights": [1],
     "mesh": ["car"], "resolution": [[64, 36]]},
     "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
-  const Result r = run("bench --sweep " + p("sweep.json") + " --db " + p("s.sqlite") +
-                       " --lp-threads 1 --pin 0 --json");
-  ASSERT_EQ(r.status, 0) << r.err;
-  ASSERT_EQ(run("db export " + p("s.sqlite") + " --csv " + p("s.csv")).status, 0);
-  std::ifstream in(p("s.csv"));
-  std::string header, row;
-  std::getline(in, header);
-  std::getline(in, row);
-  // lp_num_threads and core_pinning columns: ...,1,0,<run key>...
-  EXPECT_NE(row.find(",1,0,"), std::string::npos) << row;
+  // 1 rasterizer thread, and 0: llvmpipe rasterizes in the calling thread (the reference
+  // dataset's set-up).
+  for (const std::string threads : {"1", "0"}) {
+    const std::string db = p("s" + threads + ".sqlite"), csv = p("s" + threads + ".csv");
+    const Result r = run("bench --sweep " + p("sweep.json") + " --db " + db + " --lp-threads " +
+                         threads + " --pin 0 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    ASSERT_EQ(run("db export " + db + " --csv " + csv).status, 0);
+    std::ifstream in(csv);
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    // lp_num_threads and core_pinning columns: ...,<threads>,0,<run key>...
+    EXPECT_NE(row.find("," + threads + ",0,"), std::string::npos) << row;
+  }
   EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("t.sqlite") + " --pin x").status,
             2);
-}
-
-TEST_F(DbCli, BenchLpThreadsZeroIsRecorded) {
-  // 0: llvmpipe rasterizes in the calling thread (the reference dataset's set-up).
-  std::ofstream(p("sweep.json")) << R"({"name": "split", "axes": {"lights": [1],
-    "mesh": ["car"], "resolution": [[64, 36]]},
-    "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
-  ASSERT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("s.sqlite") +
-                " --lp-threads 0 --pin 0 --json")
-                .status,
-            0);
-  ASSERT_EQ(run("db export " + p("s.sqlite") + " --csv " + p("s.csv")).status, 0);
-  std::ifstream in(p("s.csv"));
-  std::string header, row;
-  std::getline(in, header);
-  std::getline(in, row);
-  EXPECT_NE(row.find(",0,0,"), std::string::npos) << row;
   EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("t.sqlite") + " --lp-threads -1")
                 .status,
             2);

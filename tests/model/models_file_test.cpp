@@ -27,6 +27,17 @@ double shadow_map_ms(int lights, double polygons) {
   return 0.1 * lights + 1e-5 * lights * polygons;
 }
 
+// `m` written to a models file and read back.
+ModelsFile through_file(const ModelsFile& m) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("frameplan_models_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  write_models_file(m, path);
+  ModelsFile back = read_models_file(path);
+  std::filesystem::remove(path);
+  return back;
+}
+
 std::vector<measure::FlatSummary> dataset() {
   std::vector<measure::FlatSummary> rows;
   for (int lights : {1, 2, 4, 8, 12, 16}) {
@@ -69,12 +80,7 @@ TEST(Models, FitsBaseAndIncrementsAndPredictsHeldOutConfigurations) {
 
 TEST(Models, FileRoundTrip) {
   const ModelsFile m = fit_models(dataset(), "synthetic");
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("frameplan_models_" + std::to_string(::getpid()) + ".json"))
-                               .string();
-  write_models_file(m, path);
-  const ModelsFile back = read_models_file(path);
-  std::filesystem::remove(path);
+  const ModelsFile back = through_file(m);
   ASSERT_EQ(back.variants.size(), m.variants.size());
   for (const auto& [name, v] : m.variants) {
     const VariantModel& b = back.variants.at(name);
@@ -113,12 +119,7 @@ TEST(Models, RecordTheRowsLlvmpipeThreadsAndPinning) {
   EXPECT_EQ(m.lp_num_threads, "0");
   EXPECT_EQ(m.core_pinning, "0");
   EXPECT_NE(m.machine.find("LP_NUM_THREADS=0"), std::string::npos) << m.machine;
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("frameplan_models_lp_" + std::to_string(::getpid()) + ".json"))
-                               .string();
-  write_models_file(m, path);
-  const ModelsFile back = read_models_file(path);
-  std::filesystem::remove(path);
+  const ModelsFile back = through_file(m);
   EXPECT_EQ(back.lp_num_threads, "0");
   EXPECT_EQ(back.core_pinning, "0");
   // Unset when measured: the machine says nothing about it, and the file keeps "".
@@ -161,12 +162,7 @@ TEST(Models, AVariantWithCheaperLightPassesReplacesTheBasesLightShading) {
   const double with_shadows = alone + shadow_map_ms(6, 1628);
   EXPECT_NEAR(predict_frame(m, spec).frame_ms, with_shadows, 0.01 * with_shadows);
   // The file keeps it.
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("frameplan_models_rep_" + std::to_string(::getpid()) + ".json"))
-                               .string();
-  write_models_file(m, path);
-  const ModelsFile back = read_models_file(path);
-  std::filesystem::remove(path);
+  const ModelsFile back = through_file(m);
   EXPECT_EQ(back.variants.at("illumination.high").replaces_base, v.replaces_base);
   EXPECT_NEAR(predict_frame(back, spec).frame_ms, with_shadows, 0.01 * with_shadows);
 }

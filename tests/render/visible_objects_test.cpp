@@ -1,10 +1,12 @@
 // scene::visible_objects (model/scene/features.h) estimates, from the spec alone, how many
 // objects the scripted camera sees; the cost models use it to split a pass's triangles
-// into those that reach the rasterizer and those clipped away. It repeats the layout of
-// render/scene_script.cpp, so this test lays the scene out with the real SceneScript and
-// projects every object's bounding sphere through the camera at frame 0 (the middle of
-// the swing): the estimate, which counts an object straddling the view's edge by the share
-// inside, must lie between the objects wholly in view and those that touch it.
+// into those that reach the rasterizer and those clipped away. The grid itself is shared
+// (scene::object_grid_offsets places the renderer's objects too); the camera, its field of
+// view and the room's clamping are the renderer's own, so this test lays the scene out
+// with the real SceneScript and projects every object's bounding sphere through the camera
+// at frame 0 (the middle of the swing): the estimate, which counts an object straddling
+// the view's edge by the share inside, must lie between the objects wholly in view and
+// those that touch it.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -52,15 +52,33 @@ std::map<std::string, double> Features::facts() const {
   };
 }
 
-double visible_objects(const SceneSpec& spec) {
-  const int n = spec.objects;
-  if (n <= 0) return 0;
-  if (spec.camera.has_value()) return n;
-  const double room = spec.room_size;
-  const double r = 0.04 * room;
+namespace {
+
+// The pixels `visible` objects in view cover (object_pixels()).
+double covered_pixels(const SceneSpec& spec, double visible) {
+  if (spec.objects <= 0 || spec.width <= 0 || spec.height <= 0) return 0;
+  const double r = kObjectRadiusShare * spec.room_size;
   const double distance = std::max(spec.caster_distance, 1.2 * r);
-  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-  const double spacing = std::min(2.6 * r, 0.8 * room / std::max(side, 1));
+  constexpr double kTanHalfFov = 0.57735026918962576;  // tan 30 degrees
+  const double aspect = static_cast<double>(spec.width) / spec.height;
+  const double radius_share = std::min(1.0, r / (distance * kTanHalfFov));  // of half the height
+  const double share = 3.14159265358979323846 * radius_share * radius_share / (4 * aspect);
+  return visible * share * static_cast<double>(spec.width) * spec.height;
+}
+
+int grid_side(int objects) {
+  return static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max(objects, 0)))));
+}
+
+}  // namespace
+
+double object_grid_spacing(int objects, double room_size) {
+  const double r = kObjectRadiusShare * room_size;
+  return std::min(2.6 * r, 0.8 * room_size / std::max(grid_side(objects), 1));
+}
+
+std::vector<std::pair<double, double>> object_grid_offsets(int objects) {
+  const int side = grid_side(objects);
   std::vector<std::pair<double, double>> cells;
   cells.reserve(static_cast<std::size_t>(side) * side);
   const double middle = 0.5 * (side - 1);
@@ -70,6 +88,20 @@ double visible_objects(const SceneSpec& spec) {
   std::stable_sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
     return a.first * a.first + a.second * a.second < b.first * b.first + b.second * b.second;
   });
+  if (objects <= 0) return {};
+  const auto first = cells[0];
+  cells.resize(static_cast<std::size_t>(objects));
+  for (auto& c : cells) c = {c.first - first.first, c.second - first.second};
+  return cells;
+}
+
+double visible_objects(const SceneSpec& spec) {
+  const int n = spec.objects;
+  if (n <= 0) return 0;
+  if (spec.camera.has_value()) return n;
+  const double r = kObjectRadiusShare * spec.room_size;
+  const double distance = std::max(spec.caster_distance, 1.2 * r);
+  const double spacing = object_grid_spacing(n, spec.room_size);
   constexpr double kHalfFovRadians = 30.0 * 3.14159265358979323846 / 180.0;
   const double half_height = distance * std::tan(kHalfFovRadians);
   const double half_width = half_height * spec.width / std::max(spec.height, 1);
@@ -77,24 +109,13 @@ double visible_objects(const SceneSpec& spec) {
     return std::clamp((half + r - std::fabs(offset)) / (2 * r), 0.0, 1.0);
   };
   double visible = 0;
-  for (int k = 0; k < n; ++k) {
-    const double x = (cells[static_cast<std::size_t>(k)].first - cells[0].first) * spacing;
-    const double y = (cells[static_cast<std::size_t>(k)].second - cells[0].second) * spacing;
-    visible += inside(x, half_width) * inside(y, half_height);
+  for (const auto& [x, y] : object_grid_offsets(n)) {
+    visible += inside(x * spacing, half_width) * inside(y * spacing, half_height);
   }
   return visible;
 }
 
-double object_pixels(const SceneSpec& spec) {
-  if (spec.objects <= 0 || spec.width <= 0 || spec.height <= 0) return 0;
-  const double r = 0.04 * spec.room_size;
-  const double distance = std::max(spec.caster_distance, 1.2 * r);
-  constexpr double kTanHalfFov = 0.57735026918962576;  // tan 30 degrees
-  const double aspect = static_cast<double>(spec.width) / spec.height;
-  const double radius_share = std::min(1.0, r / (distance * kTanHalfFov));  // of half the height
-  const double share = 3.14159265358979323846 * radius_share * radius_share / (4 * aspect);
-  return visible_objects(spec) * share * static_cast<double>(spec.width) * spec.height;
-}
+double object_pixels(const SceneSpec& spec) { return covered_pixels(spec, visible_objects(spec)); }
 
 Features features(const SceneSpec& spec) {
   Features f;
@@ -110,7 +131,7 @@ Features features(const SceneSpec& spec) {
   }
   f.objects = spec.objects;
   f.visible_objects = visible_objects(spec);
-  f.object_pixels = object_pixels(spec);
+  f.object_pixels = covered_pixels(spec, f.visible_objects);
   f.polygons = f.polygons_per_object * spec.objects;
   f.particles = spec.particles;
   f.pixels = static_cast<std::int64_t>(spec.width) * spec.height;

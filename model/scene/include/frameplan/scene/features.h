@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "frameplan/scene/mesh_properties.h"
@@ -45,13 +46,23 @@ struct Features {
   std::map<std::string, double> facts() const;
 };
 
-// Objects in the scripted camera's view at the middle of its swing, from the layout of
-// render/scene_script.h: copies on a grid in the plane facing the camera around object 0,
-// nearest the centre first, spacing min(2.6 r, 0.8 room / side) with r = 4% of the room
-// edge, seen through a 60-degree vertical field of view from caster_distance (at least
+// The scene's object layout, one definition for the renderer (render/scene_script.h
+// places the objects by it) and the cost models (which count the objects in view):
+// every mesh is fitted to a bounding radius of kObjectRadiusShare of the room edge, and
+// the `objects` copies sit on a side x side grid (side = ceil(sqrt(objects))) in the plane
+// facing the camera around object 0, nearest the grid's centre first.
+inline constexpr double kObjectRadiusShare = 0.04;
+// The grid's spacing in world units: min(2.6 r, 0.8 room / side).
+double object_grid_spacing(int objects, double room_size);
+// Each copy's offset from object 0 in spacings (right, up), object 0's (0, 0) first.
+std::vector<std::pair<double, double>> object_grid_offsets(int objects);
+
+// Objects in the scripted camera's view at the middle of its swing, from that layout seen
+// through the camera's 60-degree vertical field of view from caster_distance (at least
 // 1.2 r). An object straddling the view's edge counts by the share of its bounding square
 // inside. With a fixed camera (spec.camera) every object counts. A test renders the
-// layout and pins the two together (tests/render/visible_objects_test.cpp).
+// layout with the renderer's camera and pins the two together
+// (tests/render/visible_objects_test.cpp).
 double visible_objects(const SceneSpec& spec);
 
 // The pixels the objects in view cover, each by its bounding disc seen from
