@@ -72,6 +72,21 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
               "lights*pixels"},
              "as kept static volumes, with every light's volume triangles drawn (side quads "
              "per expected silhouette edge and the caps, scene/mesh_properties.h)"),
+        form("kept static volumes, built triangles, filled",
+             {"1", "lights", "dynamic_lights*polygons", "lights*volume_triangles",
+              "lights*pixels", "volume_pixels"},
+             "as kept static volumes, built triangles, with the stencil fill of the pixels "
+             "each light's volumes cover, from where the light sits (scene/layout.h)"),
+        form("kept static volumes, built triangles, spanned",
+             {"1", "lights", "dynamic_lights*polygons", "lights*volume_triangles",
+              "lights*pixels", "volume_span"},
+             "as kept static volumes, built triangles, with the rasterizer's walk along each "
+             "silhouette edge's sliver, as long on the screen as the extrusion from where "
+             "the light sits (scene/layout.h)"),
+        form("kept static volumes, built triangles, spanned and filled",
+             {"1", "lights", "dynamic_lights*polygons", "lights*volume_triangles",
+              "lights*pixels", "volume_span", "volume_pixels"},
+             "as spanned, with the stencil fill of the pixels the volumes cover"),
     };
   }
   if (starts_with(variant, "shadows.")) {
@@ -101,6 +116,35 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
                             "lights*object_pixels"},
                            "as volumes, built triangles, with the fill growing with the "
                            "screen the casters in view cover (their volumes start there)"));
+      forms.push_back(form("volumes, built triangles, filled",
+                           {"1", "lights", "lights*volume_triangles", "lights*pixels",
+                            "volume_pixels"},
+                           "as volumes, built triangles, with the stencil fill of the pixels "
+                           "each light's volumes cover, from where the light sits "
+                           "(scene/layout.h), in place of a fill per light"));
+      forms.push_back(form("volumes, built triangles, spanned",
+                           {"1", "lights", "lights*volume_triangles", "lights*pixels",
+                            "volume_span"},
+                           "as volumes, built triangles, with the rasterizer's walk along each "
+                           "silhouette edge's sliver, as long on the screen as the extrusion "
+                           "from where the light sits (scene/layout.h)"));
+      forms.push_back(form("volumes, built triangles, spanned and filled",
+                           {"1", "lights", "lights*volume_triangles", "lights*pixels",
+                            "volume_span", "volume_pixels"},
+                           "as spanned, with the stencil fill of the pixels the volumes cover"));
+    }
+    if (variant == "shadows.mccool") {
+      forms.push_back(form("volumes+overhead, filled",
+                           {"1", "lights", "lights*polygons", "lights*pixels", "volume_pixels"},
+                           "as volumes+overhead, with the depth-fail fill of the pixels each "
+                           "light's rebuilt volumes cover, from where the light sits "
+                           "(scene/layout.h)"));
+      forms.push_back(form("volumes+extrusion, spanned",
+                           {"1", "lights", "lights*polygons", "lights*silhouette",
+                            "lights*pixels", "volume_span"},
+                           "as volumes+extrusion, with the rasterizer's walk along each "
+                           "rebuilt side quad, as long on the screen as the extrusion from "
+                           "where the light sits (scene/layout.h)"));
     }
     return forms;
   }

@@ -50,7 +50,8 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels,
                               const scene::MeshProperties& mesh, double visible_objects,
-                              double object_pixels) {
+                              double object_pixels, double volume_pixels,
+                              double volume_span_px) {
   Observation o;
   o[Feature::kStaticLights] = static_lights;
   o[Feature::kDynamicLights] = dynamic_lights;
@@ -69,6 +70,8 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kVisibleTriangles] =
       mesh.raster_triangles * (visible_objects < 0 ? objects : std::min<double>(visible_objects, objects));
   o[Feature::kObjectPixels] = std::max(object_pixels, 0.0);
+  o[Feature::kVolumePixels] = std::max(volume_pixels, 0.0);
+  o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(volume_span_px, 0.0);
   return o;
 }
 
@@ -81,6 +84,8 @@ Observation part_observation(const Observation& scene, std::string_view variant,
     o[Feature::kLights] = shaded;
     o[Feature::kDynamicLights] = scene[Feature::kDynamicLights] * shaded / lights;
     o[Feature::kStaticLights] = scene[Feature::kStaticLights] * shaded / lights;
+    o[Feature::kVolumePixels] = scene[Feature::kVolumePixels] * shaded / lights;
+    o[Feature::kVolumeSpan] = scene[Feature::kVolumeSpan] * shaded / lights;
   }
   bool parallel = false;
   if (starts_with(variant, "physics.cpu.")) {

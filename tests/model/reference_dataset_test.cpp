@@ -253,5 +253,22 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   EXPECT_LE(median_of(composed), 0.08);
 }
 
+// Where each light sits sets what its shadow volumes cost: at 125 objects one light's
+// volumes take 21 ms, another's 65 ms (scene/layout.h). depth_fail and octree_sse take a
+// form with the extrusions' screen span, and holding out a light count no longer misses
+// the many-object rows by 40-80%: without it, depth_fail 9.8% / 40.9% and octree_sse
+// 8.6% / 32.6% (median / p95), the shadows subsystem 5.0% / 31.2%.
+TEST(ReferenceDataset, ShadowVolumesCostWhatTheLightsPlacementSpans) {
+  const ModelsFile& m = refitted();
+  for (const char* name : {"shadows.depth_fail", "shadows.octree_sse"}) {
+    const VariantModel& v = m.variants.at(name);
+    EXPECT_NE(v.form.find("spanned"), std::string::npos) << name << ": " << v.form;
+    EXPECT_LE(v.cv_lights.median_abs_rel_error, 0.05) << name;
+    EXPECT_LE(v.cv_lights.p95_abs_rel_error, 0.22) << name;
+  }
+  EXPECT_LE(m.subsystems.at("shadows").lights.median_abs_rel_error, 0.05);
+  EXPECT_LE(m.subsystems.at("shadows").lights.p95_abs_rel_error, 0.20);
+}
+
 }  // namespace
 }  // namespace frameplan::model

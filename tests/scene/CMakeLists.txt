@@ -1,7 +1,8 @@
 add_executable(frameplan_scene_tests
   catalog_test.cpp
   scene_json_test.cpp
-  features_test.cpp)
+  features_test.cpp
+  layout_test.cpp)
 target_link_libraries(frameplan_scene_tests PRIVATE
   frameplan_scene GTest::gtest_main frameplan_options)
 target_compile_definitions(frameplan_scene_tests PRIVATE

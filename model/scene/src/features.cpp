@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "frameplan/scene/layout.h"
 #include "frameplan/scene/scene_json.h"
 
 namespace frameplan::scene {
@@ -135,6 +136,10 @@ Features features(const SceneSpec& spec) {
   f.polygons = f.polygons_per_object * spec.objects;
   f.particles = spec.particles;
   f.pixels = static_cast<std::int64_t>(spec.width) * spec.height;
+  for (const VolumeCoverage& c : volume_coverage_per_light(spec)) {
+    f.volume_pixels += c.fill * static_cast<double>(f.pixels);
+    f.volume_span_px += c.span_px;
+  }
   f.caster_distance = spec.caster_distance;
   f.budget_fps = spec.budget_fps;
   f.budget_ms = 1000.0 / spec.budget_fps;

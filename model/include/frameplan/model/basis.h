@@ -36,8 +36,14 @@ enum class Feature : std::uint8_t {
   // reach the rasterizer; the rest are clipped away after their vertices are shaded.
   kVisibleTriangles,
   kObjectPixels,  // the pixels the objects in view cover (scene::object_pixels)
+  // The shadow volumes on the screen from where each light sits, summed over the lights and
+  // the casters (scene::volume_coverage_per_light): the pixels their faces cover (the
+  // stencil fill), and the silhouette edges' slivers' screen length (the mesh's expected
+  // silhouette edges x the extrusions' span in pixels: the slivers' traversal).
+  kVolumePixels,
+  kVolumeSpan,
 };
-inline constexpr int kFeatureCount = 15;
+inline constexpr int kFeatureCount = 17;
 
 const char* feature_name(Feature f);
 

@@ -53,11 +53,13 @@ double particle_share(std::string_view variant);
 // A scene's features with every light shaded (no variant's settings applied yet); `mesh`
 // is one object's mesh; `visible_objects` of the objects are in view (scene::
 // visible_objects; below 0: all of them), covering `object_pixels` (scene::object_pixels;
-// 0 when unknown).
+// 0 when unknown); their shadow volumes cover `volume_pixels` and their extrusions run
+// over `volume_span_px` (scene::Features; 0 when unknown).
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels,
                               const scene::MeshProperties& mesh, double visible_objects = -1,
-                              double object_pixels = 0);
+                              double object_pixels = 0, double volume_pixels = 0,
+                              double volume_span_px = 0);
 // As above, the mesh found from the face count (mesh_for_row with no name).
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels);

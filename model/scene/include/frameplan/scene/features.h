@@ -32,6 +32,11 @@ struct Features {
   int objects = 0;
   double visible_objects = 0;  // of them, in the camera's view (visible_objects())
   double object_pixels = 0;    // the pixels they cover (object_pixels())
+  // The shadow volumes on the screen, summed over lights and casters
+  // (volume_coverage_per_light, scene/layout.h): the pixels their faces cover (pixels x
+  // fill) and the pixels the casters' extrusions run over (span_px).
+  double volume_pixels = 0;
+  double volume_span_px = 0;
   std::int64_t polygons = 0;  // polygons_per_object x objects
   int particles = 0;
   std::int64_t pixels = 0;

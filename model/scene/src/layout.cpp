@@ -1,0 +1,363 @@
+#include "frameplan/scene/layout.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <limits>
+#include <tuple>
+
+#include <glm/common.hpp>
+#include <glm/ext/matrix_transform.hpp>
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "frameplan/scene/features.h"
+
+namespace frameplan::scene {
+namespace {
+
+constexpr float kPi = 3.14159265358979323846f;
+
+// splitmix64: the same numbers on every platform and library (unlike <random>'s
+// distributions).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  float uniform(float lo, float hi) {
+    const double unit = static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0);
+    return lo + static_cast<float>(unit) * (hi - lo);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+glm::vec3 to_vec3(const Vec3& v) {
+  return glm::vec3(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]));
+}
+
+glm::vec3 clamp_into_room(glm::vec3 p, float half, float inset) {
+  const float limit = std::max(half - inset, 0.0f);
+  return glm::clamp(p, glm::vec3(-limit), glm::vec3(limit));
+}
+
+// The seeded palette: muted, distinct albedos.
+glm::vec3 albedo_for(Rng& rng) {
+  const float hue = rng.uniform(0.0f, 1.0f);
+  const glm::vec3 k(0.0f, 2.0f / 3.0f, 1.0f / 3.0f);
+  glm::vec3 c;
+  for (int i = 0; i < 3; ++i) {
+    const float t = std::fabs(std::fmod(hue + k[i], 1.0f) * 6.0f - 3.0f) - 1.0f;
+    c[i] = std::clamp(t, 0.0f, 1.0f);
+  }
+  return glm::mix(glm::vec3(0.75f), c, 0.55f);
+}
+
+}  // namespace
+
+SceneLayout::SceneLayout(const SceneSpec& spec)
+    : aspect_(static_cast<float>(spec.width) / static_cast<float>(spec.height)),
+      room_size_(static_cast<float>(spec.room_size)),
+      object_radius_(static_cast<float>(kObjectRadiusShare) * static_cast<float>(spec.room_size)),
+      light_range_(0.35f * static_cast<float>(spec.room_size)),
+      camera_scripted_(!spec.camera.has_value()),
+      fixed_camera_(spec.camera.value_or(CameraSpec{})) {
+  const float half = 0.5f * room_size_;
+  Rng rng(spec.seed * 0x2545f4914f6cdd1dull + 0x1234567ull);
+
+  // Object 0 and the camera.
+  const glm::vec3 diagonal = glm::normalize(glm::vec3(1.0f, 0.35f, 0.8f));
+  const float distance =
+      std::max(static_cast<float>(spec.caster_distance), 1.2f * object_radius_);
+  if (spec.mesh_position) {
+    mesh_position_ = clamp_into_room(to_vec3(*spec.mesh_position), half, object_radius_);
+  } else {
+    mesh_position_ = clamp_into_room(-diagonal * (0.5f * distance), half, object_radius_);
+  }
+  const glm::vec3 camera0 = clamp_into_room(mesh_position_ + diagonal * distance, half, 0.5f);
+  camera_offset_ = camera0 - mesh_position_;
+
+  // Copies on a grid in the plane facing the camera, nearest the centre first.
+  const int n = spec.objects;
+  const float spacing = static_cast<float>(object_grid_spacing(n, spec.room_size));
+  const glm::vec3 forward = glm::normalize(-camera_offset_);
+  const glm::vec3 right = glm::normalize(glm::cross(forward, glm::vec3(0.0f, 1.0f, 0.0f)));
+  const glm::vec3 up = glm::cross(right, forward);
+  const std::vector<std::pair<double, double>> cells = object_grid_offsets(n);
+  objects_.reserve(static_cast<std::size_t>(std::max(n, 0)));
+  for (int k = 0; k < n; ++k) {
+    const auto [cx, cy] = cells[static_cast<std::size_t>(k)];
+    const glm::vec2 cell = glm::vec2(static_cast<float>(cx), static_cast<float>(cy)) * spacing;
+    ObjectPlacement o;
+    o.position = clamp_into_room(mesh_position_ + right * cell.x + up * cell.y, half,
+                                 object_radius_);
+    o.yaw = rng.uniform(0.0f, 2.0f * kPi);
+    o.albedo = albedo_for(rng);
+    objects_.push_back(o);
+  }
+
+  // Lights: static first, then dynamic.
+  const int lights = spec.lights();
+  const float intensity = 1.3f / std::sqrt(static_cast<float>(std::max(lights, 1)));
+  lights_.reserve(static_cast<std::size_t>(std::max(lights, 0)));
+  for (int i = 0; i < lights; ++i) {
+    LightPath path;
+    const glm::vec3 seeded(rng.uniform(-0.4f, 0.4f) * room_size_,
+                           rng.uniform(0.05f, 0.42f) * room_size_,
+                           rng.uniform(-0.4f, 0.4f) * room_size_);
+    path.base = i < static_cast<int>(spec.light_positions.size())
+                    ? to_vec3(spec.light_positions[static_cast<std::size_t>(i)])
+                    : seeded;
+    path.color = intensity * glm::vec3(rng.uniform(0.8f, 1.0f), rng.uniform(0.8f, 1.0f),
+                                       rng.uniform(0.8f, 1.0f));
+    path.dynamic = i >= spec.static_lights;
+    path.radius = 0.12f * room_size_;
+    path.period_frames = rng.uniform(90.0f, 210.0f);
+    path.phase = rng.uniform(0.0f, 2.0f * kPi);
+    lights_.push_back(path);
+  }
+}
+
+CameraPose SceneLayout::camera(std::int64_t frame) const {
+  CameraPose c;
+  if (camera_scripted_) {
+    const float swing = glm::radians(15.0f) *
+                        std::sin(2.0f * kPi * static_cast<float>(frame % kCameraSwingPeriodFrames) /
+                                 static_cast<float>(kCameraSwingPeriodFrames));
+    const glm::vec3 offset =
+        glm::vec3(glm::rotate(glm::mat4(1.0f), swing, glm::vec3(0.0f, 1.0f, 0.0f)) *
+                  glm::vec4(camera_offset_, 0.0f));
+    c.position = clamp_into_room(mesh_position_ + offset, 0.5f * room_size_, 0.5f);
+    c.target = mesh_position_;
+    c.fov_deg = 60.0f;
+  } else {
+    c.position = to_vec3(fixed_camera_.position);
+    c.target = to_vec3(fixed_camera_.target);
+    c.fov_deg = static_cast<float>(fixed_camera_.fov_deg);
+  }
+  return c;
+}
+
+glm::vec3 SceneLayout::light_position(std::size_t light, std::int64_t frame) const {
+  const LightPath& path = lights_.at(light);
+  if (!path.dynamic) return path.base;
+  const float a = path.phase + 2.0f * kPi *
+                                   static_cast<float>(std::fmod(static_cast<double>(frame),
+                                                                path.period_frames)) /
+                                   path.period_frames;
+  return clamp_into_room(
+      path.base + path.radius * glm::vec3(std::cos(a), 0.3f * std::sin(2.0f * a), std::sin(a)),
+      0.5f * room_size_, 1.0f);
+}
+
+namespace {
+
+constexpr int kRaysAcross = 32;
+constexpr int kRaysDown = 18;
+constexpr int kFillFrames = 8;
+constexpr double kNearPlane = 0.05;  // render/scene_script.cpp's camera
+
+// Crossings of one view ray with the shadow volume of one sphere (centre p, radius r)
+// lit from `light` (scene/layout.h: side crossings, the lit cap, the dark cap).
+int volume_crossings(const glm::dvec3& eye, const glm::dvec3& d, const glm::dvec3& light,
+                     const glm::dvec3& p, double r) {
+  const glm::dvec3 to_centre = p - light;
+  const double dist2 = glm::dot(to_centre, to_centre);
+  if (dist2 <= r * r) return 0;  // the light inside the caster: no volume
+  const double dist = std::sqrt(dist2);
+  const glm::dvec3 a = to_centre / dist;
+  const double cos2 = 1.0 - r * r / dist2;
+  const double cos_half = std::sqrt(cos2);
+  const double s0 = (dist2 - r * r) / dist;  // the tangent circle's distance along the axis
+  int crossings = 0;
+  // Lit cap: the ray meets the sphere in front of the camera.
+  const glm::dvec3 oc = eye - p;
+  const double b_s = glm::dot(oc, d);
+  const double c_s = glm::dot(oc, oc) - r * r;
+  const double disc_s = b_s * b_s - c_s;
+  if (disc_s > 0 && -b_s + std::sqrt(disc_s) > kNearPlane) ++crossings;
+  // Dark cap at infinity.
+  const double da = glm::dot(d, a);
+  if (da > cos_half) ++crossings;
+  // Side: (s)^2 = cos2 |w + t d|^2 with s = (w + t d) . a > s0.
+  const glm::dvec3 w = eye - light;
+  const double wa = glm::dot(w, a);
+  const double A = da * da - cos2;
+  const double B = 2.0 * (wa * da - cos2 * glm::dot(w, d));
+  const double C = wa * wa - cos2 * glm::dot(w, w);
+  auto side = [&](double t) {
+    if (!(t > kNearPlane)) return;
+    if (wa + t * da >= s0) ++crossings;
+  };
+  if (std::fabs(A) < 1e-12) {
+    if (std::fabs(B) > 1e-12) side(-C / B);
+    return crossings;
+  }
+  const double disc = B * B - 4 * A * C;
+  if (disc < 0) return crossings;
+  const double root = std::sqrt(disc);
+  side((-B - root) / (2 * A));
+  side((-B + root) / (2 * A));
+  return crossings;
+}
+
+// The screen length, in pixels, of the ray p + s d (s >= 0) under clip = m (x, 1): the
+// ray's clip-space points are linear in s, so each of the planes -w <= x <= w,
+// -w <= y <= w and w >= kMinW cuts the s interval once (Liang-Barsky), and the part left
+// is a straight segment on the screen, ending at the vanishing point when the ray runs
+// away from the camera for ever.
+double screen_span(const glm::dmat4& m, const glm::dvec3& p, const glm::dvec3& d, double width,
+                   double height) {
+  constexpr double kMinW = 1e-6;
+  const glm::dvec4 q0 = m * glm::dvec4(p, 1.0);
+  const glm::dvec4 q1 = m * glm::dvec4(d, 0.0);
+  double lo = 0, hi = std::numeric_limits<double>::infinity();
+  // a0 + s a1 >= 0
+  auto cut = [&](double a0, double a1) {
+    if (std::fabs(a1) < 1e-15) {
+      if (a0 < 0) hi = -1;
+      return;
+    }
+    const double s = -a0 / a1;
+    if (a1 > 0) lo = std::max(lo, s);
+    else hi = std::min(hi, s);
+  };
+  cut(q0.w - kMinW, q1.w);
+  cut(q0.w - q0.x, q1.w - q1.x);
+  cut(q0.w + q0.x, q1.w + q1.x);
+  cut(q0.w - q0.y, q1.w - q1.y);
+  cut(q0.w + q0.y, q1.w + q1.y);
+  if (!(hi > lo)) return 0;
+  auto screen = [&](double s) {
+    if (std::isinf(s)) return glm::dvec2(q1.x / q1.w, q1.y / q1.w);  // q1.w > 0 here
+    const glm::dvec4 q = q0 + s * q1;
+    return glm::dvec2(q.x / q.w, q.y / q.w);
+  };
+  const glm::dvec2 e = screen(hi) - screen(lo);
+  return std::hypot(0.5 * e.x * width, 0.5 * e.y * height);
+}
+
+VolumeCoverage light_coverage(const SceneLayout& layout, std::size_t light, double width,
+                              double height) {
+  VolumeCoverage out;
+  const double r = layout.object_radius();
+  for (int f = 0; f < kFillFrames; ++f) {
+    const std::int64_t frame = static_cast<std::int64_t>(f) * kCameraSwingPeriodFrames / kFillFrames;
+    const CameraPose cam = layout.camera(frame);
+    const glm::dvec3 eye(cam.position);
+    glm::dvec3 forward = glm::dvec3(cam.target) - eye;
+    if (!(glm::length(forward) > 1e-6)) forward = glm::dvec3(0, 0, 1);
+    forward = glm::normalize(forward);
+    glm::dvec3 up(0, 1, 0);
+    if (glm::length(glm::cross(forward, up)) < 1e-4) up = glm::dvec3(0, 0, 1);
+    const glm::dvec3 right = glm::normalize(glm::cross(forward, up));
+    up = glm::cross(right, forward);
+    const double tan_half = std::tan(glm::radians(static_cast<double>(cam.fov_deg)) / 2);
+    const double aspect = layout.aspect();
+    const glm::dvec3 lp(layout.light_position(light, frame));
+    for (int j = 0; j < kRaysDown; ++j) {
+      const double v = (1.0 - 2.0 * (j + 0.5) / kRaysDown) * tan_half;
+      for (int i = 0; i < kRaysAcross; ++i) {
+        const double u = (2.0 * (i + 0.5) / kRaysAcross - 1.0) * tan_half * aspect;
+        const glm::dvec3 d = glm::normalize(forward + u * right + v * up);
+        for (const ObjectPlacement& o : layout.objects()) {
+          out.fill += volume_crossings(eye, d, lp, glm::dvec3(o.position), r);
+        }
+      }
+    }
+    // The extrusions' span: view and projection as the renderer's (the camera's matrices).
+    glm::dmat4 view(1.0);
+    view[0] = glm::dvec4(right.x, up.x, -forward.x, 0);
+    view[1] = glm::dvec4(right.y, up.y, -forward.y, 0);
+    view[2] = glm::dvec4(right.z, up.z, -forward.z, 0);
+    view[3] = glm::dvec4(-glm::dot(right, eye), -glm::dot(up, eye), glm::dot(forward, eye), 1);
+    glm::dmat4 proj(0.0);
+    proj[0][0] = 1.0 / (aspect * tan_half);
+    proj[1][1] = 1.0 / tan_half;
+    proj[2][3] = -1.0;  // w = -z_view: only x, y and w matter here
+    const glm::dmat4 m = proj * view;
+    for (const ObjectPlacement& o : layout.objects()) {
+      const glm::dvec3 p(o.position);
+      const glm::dvec3 away = p - lp;
+      const double len = glm::length(away);
+      if (len <= r) continue;
+      out.span_px += screen_span(m, p, away / len, width, height);
+    }
+  }
+  out.fill /= static_cast<double>(kFillFrames) * kRaysAcross * kRaysDown;
+  out.span_px /= kFillFrames;
+  return out;
+}
+
+// Everything the layout's first lights read, except how many lights follow them
+// (layout.h: light i's path does not depend on that).
+using FillKey = std::tuple<std::uint64_t, int, int, double, double, int, int, std::vector<double>>;
+
+FillKey fill_key(const SceneSpec& spec) {
+  std::vector<double> placed;
+  for (const Vec3& v : spec.light_positions) placed.insert(placed.end(), v.begin(), v.end());
+  if (spec.mesh_position) {
+    placed.push_back(1);
+    placed.insert(placed.end(), spec.mesh_position->begin(), spec.mesh_position->end());
+  }
+  if (spec.camera) {
+    placed.push_back(2);
+    placed.insert(placed.end(), spec.camera->position.begin(), spec.camera->position.end());
+    placed.insert(placed.end(), spec.camera->target.begin(), spec.camera->target.end());
+    placed.push_back(spec.camera->fov_deg);
+  }
+  return {spec.seed, spec.objects, spec.static_lights, spec.room_size, spec.caster_distance,
+          spec.width, spec.height, std::move(placed)};
+}
+
+constexpr std::size_t kFillMemoLimit = 4096;
+
+}  // namespace
+
+std::vector<VolumeCoverage> volume_coverage_per_light(const SceneSpec& spec) {
+  const int lights = spec.lights();
+  if (lights <= 0) return {};
+  if (spec.objects <= 0) return std::vector<VolumeCoverage>(static_cast<std::size_t>(lights));
+  const int placed = static_cast<int>(
+      std::min<std::size_t>(spec.light_positions.size(), static_cast<std::size_t>(lights)));
+  const std::size_t exact =
+      static_cast<std::size_t>(std::min(lights, placed + kVolumeFillExactLights));
+
+  static std::mutex mutex;
+  static std::map<FillKey, std::vector<VolumeCoverage>> memo;  // the first lights'
+  FillKey key = fill_key(spec);
+  std::vector<VolumeCoverage> cast;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = memo.find(key); it != memo.end()) cast = it->second;
+  }
+  if (cast.size() < exact) {
+    const SceneLayout layout(spec);
+    for (std::size_t i = cast.size(); i < exact; ++i) {
+      cast.push_back(light_coverage(layout, i, spec.width, spec.height));
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    if (memo.size() >= kFillMemoLimit) memo.clear();
+    std::vector<VolumeCoverage>& kept = memo[std::move(key)];
+    if (kept.size() < cast.size()) kept = cast;
+  }
+  std::vector<VolumeCoverage> out(cast.begin(), cast.begin() + static_cast<std::ptrdiff_t>(exact));
+  VolumeCoverage mean;
+  const std::size_t seeded = exact - static_cast<std::size_t>(placed);
+  for (std::size_t i = static_cast<std::size_t>(placed); i < exact; ++i) {
+    mean.fill += out[i].fill / static_cast<double>(seeded);
+    mean.span_px += out[i].span_px / static_cast<double>(seeded);
+  }
+  out.resize(static_cast<std::size_t>(lights), mean);
+  return out;
+}
+
+}  // namespace frameplan::scene

@@ -1,0 +1,199 @@
+// The scene layout (scene/layout.h): light paths independent of the light count, and the
+// shadow volumes' fill estimate against geometry worked out by hand.
+#include "frameplan/scene/layout.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "frameplan/scene/features.h"
+
+namespace frameplan::scene {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// One caster of radius 4 (the default room's) at `caster`, one static light at `light`,
+// a fixed camera at the origin looking down +z with a 60-degree field of view.
+SceneSpec one_caster(Vec3 caster, Vec3 light) {
+  SceneSpec s;
+  s.width = 320;
+  s.height = 180;
+  s.objects = 1;
+  s.static_lights = 1;
+  s.dynamic_lights = 0;
+  s.mesh_position = caster;
+  s.light_positions = {light};
+  s.camera = CameraSpec{{0, 0, 0}, {0, 0, 1}, 60};
+  return s;
+}
+
+// The screen share of a sphere of radius r centred on the view axis at distance d: its
+// image is a disc of radius tan(asin(r / d)) on the image plane at distance 1.
+double disc_share(double r, double d, double aspect) {
+  const double t = std::tan(std::asin(r / d));
+  const double tan_half = std::tan(30.0 * kPi / 180.0);
+  return kPi * t * t / (4 * tan_half * tan_half * aspect);
+}
+
+TEST(SceneLayout, LightPathsDoNotDependOnHowManyLightsFollow) {
+  SceneSpec few;
+  few.objects = 25;
+  few.static_lights = 1;
+  few.dynamic_lights = 2;
+  SceneSpec many = few;
+  many.dynamic_lights = 7;
+  const SceneLayout a(few), b(many);
+  ASSERT_EQ(a.light_paths().size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::int64_t frame : {0, 17, 239}) {
+      EXPECT_EQ(a.light_position(i, frame), b.light_position(i, frame)) << i << " " << frame;
+    }
+  }
+  const std::vector<VolumeCoverage> fa = volume_coverage_per_light(few),
+                                    fb = volume_coverage_per_light(many);
+  ASSERT_EQ(fa.size(), 3u);
+  ASSERT_EQ(fb.size(), 8u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(fa[i].fill, fb[i].fill);
+    EXPECT_DOUBLE_EQ(fa[i].span_px, fb[i].span_px);
+  }
+}
+
+TEST(SceneLayout, DynamicLightsMoveAndStaticOnesStay) {
+  SceneSpec s;
+  s.static_lights = 1;
+  s.dynamic_lights = 1;
+  const SceneLayout l(s);
+  EXPECT_EQ(l.light_position(0, 0), l.light_position(0, 60));
+  EXPECT_GT(glm::distance(l.light_position(1, 0), l.light_position(1, 60)), 1.0);
+}
+
+TEST(VolumeFill, LightBehindTheCameraDoublesTheCastersDisc) {
+  // The volume runs away from the camera inside the caster's image: every ray that meets
+  // the sphere crosses its lit cap and then its dark cap or a side, and no other ray
+  // meets the volume. Expected: 2 x the disc's share. Tolerance 5%: the 32 x 18 ray grid
+  // against a disc 18 rays across (it is 4.1% low).
+  const SceneSpec s = one_caster({0, 0, 8}, {0, 0, -10});
+  const std::vector<VolumeCoverage> c = volume_coverage_per_light(s);
+  ASSERT_EQ(c.size(), 1u);
+  const double expected = 2 * disc_share(4, 8, 320.0 / 180.0);
+  EXPECT_NEAR(c[0].fill, expected, 0.05 * expected);
+  // The extrusion runs down the view axis: it stays at the screen's centre.
+  EXPECT_NEAR(c[0].span_px, 0.0, 1e-6);
+}
+
+TEST(VolumeFill, AVolumeBehindTheCameraCostsNothing) {
+  // The caster behind the camera, its volume running further away (-z).
+  const SceneSpec s = one_caster({0, 0, -40}, {0, 0, -20});
+  EXPECT_EQ(volume_coverage_per_light(s).at(0), VolumeCoverage{});
+}
+
+TEST(VolumeFill, ALightInsideItsCasterCastsNoVolume) {
+  const SceneSpec s = one_caster({0, 0, 20}, {0, 1, 20});
+  EXPECT_EQ(volume_coverage_per_light(s).at(0), VolumeCoverage{});
+}
+
+TEST(VolumeFill, HardPlacementsStayFiniteAndBounded) {
+  // The camera inside the volume, the light at the camera, the light on the caster's
+  // surface, the light grazing the view axis: every ray meets at most two side crossings
+  // and two caps per caster.
+  for (const auto& [caster, light] : std::vector<std::pair<Vec3, Vec3>>{
+           {{0, 0, 20}, {0, 0, 40}},
+           {{0, 0, 20}, {0, 0, 0}},
+           {{0, 0, 20}, {0, 0, 16}},
+           {{0, 0, 20}, {0, 4, 20}},
+           {{4, 0, 20}, {0, 0, 0}}}) {
+    const VolumeCoverage c = volume_coverage_per_light(one_caster(caster, light)).at(0);
+    EXPECT_TRUE(std::isfinite(c.fill));
+    EXPECT_GE(c.fill, 0.0);
+    EXPECT_LE(c.fill, 4.0);
+    // No longer than the screen's diagonal.
+    EXPECT_TRUE(std::isfinite(c.span_px));
+    EXPECT_GE(c.span_px, 0.0);
+    EXPECT_LE(c.span_px, std::hypot(320.0, 180.0) + 1e-6);
+  }
+}
+
+TEST(VolumeFill, ACloserLightCastsAWiderVolume) {
+  // Seen from the side, the volume of a light near the caster spreads wider than that of
+  // a far one.
+  SceneSpec s = one_caster({0, 0, 30}, {-10, 0, 30});
+  SceneSpec far = one_caster({0, 0, 30}, {-40, 0, 30});
+  EXPECT_GT(volume_coverage_per_light(s).at(0).fill,
+            1.2 * volume_coverage_per_light(far).at(0).fill);
+}
+
+TEST(VolumeFill, ASideLightsExtrusionCrossesToTheScreensEdge) {
+  // Caster on the view axis at z = 20, light straight to its left: the extrusion runs
+  // along +x at the caster's depth, from the screen's centre to its right edge, half the
+  // screen's width: 160 pixels.
+  const SceneSpec s = one_caster({0, 0, 20}, {-20, 0, 20});
+  EXPECT_NEAR(volume_coverage_per_light(s).at(0).span_px, 160.0, 1e-3);
+  // Light behind and to the left: the extrusion runs away to a vanishing point 45 degrees
+  // right of the axis, just inside the screen's half-width of atan(aspect tan 30) = 45.7
+  // degrees: x_ndc = tan 45 / (aspect tan 30) = 0.974, so 0.974 x 160 = 155.9 pixels.
+  const SceneSpec behind = one_caster({0, 0, 20}, {-20, 0, 0});
+  EXPECT_NEAR(volume_coverage_per_light(behind).at(0).span_px,
+              160.0 / ((320.0 / 180.0) * std::tan(30.0 * kPi / 180.0)), 1e-3);  // float layout
+}
+
+TEST(VolumeFill, SeededLightsPastTheCastOnesTakeTheirMean) {
+  SceneSpec s;
+  s.objects = 4;
+  s.static_lights = 0;
+  s.dynamic_lights = kVolumeFillExactLights + 8;
+  const std::vector<VolumeCoverage> c = volume_coverage_per_light(s);
+  ASSERT_EQ(c.size(), static_cast<std::size_t>(kVolumeFillExactLights + 8));
+  std::vector<double> fill;
+  double mean = 0, mean_span = 0;
+  for (int i = 0; i < kVolumeFillExactLights; ++i) {
+    mean += c[static_cast<std::size_t>(i)].fill / kVolumeFillExactLights;
+    mean_span += c[static_cast<std::size_t>(i)].span_px / kVolumeFillExactLights;
+  }
+  for (const VolumeCoverage& v : c) fill.push_back(v.fill);
+  for (std::size_t i = kVolumeFillExactLights; i < fill.size(); ++i) {
+    EXPECT_NEAR(c[i].fill, mean, 1e-12 * mean);
+    EXPECT_NEAR(c[i].span_px, mean_span, 1e-12 * mean_span);
+  }
+  // And the seeded lights differ from each other: where a light sits matters.
+  double lo = fill[0], hi = fill[0];
+  for (int i = 0; i < kVolumeFillExactLights; ++i) {
+    lo = std::min(lo, fill[static_cast<std::size_t>(i)]);
+    hi = std::max(hi, fill[static_cast<std::size_t>(i)]);
+  }
+  EXPECT_GT(hi, 1.5 * lo);
+}
+
+TEST(VolumeFill, NoCastersOrNoLights) {
+  SceneSpec s;
+  s.objects = 0;
+  s.static_lights = 2;
+  s.dynamic_lights = 0;
+  EXPECT_EQ(volume_coverage_per_light(s), std::vector<VolumeCoverage>(2));
+  s.objects = 3;
+  s.static_lights = 0;
+  s.dynamic_lights = 0;
+  EXPECT_TRUE(volume_coverage_per_light(s).empty());
+}
+
+TEST(VolumeFill, FeaturesSumTheLightsTimesThePixels) {
+  SceneSpec s;
+  s.objects = 9;
+  s.static_lights = 1;
+  s.dynamic_lights = 2;
+  double sum = 0, span = 0;
+  for (const VolumeCoverage& c : volume_coverage_per_light(s)) {
+    sum += c.fill;
+    span += c.span_px;
+  }
+  const Features f = features(s);
+  EXPECT_NEAR(f.volume_pixels, sum * s.width * s.height, 1e-9 * sum * s.width * s.height);
+  EXPECT_NEAR(f.volume_span_px, span, 1e-9 * span);
+  EXPECT_GT(sum, 0.0);
+  EXPECT_GT(span, 0.0);
+}
+
+}  // namespace
+}  // namespace frameplan::scene
