@@ -183,6 +183,10 @@ TEST(VolumeFill, FeaturesSumTheLightsTimesThePixels) {
   s.objects = 9;
   s.static_lights = 1;
   s.dynamic_lights = 2;
+  // Without shadows no volume is built: nothing to estimate.
+  EXPECT_EQ(features(s).volume_pixels, 0.0);
+  EXPECT_EQ(features(s).volume_span_px, 0.0);
+  s.effects[Subsystem::kShadows] = EffectChoice{false, "depth_fail"};
   double sum = 0, span = 0;
   for (const VolumeCoverage& c : volume_coverage_per_light(s)) {
     sum += c.fill;
@@ -193,6 +197,34 @@ TEST(VolumeFill, FeaturesSumTheLightsTimesThePixels) {
   EXPECT_NEAR(f.volume_span_px, span, 1e-9 * span);
   EXPECT_GT(sum, 0.0);
   EXPECT_GT(span, 0.0);
+}
+
+TEST(VolumeFill, ManyCastersAreSampledAndScaled) {
+  // Past kVolumeFillCastObjects casters an even sample stands for all of them, so a plan's
+  // search up to a million objects stays quick. Against casting every one: within 10% at
+  // 400 and 1000 casters, lights seeded.
+  for (int n : {400, 1000}) {
+    SceneSpec s;
+    s.objects = n;
+    s.static_lights = 2;
+    s.dynamic_lights = 0;
+    const SceneLayout layout(s);
+    for (std::size_t light : {0u, 1u}) {
+      const double sampled = volume_coverage(layout, light, s.width, s.height).fill;
+      const double all =
+          volume_coverage(layout, light, s.width, s.height, static_cast<std::size_t>(n)).fill;
+      EXPECT_NEAR(sampled, all, 0.10 * all) << n << " casters, light " << light;
+      EXPECT_GT(all, 0.0);
+    }
+  }
+  SceneSpec s;
+  s.objects = 200000;
+  s.static_lights = 1;
+  s.dynamic_lights = 0;
+  const VolumeCoverage many = volume_coverage_per_light(s).at(0);
+  EXPECT_TRUE(std::isfinite(many.fill));
+  EXPECT_TRUE(std::isfinite(many.span_px));
+  EXPECT_GT(many.fill, 0.0);
 }
 
 }  // namespace

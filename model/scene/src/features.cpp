@@ -136,9 +136,11 @@ Features features(const SceneSpec& spec) {
   f.polygons = f.polygons_per_object * spec.objects;
   f.particles = spec.particles;
   f.pixels = static_cast<std::int64_t>(spec.width) * spec.height;
-  for (const VolumeCoverage& c : volume_coverage_per_light(spec)) {
-    f.volume_pixels += c.fill * static_cast<double>(f.pixels);
-    f.volume_span_px += c.span_px;
+  if (spec.effects.count(Subsystem::kShadows) != 0) {
+    for (const VolumeCoverage& c : volume_coverage_per_light(spec)) {
+      f.volume_pixels += c.fill * static_cast<double>(f.pixels);
+      f.volume_span_px += c.span_px;
+    }
   }
   f.caster_distance = spec.caster_distance;
   f.budget_fps = spec.budget_fps;

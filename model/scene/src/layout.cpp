@@ -245,10 +245,32 @@ double screen_span(const glm::dmat4& m, const glm::dvec3& p, const glm::dvec3& d
   return std::hypot(0.5 * e.x * width, 0.5 * e.y * height);
 }
 
-VolumeCoverage light_coverage(const SceneLayout& layout, std::size_t light, double width,
-                              double height) {
+// Every `stride`-th caster of the layout, at most `most` of them, evenly over the list
+// (nearest the grid's centre first), and the weight that scales their sum to all of them.
+struct CasterSample {
+  std::vector<glm::dvec3> centres;
+  double weight = 1;
+};
+
+CasterSample sample_casters(const SceneLayout& layout, std::size_t most) {
+  CasterSample s;
+  const std::vector<ObjectPlacement>& all = layout.objects();
+  const std::size_t n = all.size(), m = std::min(n, most);
+  s.centres.reserve(m);
+  for (std::size_t k = 0; k < m; ++k) s.centres.emplace_back(all[k * n / m].position);
+  s.weight = m > 0 ? static_cast<double>(n) / static_cast<double>(m) : 0.0;
+  return s;
+}
+
+}  // namespace
+
+VolumeCoverage volume_coverage(const SceneLayout& layout, std::size_t light, int width_px,
+                               int height_px, std::size_t fill_casters) {
   VolumeCoverage out;
+  const double width = width_px, height = height_px;
   const double r = layout.object_radius();
+  const CasterSample filled = sample_casters(layout, std::max<std::size_t>(fill_casters, 1));
+  const CasterSample spanned = sample_casters(layout, kVolumeSpanCastObjects);
   for (int f = 0; f < kFillFrames; ++f) {
     const std::int64_t frame = static_cast<std::int64_t>(f) * kCameraSwingPeriodFrames / kFillFrames;
     const CameraPose cam = layout.camera(frame);
@@ -268,8 +290,8 @@ VolumeCoverage light_coverage(const SceneLayout& layout, std::size_t light, doub
       for (int i = 0; i < kRaysAcross; ++i) {
         const double u = (2.0 * (i + 0.5) / kRaysAcross - 1.0) * tan_half * aspect;
         const glm::dvec3 d = glm::normalize(forward + u * right + v * up);
-        for (const ObjectPlacement& o : layout.objects()) {
-          out.fill += volume_crossings(eye, d, lp, glm::dvec3(o.position), r);
+        for (const glm::dvec3& c : filled.centres) {
+          out.fill += filled.weight * volume_crossings(eye, d, lp, c, r);
         }
       }
     }
@@ -284,18 +306,19 @@ VolumeCoverage light_coverage(const SceneLayout& layout, std::size_t light, doub
     proj[1][1] = 1.0 / tan_half;
     proj[2][3] = -1.0;  // w = -z_view: only x, y and w matter here
     const glm::dmat4 m = proj * view;
-    for (const ObjectPlacement& o : layout.objects()) {
-      const glm::dvec3 p(o.position);
+    for (const glm::dvec3& p : spanned.centres) {
       const glm::dvec3 away = p - lp;
       const double len = glm::length(away);
       if (len <= r) continue;
-      out.span_px += screen_span(m, p, away / len, width, height);
+      out.span_px += spanned.weight * screen_span(m, p, away / len, width, height);
     }
   }
   out.fill /= static_cast<double>(kFillFrames) * kRaysAcross * kRaysDown;
   out.span_px /= kFillFrames;
   return out;
 }
+
+namespace {
 
 // Everything the layout's first lights read, except how many lights follow them
 // (layout.h: light i's path does not depend on that).
@@ -342,7 +365,7 @@ std::vector<VolumeCoverage> volume_coverage_per_light(const SceneSpec& spec) {
   if (cast.size() < exact) {
     const SceneLayout layout(spec);
     for (std::size_t i = cast.size(); i < exact; ++i) {
-      cast.push_back(light_coverage(layout, i, spec.width, spec.height));
+      cast.push_back(volume_coverage(layout, i, spec.width, spec.height));
     }
     std::lock_guard<std::mutex> lock(mutex);
     if (memo.size() >= kFillMemoLimit) memo.clear();

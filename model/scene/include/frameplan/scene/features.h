@@ -34,7 +34,8 @@ struct Features {
   double object_pixels = 0;    // the pixels they cover (object_pixels())
   // The shadow volumes on the screen, summed over lights and casters
   // (volume_coverage_per_light, scene/layout.h): the pixels their faces cover (pixels x
-  // fill) and the pixels the casters' extrusions run over (span_px).
+  // fill) and the pixels the casters' extrusions run over (span_px). 0 when the spec
+  // calls for no shadows: no volumes are built.
   double volume_pixels = 0;
   double volume_span_px = 0;
   std::int64_t polygons = 0;  // polygons_per_object x objects

@@ -107,14 +107,22 @@ class SceneLayout {
 // Lights placed by spec.light_positions are always cast, and the first
 // kVolumeFillExactLights seeded lights after them; a seeded light past those is an
 // independent draw of the same placement and takes their mean, so a scene with hundreds
-// of lights costs no more than 32. Memoised per layout (thread-safe): the fit asks for
-// the same layouts over and over.
+// of lights costs no more than 32. Past kVolumeFillCastObjects casters the fill is cast
+// for that many, evenly over the layout's list, and scaled to all of them (the span past
+// kVolumeSpanCastObjects), so a plan searching up to a million objects stays quick.
+// Memoised per layout (thread-safe): the fit asks for the same layouts over and over.
 struct VolumeCoverage {
   double fill = 0;
   double span_px = 0;
   bool operator==(const VolumeCoverage&) const = default;
 };
 inline constexpr int kVolumeFillExactLights = 32;
+inline constexpr std::size_t kVolumeFillCastObjects = 256;
+inline constexpr std::size_t kVolumeSpanCastObjects = 8192;
 std::vector<VolumeCoverage> volume_coverage_per_light(const SceneSpec& spec);
+// One light's, at that resolution, the fill cast for at most `fill_casters` casters
+// (scaled to all of them); volume_coverage_per_light's step.
+VolumeCoverage volume_coverage(const SceneLayout& layout, std::size_t light, int width_px,
+                               int height_px, std::size_t fill_casters = kVolumeFillCastObjects);
 
 }  // namespace frameplan::scene
