@@ -1,6 +1,8 @@
 // frameplan scene check FILE...: validates scene specs and prints the features they imply.
 #include <CLI/CLI.hpp>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "command.h"
@@ -21,6 +23,10 @@ nlohmann::json features_json(const scene::Features& f) {
           {"lights", f.lights},
           {"polygons_per_object", f.polygons_per_object},
           {"objects", f.objects},
+          {"visible_objects", f.visible_objects},
+          {"object_pixels", f.object_pixels},
+          {"volume_pixels", f.volume_pixels},
+          {"volume_span_px", f.volume_span_px},
           {"polygons", f.polygons},
           {"particles", f.particles},
           {"pixels", f.pixels},
@@ -30,13 +36,27 @@ nlohmann::json features_json(const scene::Features& f) {
           {"subsystems", active}};
 }
 
+std::string fixed(double v, int decimals) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << v;
+  return s.str();
+}
+
 void print_text(const std::string& file, const scene::Features& f) {
   std::cout << file << ": ok\n"
             << "  lights           " << f.lights << " (" << f.static_lights << " static, "
             << f.dynamic_lights << " dynamic)\n"
             << "  polygons         " << f.polygons << " (" << f.objects << " objects x "
             << f.polygons_per_object << ")\n"
-            << "  particles        " << f.particles << "\n"
+            << "  in view          " << fixed(f.visible_objects, 1) << " objects covering "
+            << fixed(f.object_pixels, 0) << " pixels\n";
+  // Shadow volumes are estimated only when the spec calls for shadows (scene/layout.h).
+  if (f.volume_pixels > 0 || f.volume_span_px > 0) {
+    std::cout << "  shadow volumes   " << fixed(f.volume_pixels, 0)
+              << " pixels filled, extrusions over " << fixed(f.volume_span_px, 0)
+              << " pixels\n";
+  }
+  std::cout << "  particles        " << f.particles << "\n"
             << "  pixels           " << f.pixels << "\n"
             << "  caster_distance  " << f.caster_distance << "\n"
             << "  budget           " << f.budget_fps << " FPS (" << f.budget_ms << " ms)\n"

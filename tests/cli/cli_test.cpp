@@ -76,6 +76,28 @@ TEST(Cli, SceneCheckJsonIsOneDocument) {
   EXPECT_EQ(doc[0]["features"]["subsystems"]["shadows"], "auto");
 }
 
+// The layout's estimates the cost models read: the objects in view, and the shadow
+// volumes only where the spec calls for shadows (scene/layout.h).
+TEST(Cli, SceneCheckShowsTheLayoutsEstimates) {
+  const Result r = run("scene check --json " + kData + "/scenes/reference_room.json " + kData +
+                       "/scenes/physics_particles.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc.size(), 2u);
+  const nlohmann::json& shadows = doc[0]["features"];
+  EXPECT_EQ(shadows["visible_objects"], 1.0);
+  EXPECT_GT(shadows["object_pixels"].get<double>(), 0.0);
+  EXPECT_GT(shadows["volume_pixels"].get<double>(), 0.0);
+  EXPECT_GT(shadows["volume_span_px"].get<double>(), 0.0);
+  const nlohmann::json& none = doc[1]["features"];  // physics and particles, no shadows
+  EXPECT_GT(none["visible_objects"].get<double>(), 1.0);
+  EXPECT_LT(none["visible_objects"].get<double>(), 125.0);
+  EXPECT_EQ(none["volume_pixels"], 0.0);
+  EXPECT_EQ(none["volume_span_px"], 0.0);
+  const Result text = run("scene check " + kData + "/scenes/reference_room.json");
+  EXPECT_NE(text.out.find("shadow volumes"), std::string::npos) << text.out;
+}
+
 class BadSpec : public ::testing::Test {
  protected:
   void SetUp() override {
