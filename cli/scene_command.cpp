@@ -1,4 +1,6 @@
 // frameplan scene check FILE...: validates scene specs and prints the features they imply.
+// frameplan scene layout FILE: where the layout puts the camera and lights, and each light's
+// shadow-volume estimates.
 #include <CLI/CLI.hpp>
 #include <iomanip>
 #include <iostream>
@@ -7,6 +9,7 @@
 
 #include "command.h"
 #include "frameplan/scene/features.h"
+#include "frameplan/scene/layout.h"
 #include "frameplan/scene/scene_json.h"
 
 namespace frameplan::cli {
@@ -99,6 +102,68 @@ int run_scene_check(const SceneCheckOptions& opt) {
   return status;
 }
 
+struct SceneLayoutOptions {
+  std::string file;
+  std::int64_t frame = 0;
+  bool json = false;
+};
+
+nlohmann::json vec_json(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+
+std::string vec_text(const glm::vec3& v) {
+  return "(" + fixed(v.x, 2) + ", " + fixed(v.y, 2) + ", " + fixed(v.z, 2) + ")";
+}
+
+// Where the scene layout puts the camera and the lights at a frame, and each light's
+// shadow-volume estimates (scene/layout.h), whether or not the spec calls for shadows.
+int run_scene_layout(const SceneLayoutOptions& opt) {
+  scene::SceneSpec spec;
+  try {
+    spec = scene::load_scene_file(opt.file);
+  } catch (const scene::SpecError& e) {
+    std::cerr << "frameplan: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const scene::SceneLayout layout(spec);
+  const std::vector<scene::VolumeCoverage> coverage = scene::volume_coverage_per_light(spec);
+  const scene::CameraPose camera = layout.camera(opt.frame);
+  if (opt.json) {
+    nlohmann::json lights = nlohmann::json::array();
+    for (std::size_t i = 0; i < layout.light_paths().size(); ++i) {
+      lights.push_back({{"index", i},
+                        {"dynamic", layout.light_paths()[i].dynamic},
+                        {"position", vec_json(layout.light_position(i, opt.frame))},
+                        {"volume_fill", coverage[i].fill},
+                        {"volume_span_px", coverage[i].span_px}});
+    }
+    std::cout << nlohmann::json{{"file", opt.file},
+                                {"frame", opt.frame},
+                                {"objects", layout.objects().size()},
+                                {"object_radius", layout.object_radius()},
+                                {"camera",
+                                 {{"position", vec_json(camera.position)},
+                                  {"target", vec_json(camera.target)},
+                                  {"fov_deg", camera.fov_deg}}},
+                                {"lights", lights}}
+                     .dump(2)
+              << "\n";
+    return kExitOk;
+  }
+  std::cout << opt.file << ": " << layout.objects().size() << " objects (radius "
+            << fixed(layout.object_radius(), 2) << "), frame " << opt.frame << "\n"
+            << "  camera at " << vec_text(camera.position) << " looking at "
+            << vec_text(camera.target) << "\n"
+            << "  light  kind     position                    volume fill  volume span\n";
+  for (std::size_t i = 0; i < layout.light_paths().size(); ++i) {
+    std::cout << "  " << std::left << std::setw(6) << i << " " << std::setw(8)
+              << (layout.light_paths()[i].dynamic ? "dynamic" : "static") << " " << std::setw(27)
+              << vec_text(layout.light_position(i, opt.frame)) << " " << std::setw(12)
+              << fixed(coverage[i].fill, 3) << " " << fixed(coverage[i].span_px, 0) << " px\n"
+              << std::right;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 void add_scene_command(CLI::App& app, Action& action) {
@@ -112,6 +177,18 @@ void add_scene_command(CLI::App& app, Action& action) {
   check->add_option("files", opt->files, "Scene spec JSON files")->required();
   check->add_flag("--json", opt->json, "Print one JSON document on stdout");
   check->callback([opt, &action] { action = [opt] { return run_scene_check(*opt); }; });
+
+  auto lopt = std::make_shared<SceneLayoutOptions>();
+  CLI::App* layout = scene->add_subcommand(
+      "layout",
+      "Print where the scene layout puts the camera and the lights at a frame, and each "
+      "light's shadow-volume estimates (screens filled, extrusions' span in pixels, averaged "
+      "over the camera's swing), as the cost models read them");
+  layout->add_option("file", lopt->file, "Scene spec JSON file")->required();
+  layout->add_option("--frame", lopt->frame, "Frame for the positions (default 0)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+  layout->add_flag("--json", lopt->json, "Print one JSON document on stdout");
+  layout->callback([lopt, &action] { action = [lopt] { return run_scene_layout(*lopt); }; });
 }
 
 }  // namespace frameplan::cli

@@ -98,6 +98,35 @@ TEST(Cli, SceneCheckShowsTheLayoutsEstimates) {
   EXPECT_NE(text.out.find("shadow volumes"), std::string::npos) << text.out;
 }
 
+TEST(Cli, SceneLayoutGivesEachLightsPlaceAndEstimates) {
+  const Result r = run("scene layout --json " + kData + "/scenes/many_dynamic_far.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  const nlohmann::json spec =
+      nlohmann::json::parse(std::ifstream(kData + "/scenes/many_dynamic_far.json"));
+  ASSERT_EQ(doc["lights"].size(), spec["lights"]["static"].get<std::size_t>() +
+                                      spec["lights"]["dynamic"].get<std::size_t>());
+  EXPECT_EQ(doc["objects"], spec["objects"]);
+  for (const nlohmann::json& l : doc["lights"]) {
+    ASSERT_EQ(l["position"].size(), 3u);
+    EXPECT_GE(l["volume_fill"].get<double>(), 0.0);
+    EXPECT_GE(l["volume_span_px"].get<double>(), 0.0);
+  }
+  // The lights move: another frame, other places for the dynamic ones.
+  const nlohmann::json later = nlohmann::json::parse(
+      run("scene layout --json --frame 60 " + kData + "/scenes/many_dynamic_far.json").out);
+  bool moved = false;
+  for (std::size_t i = 0; i < doc["lights"].size(); ++i) {
+    if (doc["lights"][i]["dynamic"].get<bool>() &&
+        doc["lights"][i]["position"] != later["lights"][i]["position"]) {
+      moved = true;
+    }
+  }
+  EXPECT_TRUE(moved);
+  EXPECT_EQ(run("scene layout /nonexistent/x.json").status, 2);
+  EXPECT_EQ(run("scene layout --frame -1 " + kData + "/scenes/many_dynamic_far.json").status, 2);
+}
+
 class BadSpec : public ::testing::Test {
  protected:
   void SetUp() override {
