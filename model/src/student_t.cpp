@@ -2,6 +2,8 @@
 // fraction, modified Lentz), inverted by bisection: exact to ~1e-12, no table.
 #include <cmath>
 #include <limits>
+#include <map>
+#include <utility>
 
 #include "frameplan/model/fit.h"
 
@@ -51,10 +53,7 @@ double two_sided_t(double t, int dof) {
   return 1 - regularized_beta(nu / 2, 0.5, nu / (nu + t * t));
 }
 
-}  // namespace
-
-double student_t_quantile(double level, int dof) {
-  if (!(level > 0 && level < 1)) return std::numeric_limits<double>::quiet_NaN();
+double compute_student_t_quantile(double level, int dof) {
   if (dof <= 0) {
     // No degrees of freedom: the normal quantile (the caller says the interval rests
     // on the assumed noise alone).
@@ -72,6 +71,21 @@ double student_t_quantile(double level, int dof) {
     (two_sided_t(mid, dof) < level ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+double student_t_quantile(double level, int dof) {
+  if (!(level > 0 && level < 1)) return std::numeric_limits<double>::quiet_NaN();
+  // Every prediction asks, mostly for the same few (level, dof): each answer is 200
+  // bisection steps of an incomplete beta function, a quarter of a fit's time uncached.
+  thread_local std::map<std::pair<double, int>, double> known;
+  const auto key = std::make_pair(level, dof);
+  if (auto it = known.find(key); it != known.end()) return it->second;
+  const double t = compute_student_t_quantile(level, dof);
+  if (known.size() > 4096) known.clear();
+  known.emplace(key, t);
+  return t;
 }
 
 }  // namespace frameplan::model

@@ -251,15 +251,13 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   }
   ASSERT_EQ(composed.size(), 646u);
   EXPECT_LE(median_of(composed), 0.08);
-}
 
-// Where each light sits sets what its shadow volumes cost: at 125 objects one light's
-// volumes take 21 ms, another's 65 ms (scene/layout.h). depth_fail and octree_sse take a
-// form with the extrusions' screen span, and holding out a light count no longer misses
-// the many-object rows by 40-80%: without it, depth_fail 9.8% / 40.9% and octree_sse
-// 8.6% / 32.6% (median / p95), the shadows subsystem 5.0% / 31.2%.
-TEST(ReferenceDataset, ShadowVolumesCostWhatTheLightsPlacementSpans) {
-  const ModelsFile& m = refitted();
+  // Where each light sits sets what its shadow volumes cost: at 125 objects one light's
+  // volumes take 21 ms, another's 65 ms (scene/layout.h). depth_fail and octree_sse take a
+  // form with the extrusions' screen span, and holding out a light count no longer misses
+  // the many-object rows by 40-80%: without it, depth_fail 9.8% / 40.9% and octree_sse
+  // 8.6% / 32.6% (median / p95), the shadows subsystem 5.0% / 31.2%. (In this test, not
+  // one of its own: each test refits in its own process, 25 s, 80 s under ASan.)
   for (const char* name : {"shadows.depth_fail", "shadows.octree_sse"}) {
     const VariantModel& v = m.variants.at(name);
     EXPECT_NE(v.form.find("spanned"), std::string::npos) << name << ": " << v.form;
