@@ -170,6 +170,12 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              "broad phase is linear)"),
         form("dispatches+bodies+contacts", {"1", "objects", "objects^2"},
              "with contact pairs growing with the square of the count in the fixed room"),
+        form("dispatches+bodies, hashed grid", {"1", "objects", "grid_buckets", "bucket_load"},
+             "as dispatches+bodies, with the hashed grid's table cleared, scanned and sorted "
+             "every step (at least 1024 buckets, then two per body) and each body's lookup "
+             "of its 27 neighbouring cells scanning the bodies that share their buckets: "
+             "objects^2 / buckets, growing with the count until the table grows with it "
+             "(work_features.h gpu_grid_buckets)"),
     };
   }
   if (starts_with(variant, "particles.cpu.")) {

@@ -41,6 +41,13 @@ scene::MeshProperties mesh_for_row(const std::string& mesh, std::int64_t faces_p
   return scene::estimated_mesh_properties(faces_per_object);
 }
 
+std::int64_t gpu_grid_buckets(std::int64_t bodies) {
+  std::int64_t b = 1;
+  const std::int64_t want = std::max<std::int64_t>(1024, 2 * std::max<std::int64_t>(bodies, 0));
+  while (b < want) b <<= 1;
+  return b;
+}
+
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels) {
   return scene_observation(static_lights, dynamic_lights, polygons, objects, particles, pixels,
@@ -97,6 +104,15 @@ Observation part_observation(const Observation& scene, std::string_view variant,
   }
   o[Feature::kSerial] = parallel ? 0 : 1;
   o[Feature::kParallel] = parallel ? 1 : 0;
+  o[Feature::kGridBuckets] = 0;
+  o[Feature::kBucketLoad] = 0;
+  if (starts_with(variant, "physics.gpu.")) {
+    const double bodies = std::max(scene[Feature::kObjects], 0.0);
+    const double buckets =
+        static_cast<double>(gpu_grid_buckets(static_cast<std::int64_t>(std::llround(bodies))));
+    o[Feature::kGridBuckets] = buckets;
+    o[Feature::kBucketLoad] = bodies * bodies / buckets;
+  }
   return o;
 }
 

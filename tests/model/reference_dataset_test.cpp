@@ -230,7 +230,7 @@ TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
 // Where the reference dataset meets issue 8's accuracy targets (held out, median <= 5%,
 // p95 <= 15%; composed full frames <= 8% median), pinned so a change to the models that
 // loses them shows. The base frame and the shadow algorithms with 5 to 125 objects (p95
-// 19-35%), physics and particles do not meet them yet: data/perf/84017e46351272e3/README.md.
+// 19-25%) and particles (p95 21%) do not meet them yet: data/perf/84017e46351272e3/README.md.
 TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   const ModelsFile& m = refitted();
   EXPECT_LE(m.subsystems.at("frame").lights.median_abs_rel_error, 0.05);
@@ -266,6 +266,19 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   }
   EXPECT_LE(m.subsystems.at("shadows").lights.median_abs_rel_error, 0.05);
   EXPECT_LE(m.subsystems.at("shadows").lights.p95_abs_rel_error, 0.20);
+
+  // The GPU physics step costs what its hashed grid scans (work_features.h
+  // gpu_grid_buckets): with the table's buckets and their load in the form, holding out
+  // an object count no longer misses 2000 bodies by 20-35% (without them: gpu.low 8.9% /
+  // 28.3%, the physics subsystem 4.5% / 19.7%).
+  for (const char* name : {"physics.gpu.off", "physics.gpu.low", "physics.gpu.high",
+                           "physics.gpu.very_high"}) {
+    const VariantModel& v = m.variants.at(name);
+    EXPECT_NE(v.form.find("hashed grid"), std::string::npos) << name << ": " << v.form;
+    EXPECT_LE(v.cv_lights.p95_abs_rel_error, 0.15) << name;
+  }
+  EXPECT_LE(m.subsystems.at("physics").lights.median_abs_rel_error, 0.05);
+  EXPECT_LE(m.subsystems.at("physics").lights.p95_abs_rel_error, 0.15);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "frameplan/model/composition.h"
 #include "frameplan/model/models_file.h"
 #include "frameplan/render/lighting/illumination.h"
+#include "frameplan/render/physics/gpu_world.h"
 #include "synthetic_rows.h"
 
 namespace frameplan::model {
@@ -19,6 +20,36 @@ using test_rows::synthetic_row;
 // The model's N is the renderer's: the frame harness renders with the default settings.
 TEST(WorkFeatures, IlluminationLowLightCapIsTheRenderersDefault) {
   EXPECT_EQ(kIlluminationLowMaxLights, render::IlluminationSettings{}.low_max_lights);
+}
+
+// The model's hashed-grid table is the GPU world's, at the floor, around it and far past it.
+TEST(WorkFeatures, GpuGridBucketsAreTheGpuWorlds) {
+  for (std::int64_t n : {0, 1, 25, 511, 512, 513, 1000, 1024, 2000, 65537, 1000000}) {
+    EXPECT_EQ(gpu_grid_buckets(n),
+              static_cast<std::int64_t>(render::physics::gpu_grid_buckets(static_cast<std::size_t>(n))))
+        << n << " bodies";
+  }
+  EXPECT_EQ(gpu_grid_buckets(512), 1024);
+  EXPECT_EQ(gpu_grid_buckets(513), 2048);
+}
+
+// Only the GPU physics variants carry the grid, its load growing as the square of the
+// bodies while the table stays at its floor and linearly once it grows with them.
+TEST(WorkFeatures, GpuPhysicsCarriesTheHashedGridsLoad) {
+  const Observation scene = scene_observation(0, 1, 4136 * 250, 250, 0, 2073600);
+  const Observation gpu = part_observation(scene, "physics.gpu.low", false);
+  EXPECT_EQ(gpu[Feature::kGridBuckets], 1024);
+  EXPECT_DOUBLE_EQ(gpu[Feature::kBucketLoad], 250.0 * 250.0 / 1024.0);
+  const Observation cpu = part_observation(scene, "physics.cpu.low", false);
+  EXPECT_EQ(cpu[Feature::kGridBuckets], 0);
+  EXPECT_EQ(cpu[Feature::kBucketLoad], 0);
+  EXPECT_EQ(part_observation(scene, "frame.base", false)[Feature::kBucketLoad], 0);
+  const auto load = [](int n) {
+    return part_observation(scene_observation(0, 1, 4136 * n, n, 0, 2073600), "physics.gpu.off",
+                            false)[Feature::kBucketLoad];
+  };
+  EXPECT_DOUBLE_EQ(load(500) / load(250), 4.0);   // the table at its floor: quadratic
+  EXPECT_DOUBLE_EQ(load(2000) / load(1000), 2.0);  // 2048 -> 4096 buckets: linear
 }
 
 TEST(WorkFeatures, IlluminationLowShadesOnlyTheMostImportantLights) {

@@ -907,12 +907,6 @@ struct Float4 {
   float x, y, z, w;
 };
 
-std::size_t next_pow2(std::size_t v) {
-  std::size_t p = 1;
-  while (p < v) p <<= 1;
-  return p;
-}
-
 // HAS_BOXES 0 compiles every box path out: llvmpipe runs both sides of a branch that
 // differs between lanes, so sphere-only scenes would otherwise pay for the box code.
 std::string common_source(bool has_boxes) {
@@ -1205,7 +1199,7 @@ GpuWorld::GpuWorld(Platform& platform, const sph::PhysicsSettings& settings, con
   m.rmax = static_cast<float>(rmax);
   m.cell = static_cast<float>(4.0 * std::max(rmax, 1e-3) + 2.0 * settings.linear_slop_m);
   m.cells = std::max(1, static_cast<int>(std::ceil(settings.room_size_m / m.cell)));
-  m.buckets = next_pow2(std::max<std::size_t>(1024, 2 * m.n));
+  m.buckets = gpu_grid_buckets(m.n);
 
   platform.make_current();
   const gl::Functions& g = platform.gl();

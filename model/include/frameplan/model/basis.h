@@ -42,8 +42,14 @@ enum class Feature : std::uint8_t {
   // silhouette edges x the extrusions' span in pixels: the slivers' traversal).
   kVolumePixels,
   kVolumeSpan,
+  // The GPU physics world's hashed grid (render/physics/gpu_world.h, gpu_grid_buckets): its
+  // table of buckets, cleared, prefix-summed and sorted every step, and the bodies each
+  // body's 27-cell lookup scans that share a bucket with a neighbouring cell without being
+  // in it (objects / buckets per cell: objects^2 / buckets in all). 0 for other variants.
+  kGridBuckets,
+  kBucketLoad,
 };
-inline constexpr int kFeatureCount = 17;
+inline constexpr int kFeatureCount = 19;
 
 const char* feature_name(Feature f);
 

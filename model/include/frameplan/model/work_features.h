@@ -1,7 +1,7 @@
 // The features each part of a frame works on, from what a spec (or a measured
 // configuration) calls for, per variant.
 //
-// Most features are the spec's counts. Three depend on a variant's own settings, which
+// Most features are the spec's counts. Four depend on a variant's own settings, which
 // the code that runs it fixes, so the spec determines them too (no fitted thresholds):
 // - Lights shaded per frame. Illumination low gives a lighting pass to only the
 //   kIlluminationLowMaxLights most important lights (render/lighting/illumination.h,
@@ -23,6 +23,10 @@
 //   name the git revision); when the simulations' threading changes, re-measure and move
 //   them with it (a step in the wrong place shows in the held-out errors of the counts
 //   beside it).
+// - grid_buckets / bucket_load (physics.gpu.* only): the GPU world's hashed grid has
+//   gpu_grid_buckets(objects) buckets, and each body's 27-cell lookup walks the bodies of
+//   its cells' buckets, objects / buckets per bucket (data/perf/84017e46351272e3/README.md
+//   measures the step falling by 10-18% where one more body doubles the table).
 // - silhouette: objects x sqrt(triangles per object). The silhouette of a smooth mesh
 //   crosses O(sqrt(F)) of its F faces; shadow volumes extrude those edges (the built-in
 //   meshes are scaled to one bounding radius, so screen coverage does not tell them apart).
@@ -45,6 +49,14 @@ namespace frameplan::model {
 inline constexpr int kIlluminationLowMaxLights = 8;
 inline constexpr int kPhysicsParallelMinBodies = 512;
 inline constexpr int kParticlesParallelMinLive = 4 * 4096;
+
+// The buckets of the GPU physics world's hashed grid for `bodies` bodies: the next power of
+// two from max(1024, 2 bodies) (render/src/physics/gpu_world.cpp; a test pins the two
+// together). Below 512 bodies the table stays at 1024 buckets, so each body's lookup of
+// its 27 neighbouring cells scans about 27 bodies / 1024 per body in the world: the step's
+// cost per body grows with the count up to 512 bodies, then stays (the part_observation of
+// a physics.gpu.* variant carries them as grid_buckets and bucket_load).
+std::int64_t gpu_grid_buckets(std::int64_t bodies);
 
 // The share of the spec's particles a particles.* variant keeps alive: 1 - its reduction
 // (low 0.25, medium 0.5, high 0.75, very_high 1); 1 for any other variant.

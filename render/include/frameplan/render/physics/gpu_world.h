@@ -75,6 +75,15 @@ namespace frameplan::render::physics {
 
 inline constexpr int kGpuMaxContactsPerBody = 32;
 
+// The buckets of the hashed grid for `bodies` bodies: the next power of two from
+// max(1024, 2 bodies). Inline, so the cost models' copy (model/work_features.h, which
+// counts them) is pinned to it by a test without linking the GPU paths.
+inline std::size_t gpu_grid_buckets(std::size_t bodies) {
+  std::size_t b = 1;
+  while (b < 2 * bodies || b < 1024) b <<= 1;
+  return b;
+}
+
 struct GpuWorkCounters {
   std::uint64_t steps = 0;
   std::uint64_t substeps = 0;
