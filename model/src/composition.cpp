@@ -166,10 +166,14 @@ Plan plan_frame(const ModelsFile& models, const scene::SceneSpec& spec, double t
 
   // Capacity under each modelled variant of each subsystem the spec calls for (the others
   // as planned): the most lights, objects and particles that still fit. Every cost grows
-  // with these counts (non-negative terms), so doubling then bisection finds the largest.
+  // with these counts (non-negative terms), so doubling then bisection finds the largest,
+  // with one exception: one object past 2^k (k >= 9) doubles the GPU physics world's grid
+  // table and its step gets cheaper (work_features.h gpu_grid_buckets), so the frame's
+  // cost only grows within each (2^k, 2^(k+1)] and each later range's first count is tried
+  // too (`table_steps`).
   const bool static_only = spec.dynamic_lights == 0 && spec.static_lights > 0;
   auto largest = [&](const std::map<scene::Subsystem, std::string>& variants, auto set_count,
-                     long long cap) -> long long {
+                     long long cap, bool table_steps = false) -> long long {
     auto fits = [&](long long n) {
       scene::SceneSpec trial = spec;
       set_count(trial, n);
@@ -183,11 +187,25 @@ Plan plan_frame(const ModelsFile& models, const scene::SceneSpec& spec, double t
       hi = std::min(cap, hi * 2);
     }
     if (hi == cap && fits(cap)) return cap;
-    while (hi - lo > 1) {
-      const long long mid = lo + (hi - lo) / 2;
-      (fits(mid) ? lo : hi) = mid;
+    auto bisect = [&](long long yes, long long no) {
+      while (no - yes > 1) {
+        const long long mid = yes + (no - yes) / 2;
+        (fits(mid) ? yes : no) = mid;
+      }
+      return yes;
+    };
+    long long best = bisect(lo, hi);
+    if (!table_steps) return best;
+    for (long long p = gpu_grid_buckets(0) / 2; p < cap; p *= 2) {  // the range (p, 2p]
+      if (p + 1 <= best || !fits(p + 1)) continue;
+      const long long end = std::min(cap, 2 * p);
+      best = fits(end) ? end : bisect(p + 1, end);
     }
-    return lo;
+    return best;
+  };
+  auto gpu_physics = [](const std::map<scene::Subsystem, std::string>& variants) {
+    const auto it = variants.find(scene::Subsystem::kPhysics);
+    return it != variants.end() && it->second.rfind("gpu.", 0) == 0;
   };
   auto add_limits = [&](const std::string& label,
                         const std::map<scene::Subsystem, std::string>& variants) {
@@ -205,7 +223,7 @@ Plan plan_frame(const ModelsFile& models, const scene::SceneSpec& spec, double t
     limit("objects",
           largest(
               variants, [](scene::SceneSpec& t, long long n) { t.objects = static_cast<int>(n); },
-              scene::kMaxObjects),
+              scene::kMaxObjects, gpu_physics(variants)),
           scene::kMaxObjects);
     limit("particles",
           largest(

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "frameplan/model/composition.h"
+#include "frameplan/model/work_features.h"
 #include "synthetic_rows.h"
 
 namespace frameplan::model {
@@ -307,6 +308,49 @@ TEST(Plan, PicksWhatFitsAndFindsCapacity) {
   EXPECT_LE(predict_frame(m, at, v, Composition::kSum, fast).frame_ms, q.budget_ms);
   at.dynamic_lights = static_cast<int>(lights + 1);
   EXPECT_GT(predict_frame(m, at, v, Composition::kSum, fast).frame_ms, q.budget_ms);
+}
+
+// The GPU physics step gets cheaper where one more body doubles its grid table
+// (work_features.h gpu_grid_buckets): the frame's cost is not monotone in the objects, and
+// the capacity search still finds the largest count that fits, past the drop.
+TEST(Plan, FindsCapacityPastTheGpuGridTablesDoubling) {
+  auto rows = dataset();
+  auto step_ms = [](int n) {
+    const double buckets = static_cast<double>(gpu_grid_buckets(n));
+    return 0.05 + 5e-4 * n + 5e-5 * buckets + 1e-3 * n * n / buckets;
+  };
+  for (int n : {25, 50, 100, 125, 250, 500, 1000, 2000, 4000}) {
+    rows.push_back(test_rows::synthetic_row("physics.gpu.off", 1, 1920 * 1080, 4136LL * n,
+                                            step_ms(n), {.objects = n, .relative_mad = 0.005}));
+  }
+  const ModelsFile m = fit_models(rows, "synthetic");
+  const VariantModel& gpu = m.variants.at("physics.gpu.off");
+  ASSERT_TRUE(gpu.fit.usable()) << gpu.fit.brief();
+  EXPECT_NE(gpu.form.find("hashed grid"), std::string::npos) << gpu.form;
+  scene::SceneSpec spec;
+  spec.width = 32;
+  spec.height = 18;
+  spec.mesh = "tiger";
+  spec.dynamic_lights = 1;
+  spec.objects = 100;
+  spec.effects[scene::Subsystem::kPhysics] = {false, "gpu.off"};
+  auto frame_at = [&](int n) {
+    scene::SceneSpec s = spec;
+    s.objects = n;
+    return predict_frame(m, s).frame_ms;
+  };
+  ASSERT_LT(frame_at(1025), frame_at(1024));  // the drop, in the whole frame
+  // A budget that 1025 objects meet and 1024 do not.
+  const double budget = 0.5 * (frame_at(1024) + frame_at(1025));
+  const Plan p = plan_frame(m, spec, 1000.0 / budget);
+  long long objects = -2;
+  for (const auto& l : p.limits) {
+    if (l.variant == "physics.gpu.off" && l.quantity == "objects") objects = l.largest;
+  }
+  ASSERT_GT(objects, 1024);
+  EXPECT_LE(frame_at(static_cast<int>(objects)), p.budget_ms);
+  EXPECT_GT(frame_at(static_cast<int>(objects) + 1), p.budget_ms);
+  EXPECT_LT(objects, 2048);
 }
 
 }  // namespace
