@@ -10,7 +10,8 @@ constexpr const char* kFeatureNames[kFeatureCount] = {
     "lights", "static_lights", "dynamic_lights", "polygons", "objects", "particles",
     "pixels", "scene_lights",  "silhouette",     "serial",   "parallel",
     "volume_triangles", "raster_triangles", "visible_triangles",
-    "object_pixels", "volume_pixels", "volume_span", "grid_buckets", "bucket_load"};
+    "object_pixels", "volume_pixels", "volume_span", "grid_buckets", "bucket_load",
+    "vertices", "visible_volume_triangles"};
 
 std::string feature_list() {
   std::string s;

@@ -46,6 +46,10 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
     return {
         form("cube maps", {"1", "lights", "lights*polygons", "lights*pixels"},
              "six faces of casters and fixed texels per light, lookups per lit pixel"),
+        form("cube maps, shaded vertices", {"1", "lights", "lights*vertices", "lights*pixels"},
+             "as cube maps, the casters' work counted in the vertices shaded: each light "
+             "draws every caster into six faces, and a face's frustum clips most of them "
+             "after their vertices are shaded"),
         form("casters only", {"1", "lights", "lights*polygons"},
              "map rendering dominates, lookups negligible"),
         form("texels only", {"1", "lights", "lights*pixels"}, "map clears and lookups"),
@@ -111,6 +115,14 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
           "faces twice for a closed mesh, every face twice for an open one, whose boundary "
           "edges always extrude; scene/mesh_properties.h; the face test is proportional to "
           "the caps), and stencil fill"));
+      forms.push_back(form("volumes, built triangles in view, covered",
+                           {"1", "lights", "lights*volume_triangles",
+                            "lights*visible_volume_triangles", "lights*pixels",
+                            "lights*object_pixels"},
+                           "as volumes, built triangles, covered, with the volume triangles of "
+                           "the casters in view rasterized at a cost of their own on top of "
+                           "every caster's built on the CPU: a volume starts at its caster, so "
+                           "those of casters out of view are mostly clipped"));
       forms.push_back(form("volumes, built triangles, covered",
                            {"1", "lights", "lights*volume_triangles", "lights*pixels",
                             "lights*object_pixels"},

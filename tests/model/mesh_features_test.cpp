@@ -95,8 +95,18 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   const Observation o = scene_observation(0, 2, f.polygons, f.objects, 0, 57600, f.mesh);
   EXPECT_DOUBLE_EQ(o[Feature::kVolumeTriangles], 3 * tiger.volume_triangles);
   EXPECT_DOUBLE_EQ(o[Feature::kRasterTriangles], 3 * 599.0);
+  EXPECT_DOUBLE_EQ(o[Feature::kVertices], 3.0 * tiger.vertices);
+  // No view known: every object's volume is in view.
+  EXPECT_DOUBLE_EQ(o[Feature::kVisibleVolumeTriangles], 3 * tiger.volume_triangles);
   // A closed mesh: half its faces past culling.
   EXPECT_DOUBLE_EQ(scene_observation(0, 1, 1628, 1, 0, 1)[Feature::kRasterTriangles], 814.0);
+  // The casters in view: their share of the volume triangles, the vertices of every one.
+  const Observation some = scene_observation(0, 2, 125 * 599, 125, 0, 57600, tiger, 21.5);
+  EXPECT_DOUBLE_EQ(some[Feature::kVisibleVolumeTriangles], 21.5 * tiger.volume_triangles);
+  EXPECT_DOUBLE_EQ(some[Feature::kVertices], 125.0 * tiger.vertices);
+  EXPECT_DOUBLE_EQ(some[Feature::kVisibleTriangles], 21.5 * tiger.raster_triangles);
+  const Observation past = scene_observation(0, 2, 4 * 599, 4, 0, 57600, tiger, 9.0);
+  EXPECT_DOUBLE_EQ(past[Feature::kVisibleVolumeTriangles], 4 * tiger.volume_triangles);
   // A row by name, by face count, or estimated for an unknown mesh (closed, genus 0).
   EXPECT_EQ(mesh_for_row("car", 1628).edges, 2442);
   EXPECT_EQ(mesh_for_row("", 4136).vertices, scene::find_builtin_mesh_properties("shapes")->vertices);

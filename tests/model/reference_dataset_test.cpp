@@ -115,12 +115,13 @@ TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
 // A frame's interval combines its parts' half-widths. A tiny frame has parts whose
 // intervals reach below 0 ms and are clipped there; the frame's interval must still be at
 // least as wide above its centre as each part's (measured before the fix: base up to
-// 0.088 ms, frame up to 0.074 ms for a 16x16 frame with post low).
+// 0.088 ms, frame up to 0.074 ms for a 16x16 frame with post low; the case is now shadow
+// maps at no lights, whose part reaches below 0 ms with the shipped models).
 TEST(ReferenceDataset, FrameIntervalIsAsWideAsItsWidestPartWhenClippedAtZero) {
   const ModelsFile models = read_models_file(kModels);
   const scene::SceneSpec spec = scene::parse_scene(
       R"({"resolution": [16, 16], "mesh": "tiger", "objects": 1,
-          "lights": {"static": 0, "dynamic": 0}, "effects": {"post": "low"}})",
+          "lights": {"static": 0, "dynamic": 0}, "effects": {"shadows": "shadow_map"}})",
       "tiny");
   const FramePrediction p = predict_frame(models, spec);
   ASSERT_EQ(p.parts.size(), 2u);
@@ -229,8 +230,9 @@ TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
 
 // Where the reference dataset meets issue 8's accuracy targets (held out, median <= 5%,
 // p95 <= 15%; composed full frames <= 8% median), pinned so a change to the models that
-// loses them shows. The base frame and the shadow algorithms with 5 to 125 objects (p95
-// 19-25%) and particles (p95 21%) do not meet them yet: data/perf/84017e46351272e3/README.md.
+// loses them shows. The base frame (p95 20-22%), the shadow algorithms with 5 to 125 objects
+// (p95 19-25%) and particles (p95 21%) do not meet them yet:
+// data/perf/84017e46351272e3/README.md.
 TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   const ModelsFile& m = refitted();
   EXPECT_LE(m.subsystems.at("frame").lights.median_abs_rel_error, 0.05);
@@ -251,6 +253,12 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   }
   ASSERT_EQ(composed.size(), 646u);
   EXPECT_LE(median_of(composed), 0.08);
+
+  // Shadow volumes of casters out of view are mostly clipped: with its in-view volume
+  // triangles chan_durand held out by light count is 3.5% / 14.2%, without them 4.6% /
+  // 18.1% (125 tigers at one light are still over-predicted by 37-43% in-sample).
+  EXPECT_NE(m.variants.at("shadows.chan_durand").form.find("in view"), std::string::npos);
+  EXPECT_LE(m.variants.at("shadows.chan_durand").cv_lights.p95_abs_rel_error, 0.16);
 
   // Where each light sits sets what its shadow volumes cost: at 125 objects one light's
   // volumes take 21 ms, another's 65 ms (scene/layout.h). depth_fail and octree_sse take a

@@ -48,8 +48,13 @@ enum class Feature : std::uint8_t {
   // in it (objects / buckets per cell: objects^2 / buckets in all). 0 for other variants.
   kGridBuckets,
   kBucketLoad,
+  // Every object's vertices (the mesh's vertices x the objects): shaded in every geometry
+  // pass whether or not the object is in view.
+  kVertices,
+  // The shadow-volume triangles of the casters in view (kVolumeTriangles x visible / all).
+  kVisibleVolumeTriangles,
 };
-inline constexpr int kFeatureCount = 19;
+inline constexpr int kFeatureCount = 21;
 
 const char* feature_name(Feature f);
 
