@@ -27,4 +27,10 @@ void match_models_llvmpipe_threads(const model::ModelsFile& models, std::ostream
   }
 }
 
+void note_models_machine(const model::ModelsFile& models, std::ostream& log) {
+  for (const std::string& d : model::machine_differences(models, measure::probe_machine())) {
+    log << "note: " << d << "\n";
+  }
+}
+
 }  // namespace frameplan::cli

@@ -21,4 +21,9 @@ namespace frameplan::cli {
 // different set-ups. Otherwise silent.
 void match_models_llvmpipe_threads(const model::ModelsFile& models, std::ostream& log);
 
+// The models were fitted on another CPU or core count than this machine's
+// (model::machine_differences): says so on `log`, once per difference, as "note: ...".
+// predict, plan, validate and report call it: their model times are that machine's.
+void note_models_machine(const model::ModelsFile& models, std::ostream& log);
+
 }  // namespace frameplan::cli

@@ -10,6 +10,7 @@
 #include "frameplan/model/composition.h"
 #include "frameplan/model/models_file.h"
 #include "frameplan/scene/scene_json.h"
+#include "llvmpipe_env.h"
 
 namespace frameplan::cli {
 namespace {
@@ -236,6 +237,7 @@ void print_prediction(const model::FramePrediction& p) {
 int run_predict(const ModelOptions& o) {
   const model::ModelsFile models = model::read_models_file(o.models);
   const scene::SceneSpec spec = scene::load_scene_file(o.scene);
+  note_models_machine(models, std::cerr);
   const auto p =
       model::predict_frame(models, spec, {}, composition_of(o.composition), scaling_of(o));
   if (o.json) {
@@ -256,6 +258,7 @@ int run_plan(const ModelOptions& o) {
   if (!(o.target_fps > 0)) throw std::invalid_argument("--target-fps must be positive");
   const model::ModelsFile models = model::read_models_file(o.models);
   const scene::SceneSpec spec = scene::load_scene_file(o.scene);
+  note_models_machine(models, std::cerr);
   const model::Plan plan =
       model::plan_frame(models, spec, o.target_fps, composition_of(o.composition), scaling_of(o));
   Json subsystems = Json::array();

@@ -63,6 +63,7 @@ int run_validate(const ValidateOptions& o) {
   if (r.mode != validate::Mode::kReal) {
     models = model::read_models_file(o.models);
     r.models = &models;
+    note_models_machine(models, std::cerr);
     if (r.mode == validate::Mode::kBoth) match_models_llvmpipe_threads(models, std::cerr);
   }
   const auto scenarios = validate::load_scenarios(o.scenarios);

@@ -307,6 +307,8 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
                          ? std::string()
                          : ", LP_NUM_THREADS=" + r.machine.lp_num_threads);
       out.lp_num_threads = r.machine.lp_num_threads;
+      out.cpu_model = r.machine.cpu_model;
+      out.cores = r.machine.cores;
       out.core_pinning = r.machine.core_pinning;
       out.git_revision = r.run.git_revision;
       renderer = r.machine.renderer;
@@ -614,6 +616,8 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
                     {"version", 1},
                     {"machine_key", models.machine_key},
                     {"machine", models.machine},
+                    {"cpu_model", models.cpu_model},
+                    {"cores", models.cores},
                     {"lp_num_threads", models.lp_num_threads},
                     {"core_pinning", models.core_pinning},
                     {"source", models.source},
@@ -662,6 +666,11 @@ ModelsFile read_models_file(const std::string& path) {
     where = "machine_key";
     m.machine_key = doc.at("machine_key").get<std::string>();
     m.machine = doc.value("machine", "");
+    where = "cpu_model";
+    m.cpu_model = doc.value("cpu_model", "");
+    where = "cores";
+    m.cores = doc.value("cores", 0);
+    if (m.cores < 0) throw std::invalid_argument("expected a core count of 0 or more");
     where = "lp_num_threads";
     m.lp_num_threads = doc.value("lp_num_threads", "");
     where = "core_pinning";
@@ -733,6 +742,22 @@ ModelsFile read_models_file(const std::string& path) {
     throw std::invalid_argument(path + ": " + where + ": " + e.what());
   }
   return m;
+}
+
+std::vector<std::string> machine_differences(const ModelsFile& models,
+                                             const measure::MachineInfo& here) {
+  std::vector<std::string> out;
+  const std::string who = "the models (machine " + models.machine_key + ")";
+  if (!models.cpu_model.empty() && models.cpu_model != here.cpu_model) {
+    out.push_back(who + " were fitted on CPU \"" + models.cpu_model + "\", this machine's is \"" +
+                  here.cpu_model + "\": their times are that CPU's (frameplan bench and fit "
+                  "make this machine's)");
+  }
+  if (models.cores > 0 && here.cores > 0 && models.cores != here.cores) {
+    out.push_back(who + " were fitted on " + std::to_string(models.cores) +
+                  " cores, this machine has " + std::to_string(here.cores));
+  }
+  return out;
 }
 
 }  // namespace frameplan::model

@@ -472,6 +472,32 @@ TEST_F(DbCli, ValidateRendersWithTheModelsLlvmpipeThreads) {
       << other.err;
 }
 
+// Models fitted on another CPU: predict and plan still answer (their times), and say on
+// stderr whose times they are; a models file that does not record its CPU says nothing.
+TEST_F(DbCli, PredictSaysWhenTheModelsAreAnotherCpusTimes) {
+  std::ifstream shipped(kData + "/models/default.json");
+  nlohmann::json models = nlohmann::json::parse(shipped);
+  models["cpu_model"] = "Imaginary CPU 9000";
+  std::ofstream(p("other.json")) << models.dump();
+  const std::string scene = " --scene " + kData + "/scenes/reference_room.json";
+  const Result r = run("predict --models " + p("other.json") + scene);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("frame "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("note: the models (machine 84017e46351272e3) were fitted on CPU "
+                       "\"Imaginary CPU 9000\""),
+            std::string::npos)
+      << r.err;
+  const Result plan = run("plan --target-fps 30 --models " + p("other.json") + scene);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  EXPECT_NE(plan.err.find("Imaginary CPU 9000"), std::string::npos) << plan.err;
+  models.erase("cpu_model");
+  models.erase("cores");
+  std::ofstream(p("unknown.json")) << models.dump();
+  const Result quiet = run("predict --models " + p("unknown.json") + scene);
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("note:"), std::string::npos) << quiet.err;
+}
+
 // Physics and particle variants in a sweep are measured by stepping the real simulation
 // (measure/sim_harness.h), CPU or GPU (compute shaders): per step a time and its work.
 TEST_F(DbCli, BenchMeasuresSimulationVariantsByStepping) {

@@ -129,6 +129,36 @@ TEST(Models, RecordTheRowsLlvmpipeThreadsAndPinning) {
   EXPECT_EQ(unset.machine.find("LP_NUM_THREADS"), std::string::npos) << unset.machine;
 }
 
+// The rows' CPU and cores are kept, and a machine with another CPU or core count is told
+// that the models' times are the other machine's; a file from before they were recorded
+// (and the same machine) says nothing.
+TEST(Models, RecordTheRowsCpuAndSayWhenThisMachineDiffers) {
+  std::vector<measure::FlatSummary> rows = dataset();
+  for (measure::FlatSummary& r : rows) {
+    r.machine.cpu_model = "Reference CPU";
+    r.machine.cores = 2;
+  }
+  const ModelsFile back = through_file(fit_models(rows, "synthetic"));
+  EXPECT_EQ(back.cpu_model, "Reference CPU");
+  EXPECT_EQ(back.cores, 2);
+  measure::MachineInfo here;
+  here.cpu_model = "Reference CPU";
+  here.cores = 2;
+  EXPECT_TRUE(machine_differences(back, here).empty());
+  here.cpu_model = "Other CPU";
+  here.cores = 16;
+  const std::vector<std::string> d = machine_differences(back, here);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NE(d[0].find("fitted on CPU \"Reference CPU\", this machine's is \"Other CPU\""),
+            std::string::npos)
+      << d[0];
+  EXPECT_NE(d[1].find("fitted on 2 cores, this machine has 16"), std::string::npos) << d[1];
+  ModelsFile old = back;
+  old.cpu_model.clear();
+  old.cores = 0;
+  EXPECT_TRUE(machine_differences(old, here).empty());
+}
+
 // A grouping drawing the lights with cheaper light passes of its own (illumination low's
 // Lambert-only passes on the reference machine): the fit finds that it replaces the base's
 // per-light shading, and a frame with it, alone or beside a shadow algorithm, composes
@@ -220,6 +250,21 @@ TEST(Models, BadModelsFileNamesThePath) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("variants.frame.base.terms"), std::string::npos)
         << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Models, NegativeCoresNamesThePath) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("frameplan_badcores_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  std::ofstream(path) << R"({"format": "frameplan-models", "machine_key": "m", "cores": -2,
+    "variants": {}})";
+  try {
+    read_models_file(path);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": cores:"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
 }

@@ -97,6 +97,12 @@ struct SubsystemAccuracy {
 struct ModelsFile {
   std::string machine_key;
   std::string machine;  // human description (CPU, cores, renderer, llvmpipe threads)
+  // The rows' CPU (/proc/cpuinfo's model name) and cores: costs are this machine's, and a
+  // machine of the same kind may have another CPU (data/perf/84017e46351272e3/README.md:
+  // an AMD EPYC drew the battleship's light passes 2.4-2.8x slower than the reference
+  // rows' Xeon). "" and 0 in files written before they were recorded.
+  std::string cpu_model;
+  int cores = 0;
   // The rows' LP_NUM_THREADS ("" when it was unset: llvmpipe's default, one thread per
   // core) and CPU pinning: how GL ran when they were measured, so that real runs compared
   // with these models can run the same way (cli/llvmpipe_env.h).
@@ -123,6 +129,13 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
 void write_models_file(const ModelsFile& models, const std::string& path);
 // Throws std::invalid_argument naming the file and JSON path.
 ModelsFile read_models_file(const std::string& path);
+
+// What differs between the machine `models` were fitted on and `here` that changes what a
+// frame costs: the CPU model and the core count (LP_NUM_THREADS and pinning, which real
+// runs can match, are cli/llvmpipe_env.h's). One sentence per difference; none when the
+// file does not record them.
+std::vector<std::string> machine_differences(const ModelsFile& models,
+                                             const measure::MachineInfo& here);
 
 // The observation a configuration's features make (frame_ms and sigma left 0), for the
 // variant it measured (work_features.h).
