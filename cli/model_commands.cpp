@@ -143,7 +143,8 @@ int run_fit(const ModelOptions& o) {
                                {"heldout_errors_of", name == "frame" ? "frame" : "composed frame"},
                                {"heldout_lights", held_out_json(a.lights)},
                                {"heldout_meshes", held_out_json(a.meshes)},
-                               {"noise_floor", noise_json(a.noise)}};
+                               {"noise_floor", noise_json(a.noise)},
+                               {"heldout_by_group", a.by_group}};
     if (o.json) continue;
     std::cout << "subsystem " << name << " (" << a.variants.size() << " variant"
               << (a.variants.size() == 1 ? "" : "s") << ", " << a.lights.predictions
@@ -165,6 +166,7 @@ int run_fit(const ModelOptions& o) {
                 << percent(a.meshes.clean_p95_abs_rel_error);
     }
     std::cout << "\n  " << noise_text(a.noise) << "\n";
+    for (const std::string& g : a.by_group) std::cout << "  each held out " << g << "\n";
   }
   for (const auto& [name, m] : models.variants) {
     doc["variants"][name] = {
@@ -179,7 +181,8 @@ int run_fit(const ModelOptions& o) {
                                          m.cv_meshes.p95_abs_rel_error, m.cv_meshes.coverage90,
                                          m.cv_meshes.coverage90_raw, m.cv_meshes.predictions)},
         {"noise_floor", noise_json(m.noise)},
-        {"worst_heldout", m.worst}};
+        {"worst_heldout", m.worst},
+        {"heldout_by_group", m.by_group}};
     if (o.json) continue;
     std::cout << "  " << name << " [" << m.form << "]" << (m.on_base ? " composed" : "") << ": "
               << count_hold_out(name)
@@ -192,6 +195,7 @@ int run_fit(const ModelOptions& o) {
                                m.cv_meshes.predictions)
               << "\n    " << noise_text(m.noise) << "\n    " << m.fit.brief() << ", interval scale "
               << m.fit.interval_scale << "\n";
+    for (const std::string& g : m.by_group) std::cout << "    each held out " << g << "\n";
     for (const std::string& w : m.worst) std::cout << "    worst " << w << "\n";
   }
   if (o.json) {

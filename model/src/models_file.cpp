@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -357,6 +358,55 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     return lines;
   };
 
+  // Each held-out group's median and p95 (its rows' errors in `cv`), in the order of the
+  // groups' counts (lights, faces, objects, particles); a mesh group named by its built-in
+  // mesh when one has its faces. Each variant's errors are also pooled per subsystem.
+  using GroupErrors = std::map<std::string, std::vector<double>>;
+  std::map<std::string, std::map<std::string, GroupErrors>> pooled_groups;  // subsystem, how
+  auto format_groups = [](const GroupErrors& errors, const std::string& how) {
+    std::vector<std::string> order;
+    for (const auto& [g, e] : errors) order.push_back(g);
+    const auto count_of = [](const std::string& g) {
+      return std::strtoll(g.c_str() + g.find('=') + 1, nullptr, 10);
+    };
+    std::sort(order.begin(), order.end(), [&](const std::string& a, const std::string& b) {
+      return count_of(a) < count_of(b);
+    });
+    std::string line = how + ":";
+    for (const std::string& g : order) {
+      std::string name = g.substr(g.find('=') + 1);
+      if (g.rfind("mesh=", 0) == 0) {
+        for (const scene::BuiltinMeshProperties& b : scene::builtin_mesh_properties()) {
+          if (std::to_string(b.properties.faces) == name) {
+            name = std::string(b.name) + " (" + name + " faces)";
+          }
+        }
+      }
+      const std::vector<double>& e = errors.at(g);
+      char buf[160];
+      if (e.size() == 1) {
+        std::snprintf(buf, sizeof buf, "%s %s %.1f%%", g == order.front() ? "" : ";",
+                      name.c_str(), 100 * e.front());
+      } else {
+        std::snprintf(buf, sizeof buf, "%s %s %.1f%% / %.1f%% (%zu rows)",
+                      g == order.front() ? "" : ";", name.c_str(), 100 * quantile(e, 0.5),
+                      100 * quantile(e, 0.95), e.size());
+      }
+      line += buf;
+    }
+    return line;
+  };
+  auto group_errors = [&](const std::string& variant, const std::vector<Observation>& obs,
+                          const CvResult& cv, const std::string& how) {
+    GroupErrors errors;
+    for (std::size_t k = 0; k < cv.abs_rel_errors.size(); ++k) {
+      errors[obs[cv.row_index[k]].group].push_back(cv.abs_rel_errors[k]);
+    }
+    GroupErrors& pool = pooled_groups[subsystem_of(variant)][how];
+    for (const auto& [g, e] : errors) pool[g].insert(pool[g].end(), e.begin(), e.end());
+    return format_groups(errors, how);
+  };
+
   // 1. The base frame.
   const auto& base_list = by_variant.at("frame.base");
   const std::vector<Observation> base_lights = observations(base_list, false);
@@ -405,6 +455,8 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     m.noise = noise_floor(base_list, true, repeats);
     m.worst = worst_rows(base_list, m.cv_lights, "by lights");
     for (auto& w : worst_rows(base_list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
+    m.by_group = {group_errors("frame.base", base_lights, m.cv_lights, "by lights"),
+                  group_errors("frame.base", base_meshes, m.cv_meshes, "by mesh")};
     out.variants["frame.base"] = m;
   }
   const FitResult& base_fit = out.variants.at("frame.base").fit;
@@ -443,6 +495,8 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       m.on_base = false;
       m.noise = noise_floor(list, false, repeats);
       m.worst = worst_rows(list, m.cv_lights, physics ? "by objects" : "by particles");
+      m.by_group = {
+          group_errors(variant, obs, m.cv_lights, physics ? "by objects" : "by particles")};
       out.variants[variant] = std::move(m);
       continue;
     }
@@ -517,6 +571,10 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     m.noise = noise_floor(list, false, repeats);
     m.worst = worst_rows(list, m.cv_lights, "by lights");
     for (auto& w : worst_rows(list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
+    m.by_group = {group_errors(variant, obs, m.cv_lights, "by lights")};
+    if (m.cv_meshes.predictions > 0) {
+      m.by_group.push_back(group_errors(variant, by_mesh, m.cv_meshes, "by mesh"));
+    }
     out.variants[variant] = std::move(m);
   }
 
@@ -540,6 +598,9 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     a.lights = pool(lights, lists);
     a.meshes = pool(meshes, lists);
     a.noise = noise_floor(list, subsystem == "frame", repeats);
+    for (const auto& [how, errors] : pooled_groups[subsystem]) {
+      a.by_group.push_back(format_groups(errors, how));
+    }
     out.subsystems[subsystem] = std::move(a);
   }
 
@@ -603,6 +664,7 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
         {"replaces_base", m.replaces_base},
         {"noise_floor", noise_json(m.noise)},
         {"worst_heldout", m.worst},
+        {"heldout_by_group", m.by_group},
     };
   }
   Json subsystems = Json::object();
@@ -610,7 +672,8 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
     subsystems[name] = {{"variants", a.variants},
                         {"heldout_lights", held_out_json(a.lights)},
                         {"heldout_meshes", held_out_json(a.meshes)},
-                        {"noise_floor", noise_json(a.noise)}};
+                        {"noise_floor", noise_json(a.noise)},
+                        {"heldout_by_group", a.by_group}};
   }
   const Json doc = {{"format", "frameplan-models"},
                     {"version", 1},
@@ -722,6 +785,7 @@ ModelsFile read_models_file(const std::string& path) {
       vm.replaces_base = v.value("replaces_base", std::vector<std::string>{});
       if (v.contains("noise_floor")) vm.noise = noise_from(v["noise_floor"]);
       vm.worst = v.value("worst_heldout", std::vector<std::string>{});
+      vm.by_group = v.value("heldout_by_group", std::vector<std::string>{});
       m.variants[name] = std::move(vm);
     }
     m.composition = doc.value("composition", "sum");
@@ -735,6 +799,7 @@ ModelsFile read_models_file(const std::string& path) {
         s.lights = held_out_from(a.at("heldout_lights"));
         s.meshes = held_out_from(a.at("heldout_meshes"));
         s.noise = noise_from(a.at("noise_floor"));
+        s.by_group = a.value("heldout_by_group", std::vector<std::string>{});
         m.subsystems[name] = std::move(s);
       }
     }

@@ -93,6 +93,8 @@ TEST(Models, FileRoundTrip) {
     EXPECT_EQ(b.noise.rows, v.noise.rows);
     EXPECT_EQ(b.noise.spread_median, v.noise.spread_median);
     EXPECT_EQ(b.worst, v.worst);
+    EXPECT_EQ(b.by_group, v.by_group);
+    EXPECT_FALSE(v.by_group.empty()) << name;
     EXPECT_EQ(b.cv_lights.coverage90, v.cv_lights.coverage90);
     EXPECT_EQ(b.cv_lights.coverage90_raw, v.cv_lights.coverage90_raw);
     EXPECT_EQ(b.fit.interval_scale, v.fit.interval_scale);
@@ -107,6 +109,7 @@ TEST(Models, FileRoundTrip) {
     EXPECT_EQ(b.lights.median_abs_rel_error, a.lights.median_abs_rel_error);
     EXPECT_EQ(b.meshes.p95_abs_rel_error, a.meshes.p95_abs_rel_error);
     EXPECT_EQ(b.lights.clean_predictions, a.lights.clean_predictions);
+    EXPECT_EQ(b.by_group, a.by_group);
   }
 }
 

@@ -142,6 +142,16 @@ TEST(ReferenceDataset, NoiseFloorAndHeldOutErrorsAreStored) {
   EXPECT_GT(base.noise.twin_median, 0);
   EXPECT_LT(base.noise.twin_median, base.noise.twin_p95);
   EXPECT_EQ(base.noise.rows, 80 + 36);  // the reference and objects sweeps
+  // Each held-out group's own errors, by light count and by mesh, the meshes named.
+  ASSERT_EQ(base.by_group.size(), 2u);
+  EXPECT_EQ(base.by_group[0].rfind("by lights: 1 ", 0), 0u) << base.by_group[0];
+  EXPECT_NE(base.by_group[1].find("; shapes (4136 faces) "), std::string::npos) << base.by_group[1];
+  EXPECT_NE(base.by_group[1].find("(20 rows)"), std::string::npos) << base.by_group[1];
+  ASSERT_EQ(m.subsystems.at("shadows").by_group.size(), 2u);
+  EXPECT_NE(m.subsystems.at("shadows").by_group[1].find("battleship (9664 faces)"),
+            std::string::npos);
+  ASSERT_EQ(m.subsystems.at("particles").by_group.size(), 1u);
+  EXPECT_EQ(m.subsystems.at("particles").by_group[0].rfind("by particles: 1500 ", 0), 0u);
   for (const auto& [name, v] : m.variants) {
     const bool simulated = name.rfind("physics.", 0) == 0 || name.rfind("particles.", 0) == 0;
     const bool grouping = !simulated && name != "frame.base" && name.rfind("shadows.", 0) != 0;

@@ -85,6 +85,9 @@ struct VariantModel {
   std::vector<std::string> replaces_base;
   NoiseFloor noise;
   std::vector<std::string> worst;  // the worst held-out rows, described, worst first
+  // Each group's own held-out errors, one line per hold-out: "by mesh: tiger (599 faces)
+  // 8.2% / 35.4% (19 rows), car ...": which light count or mesh the pooled p95 comes from.
+  std::vector<std::string> by_group;
 };
 
 struct SubsystemAccuracy {
@@ -92,6 +95,7 @@ struct SubsystemAccuracy {
   std::vector<std::string> variants;
   HeldOut lights, meshes;
   NoiseFloor noise;  // over the subsystem's rows (twins: frame only)
+  std::vector<std::string> by_group;  // VariantModel::by_group, pooled over the variants
 };
 
 struct ModelsFile {
