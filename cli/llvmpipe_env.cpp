@@ -1,8 +1,10 @@
 #include "llvmpipe_env.h"
 
 #include <cstdlib>
+#include <filesystem>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/model/models_file.h"
@@ -28,8 +30,25 @@ void match_models_llvmpipe_threads(const model::ModelsFile& models, std::ostream
 }
 
 void note_models_machine(const model::ModelsFile& models, std::ostream& log) {
-  for (const std::string& d : model::machine_differences(models, measure::probe_machine())) {
-    log << "note: " << d << "\n";
+  const measure::MachineInfo here = measure::probe_machine();
+  const std::vector<std::string> differences = model::machine_differences(models, here);
+  for (const std::string& d : differences) log << "note: " << d << "\n";
+  if (differences.empty()) return;
+  // A shipped models file fitted on this CPU, if there is one.
+  std::error_code ec;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(FRAMEPLAN_DATA_DIR "/models", ec)) {
+    if (entry.path().extension() != ".json" || entry.is_symlink()) continue;
+    try {
+      const model::ModelsFile other = model::read_models_file(entry.path().string());
+      if (other.machine_key != models.machine_key && !other.cpu_model.empty() &&
+          model::machine_differences(other, here).empty()) {
+        log << "note: " << entry.path().string() << " was fitted on this CPU (--models "
+            << entry.path().string() << ")\n";
+      }
+    } catch (const std::invalid_argument&) {
+      // Not a models file this build reads: not offered.
+    }
   }
 }
 

@@ -490,6 +490,30 @@ TEST_F(DbCli, PredictSaysWhenTheModelsAreAnotherCpusTimes) {
   const Result plan = run("plan --target-fps 30 --models " + p("other.json") + scene);
   ASSERT_EQ(plan.status, 0) << plan.err;
   EXPECT_NE(plan.err.find("Imaginary CPU 9000"), std::string::npos) << plan.err;
+  // A shipped models file fitted on this machine's CPU (another machine key) is named.
+  std::string cpu;
+  {
+    std::ifstream info("/proc/cpuinfo");
+    for (std::string line; std::getline(info, line);) {
+      if (line.rfind("model name", 0) == 0) {
+        cpu = line.substr(line.find(':') + 2);
+        break;
+      }
+    }
+  }
+  std::string expected;
+  for (const char* key : {"81d5c01e5e2862b1"}) {
+    std::ifstream f(kData + "/models/" + key + ".json");
+    if (nlohmann::json::parse(f).value("cpu_model", "") == cpu) expected = key;
+  }
+  const std::size_t named = r.err.find("was fitted on this CPU (--models ");
+  if (expected.empty()) {
+    EXPECT_EQ(named, std::string::npos) << r.err;
+  } else {
+    EXPECT_NE(r.err.find("/models/" + expected + ".json was fitted on this CPU"),
+              std::string::npos)
+        << r.err;
+  }
   models.erase("cpu_model");
   models.erase("cores");
   std::ofstream(p("unknown.json")) << models.dump();
