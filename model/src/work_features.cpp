@@ -78,7 +78,8 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
       mesh.raster_triangles * (visible_objects < 0 ? objects : std::min<double>(visible_objects, objects));
   o[Feature::kVertices] = static_cast<double>(mesh.vertices) * objects;
   o[Feature::kVisibleVolumeTriangles] =
-      mesh.volume_triangles * (visible_objects < 0 ? objects : std::min<double>(visible_objects, objects));
+      mesh.volume_triangles *
+      (visible_objects < 0 ? objects : std::min<double>(visible_objects, objects));
   o[Feature::kObjectPixels] = std::max(object_pixels, 0.0);
   o[Feature::kVolumePixels] = std::max(volume_pixels, 0.0);
   o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(volume_span_px, 0.0);
