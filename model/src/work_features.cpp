@@ -74,12 +74,10 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kParallel] = 0;
   o[Feature::kVolumeTriangles] = mesh.volume_triangles * objects;
   o[Feature::kRasterTriangles] = mesh.raster_triangles * objects;
-  o[Feature::kVisibleTriangles] =
-      mesh.raster_triangles * (visible_objects < 0 ? objects : std::min<double>(visible_objects, objects));
+  const double in_view = visible_objects < 0 ? objects : std::min<double>(visible_objects, objects);
+  o[Feature::kVisibleTriangles] = mesh.raster_triangles * in_view;
   o[Feature::kVertices] = static_cast<double>(mesh.vertices) * objects;
-  o[Feature::kVisibleVolumeTriangles] =
-      mesh.volume_triangles *
-      (visible_objects < 0 ? objects : std::min<double>(visible_objects, objects));
+  o[Feature::kVisibleVolumeTriangles] = mesh.volume_triangles * in_view;
   o[Feature::kObjectPixels] = std::max(object_pixels, 0.0);
   o[Feature::kVolumePixels] = std::max(volume_pixels, 0.0);
   o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(volume_span_px, 0.0);
