@@ -12,6 +12,8 @@
 
 #include "command.h"
 #include "frameplan/measure/bench.h"
+#include "frameplan/measure/heap.h"
+#include "llvmpipe_env.h"
 #include "frameplan_version.h"
 #include "timeline_command.h"
 
@@ -21,6 +23,7 @@ namespace {
 struct BenchCliOptions {
   std::string sweep, db, shard = "0/1", platform = "osmesa", command_line, pin;
   int lp_threads = -1;  // -1: leave LP_NUM_THREADS as it is
+  std::string heap = measure::kHeapResident;  // or "trim": glibc's default
   bool resume = false, quick = false, json = false;
   std::string timeline;
   bool time_passes = false;
@@ -55,6 +58,7 @@ cpu_set_t parse_cpu_list(const std::string& text) {
 // DESIGN.md decision 2: split the cores between the "GPU" (llvmpipe's rasterizer threads)
 // and the rest, before the first GL context exists; the machine row records both.
 void apply_core_split(const BenchCliOptions& o) {
+  apply_heap_option(o.heap);
   if (o.lp_threads >= 0) setenv("LP_NUM_THREADS", std::to_string(o.lp_threads).c_str(), 1);
   if (!o.pin.empty()) {
     const cpu_set_t set = parse_cpu_list(o.pin);
@@ -128,6 +132,7 @@ void add_bench_command(CLI::App& app, Action& action, const std::string& command
                   "rasterizes in the calling thread, the most repeatable on a small shared machine")
       ->check(CLI::Range(0, 64));
   cmd->add_option("--pin", o->pin, "Pin the process to these CPUs, e.g. 0-1 or 1 (recorded)");
+  add_heap_option(*cmd, o->heap);
   cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
   cmd->callback([o, &action] { action = [o] { return run_bench_command(*o); }; });
 }

@@ -1,11 +1,14 @@
 #include "llvmpipe_env.h"
 
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "frameplan/measure/heap.h"
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/model/models_file.h"
 
@@ -26,6 +29,28 @@ void match_models_llvmpipe_threads(const model::ModelsFile& models, std::ostream
   if (!models.core_pinning.empty() && models.core_pinning != cpus) {
     log << "real runs: this process may use CPUs " << cpus << ", the models' rows were measured on "
         << models.core_pinning << "\n";
+  }
+}
+
+void match_models_heap(const model::ModelsFile& models, std::ostream& log) {
+  if (models.heap != measure::kHeapResident) return;  // glibc's default, as this process has
+  apply_heap_option(models.heap);
+  log << "real runs: the heap kept resident, as the models' rows were measured\n";
+}
+
+void add_heap_option(CLI::App& command, std::string& heap) {
+  command
+      .add_option("--heap", heap,
+                  "What the C library does with memory the renderer frees (recorded with the "
+                  "rows): resident keeps it mapped; trim, glibc's default, gives it back and "
+                  "faults it in again every frame (measure/heap.h)")
+      ->check(CLI::IsMember({std::string(measure::kHeapResident), std::string("trim")}))
+      ->capture_default_str();
+}
+
+void apply_heap_option(const std::string& heap) {
+  if (heap == measure::kHeapResident && !measure::keep_heap_resident()) {
+    throw std::runtime_error("--heap resident: the C library refused (mallopt)");
   }
 }
 

@@ -8,7 +8,11 @@
 #pragma once
 
 #include <iosfwd>
+#include <string>
 
+namespace CLI {
+class App;
+}
 namespace frameplan::model {
 struct ModelsFile;
 }
@@ -20,6 +24,15 @@ namespace frameplan::cli {
 // CPUs than this process may use: says on `log` that real and model frame times are from
 // different set-ups. Otherwise silent.
 void match_models_llvmpipe_threads(const model::ModelsFile& models, std::ostream& log);
+
+// The models' rows were measured with the heap kept resident (measure/heap.h): keeps it
+// so here too, before the first GL context, and says so on `log`.
+void match_models_heap(const model::ModelsFile& models, std::ostream& log);
+
+// `--heap resident|trim` for commands that render (bench, run): what the C library does
+// with the memory the renderer frees. apply_heap_option runs before the first GL context.
+void add_heap_option(CLI::App& command, std::string& heap);
+void apply_heap_option(const std::string& heap);
 
 // The models were fitted on another CPU or core count than this machine's
 // (model::machine_differences): says so on `log`, once per difference, as "note: ...".

@@ -88,6 +88,7 @@ int run_report(const ReportOptions& o) {
     models = model::read_models_file(o.models);
     have_models = true;
     match_models_llvmpipe_threads(models, std::cerr);
+    match_models_heap(models, std::cerr);
     note_models_machine(models, std::cerr);
   } catch (const std::invalid_argument& e) {
     // The shipped default is optional here (its predicted columns only); a file the user

@@ -13,6 +13,8 @@
 #include <stdexcept>
 
 #include "command.h"
+#include "frameplan/measure/heap.h"
+#include "llvmpipe_env.h"
 #include "frameplan/render/image.h"
 #include "frameplan/render/platform.h"
 #include "frameplan/render/run.h"
@@ -30,6 +32,7 @@ struct RunCommandOptions {
   bool json = false;
   bool no_pass_times = false;
   bool check_gl = false;
+  std::string heap = measure::kHeapResident;
 };
 
 nlohmann::json statistic_json(const render::Statistic& s) {
@@ -81,6 +84,7 @@ std::string ms(double value) {
 
 int run_render(const RunCommandOptions& opt) {
   const scene::SceneSpec spec = scene::load_scene_file(opt.scene);
+  apply_heap_option(opt.heap);
   render::RunOptions options;
   options.platform = *render::parse_platform(opt.platform);  // CLI11 checked the name
   options.frames = opt.frames;
@@ -99,6 +103,7 @@ int run_render(const RunCommandOptions& opt) {
         {"gl_renderer", s.gl_renderer},
         {"gl_version", s.gl_version},
         {"lp_num_threads", threads != nullptr ? nlohmann::json(threads) : nlohmann::json(nullptr)},
+        {"heap", opt.heap},
         {"resolution", {s.width, s.height}},
         {"mesh", s.mesh},
         {"mesh_triangles", s.mesh_triangles},
@@ -129,7 +134,8 @@ int run_render(const RunCommandOptions& opt) {
             << s.mesh_triangles << " triangles) x " << s.objects << ", " << s.lights
             << " light(s), shadows: " << s.shadow_technique << "\n"
             << "  platform   " << s.platform << " (" << s.gl_renderer << ", " << s.gl_version
-            << ", LP_NUM_THREADS=" << (threads != nullptr ? threads : "unset") << ")\n"
+            << ", LP_NUM_THREADS=" << (threads != nullptr ? threads : "unset") << ", heap "
+            << opt.heap << ")\n"
             << "  frames     " << s.frames << " timed after " << s.warmup << " warm-up\n"
             << "  frame      median " << ms(s.frame_ms.median) << ", MAD " << ms(s.frame_ms.mad)
             << ", " << std::fixed << std::setprecision(1) << s.fps << " FPS\n";
@@ -186,6 +192,7 @@ void add_run_command(CLI::App& app, Action& action) {
   run->add_flag("--no-pass-times", opt->no_pass_times,
                 "Time whole frames only (no glFinish between passes)");
   run->add_flag("--check-gl", opt->check_gl, "Check for GL errors after every pass");
+  add_heap_option(*run, opt->heap);
   run->add_flag("--json", opt->json, "Print one JSON document on stdout");
   run->callback([opt, &action] { action = [opt] { return run_render(*opt); }; });
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "frameplan/measure/heap.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/report.h"
 #include "frameplan_version.h"
@@ -64,7 +65,12 @@ int run_validate(const ValidateOptions& o) {
     models = model::read_models_file(o.models);
     r.models = &models;
     note_models_machine(models, std::cerr);
-    if (r.mode == validate::Mode::kBoth) match_models_llvmpipe_threads(models, std::cerr);
+    if (r.mode == validate::Mode::kBoth) {
+      match_models_llvmpipe_threads(models, std::cerr);
+      match_models_heap(models, std::cerr);
+    }
+  } else {
+    apply_heap_option(measure::kHeapResident);  // real runs alone: as `frameplan run` renders
   }
   const auto scenarios = validate::load_scenarios(o.scenarios);
   const validate::ReplayReport report = validate::replay(scenarios, r);

@@ -7,6 +7,7 @@ if(NOT SQLITE3_FOUND)
 endif()
 add_library(frameplan_measure
   ${CMAKE_CURRENT_LIST_DIR}/src/stats.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/heap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/perf_db.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/perf_csv.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/benchmark_import.cpp

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# How well this machine repeats a frame measurement, with llvmpipe's default worker threads
-# (LP_NUM_THREADS unset: one per core) and with rasterizing in the calling thread
-# (LP_NUM_THREADS=0, as scripts/measure_reference.sh measures). 48 frame.base
-# configurations (2, 4, 8 lights x static/dynamic x 4 meshes x 2 resolutions), each
-# set-up measured 4 times, the set-ups alternating; prints, per set-up, how the same
+# How well this machine repeats a frame measurement in three set-ups: llvmpipe's default
+# worker threads (LP_NUM_THREADS unset: one per core) with glibc's default heap trimming;
+# rasterizing in the calling thread (LP_NUM_THREADS=0) with the heap trimmed (`bench --heap
+# trim`, the set-up of the datasets measured before 2026-12-20); and LP_NUM_THREADS=0 with
+# the heap kept resident (bench's default since, measure/heap.h). 48 frame.base
+# configurations (2, 4, 8 lights x static/dynamic x 4 meshes x 2 resolutions), each set-up
+# measured 4 times, the set-ups alternating; prints, per set-up, how the same
 # configuration differs between runs (every pair of runs) and between its twins (static
 # and dynamic lights, the same work for the base frame, seconds apart in one run).
-# About a minute and a half; run it on a quiet machine.
+# About three minutes; run it on a quiet machine.
 #   scripts/measure_repeatability.sh [build-dir]     (default build/release)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,9 +22,10 @@ cat > "$dir/twins.json" <<JSON
                   "target_relative_ci": 0.03 } }
 JSON
 for run in 1 2 3 4; do
-  env -u LP_NUM_THREADS "$fp" bench --sweep "$dir/twins.json" --db "$dir/default$run.sqlite" > /dev/null 2>&1
+  env -u LP_NUM_THREADS "$fp" bench --sweep "$dir/twins.json" --db "$dir/default$run.sqlite" --heap trim > /dev/null 2>&1
+  "$fp" bench --sweep "$dir/twins.json" --db "$dir/trim$run.sqlite" --lp-threads 0 --heap trim > /dev/null 2>&1
   "$fp" bench --sweep "$dir/twins.json" --db "$dir/one$run.sqlite" --lp-threads 0 > /dev/null 2>&1
-  for setup in default one; do
+  for setup in default trim one; do
     "$fp" db export "$dir/$setup$run.sqlite" --csv "$dir/$setup$run.csv" > /dev/null 2>&1
   done
 done
@@ -38,7 +41,9 @@ def q(v, p):
 def pct(v):
     return (f"median {100 * statistics.median(v):.1f}%, p90 {100 * q(v, 0.9):.1f}%, "
             f"p95 {100 * q(v, 0.95):.1f}%")
-for setup, label in [("default", "LP_NUM_THREADS unset"), ("one", "LP_NUM_THREADS=0")]:
+for setup, label in [("default", "LP_NUM_THREADS unset, heap trimmed"),
+                     ("trim", "LP_NUM_THREADS=0, heap trimmed"),
+                     ("one", "LP_NUM_THREADS=0, heap resident")]:
     runs = [medians(f"{setup}{i}") for i in range(1, 5)]
     between = [abs(b[k][0] / a[k][0] - 1) for a, b in itertools.combinations(runs, 2) for k in a]
     twins = [abs(m[k.replace("light_kind=dynamic", "light_kind=static")][0] / v[0] - 1)

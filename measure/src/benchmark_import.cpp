@@ -77,6 +77,7 @@ int PerfDb::import_benchmark_json(const std::string& json_path, const std::strin
   if (!benchmarks.is_array()) throw DbError(json_path + ": benchmarks: expected an array");
 
   MachineInfo m = probe_machine();
+  m.heap.clear();  // the benchmark binary's, not this process's: "" unless its context says
   // The file's own description wins over this machine's where it has one.
   if (context.contains("cpu_model") && context["cpu_model"].is_string()) {
     m.cpu_model = context["cpu_model"].get<std::string>();
@@ -84,13 +85,14 @@ int PerfDb::import_benchmark_json(const std::string& json_path, const std::strin
   if (context.contains("num_cpus") && context["num_cpus"].is_number_integer()) {
     m.cores = context["num_cpus"].get<int>();
   }
-  for (const char* key : {"renderer", "mesa_version", "lp_num_threads", "core_pinning"}) {
+  for (const char* key : {"renderer", "mesa_version", "lp_num_threads", "core_pinning", "heap"}) {
     if (context.contains(key) && context[key].is_string()) {
       const std::string v = context[key].get<std::string>();
       if (std::string(key) == "renderer") m.renderer = v;
       if (std::string(key) == "mesa_version") m.mesa_version = v;
       if (std::string(key) == "lp_num_threads") m.lp_num_threads = v;
       if (std::string(key) == "core_pinning") m.core_pinning = v;
+      if (std::string(key) == "heap") m.heap = v;
     }
   }
 

@@ -49,8 +49,12 @@ constexpr const char* kColumns[] = {"machine_key",
                                     "ci_low",
                                     "ci_high",
                                     "coverage",
-                                    "noisy"};
+                                    "noisy",
+                                    "heap"};
 constexpr std::size_t kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
+// Files written before the heap column (MachineInfo::heap) end at "noisy"; their
+// machines had the C library's default ("").
+constexpr std::size_t kColumnCountWithoutHeap = kColumnCount - 1;
 
 std::string quote(const std::string& field) {
   if (field.find_first_of(",\"\n\r") == std::string::npos) return field;
@@ -194,7 +198,8 @@ void PerfDb::export_csv(const std::string& csv_path) const {
                                                 number(s.ci_low),
                                                 number(s.ci_high),
                                                 number(s.coverage),
-                                                f.summary.noisy ? "1" : "0"};
+                                                f.summary.noisy ? "1" : "0",
+                                                m.heap};
       for (std::size_t i = 0; i < kColumnCount; ++i) out << (i ? "," : "") << quote(fields[i]);
       out << "\n";
     }
@@ -213,11 +218,13 @@ int PerfDb::import_csv(const std::string& csv_path) {
   int line = 0;
   std::vector<std::string> fields;
   if (!read_record(in, csv_path, line, fields)) throw DbError(csv_path + ": empty CSV file");
-  if (fields.size() != kColumnCount) {
+  if (fields.size() != kColumnCount && fields.size() != kColumnCountWithoutHeap) {
     throw DbError(csv_path + ":1: expected a header of " + std::to_string(kColumnCount) +
-                  " columns, got " + std::to_string(fields.size()));
+                  " columns (" + std::to_string(kColumnCountWithoutHeap) +
+                  " in files from before the heap column), got " + std::to_string(fields.size()));
   }
-  for (std::size_t i = 0; i < kColumnCount; ++i) {
+  const std::size_t columns = fields.size();
+  for (std::size_t i = 0; i < columns; ++i) {
     if (fields[i] != kColumns[i]) {
       throw DbError(csv_path + ":1: header column " + std::to_string(i + 1) + ": expected \"" +
                     kColumns[i] + "\", got \"" + fields[i] + "\"");
@@ -229,9 +236,9 @@ int PerfDb::import_csv(const std::string& csv_path) {
   std::string last_run_key, last_config_key;
   while (read_record(in, csv_path, line, fields)) {
     if (fields.size() == 1 && fields[0].empty()) continue;  // blank line
-    if (fields.size() != kColumnCount) {
+    if (fields.size() != columns) {
       throw DbError(csv_path + ":" + std::to_string(line) + ": expected " +
-                    std::to_string(kColumnCount) + " fields, got " + std::to_string(fields.size()));
+                    std::to_string(columns) + " fields, got " + std::to_string(fields.size()));
     }
     const Row row(fields, csv_path, line);
     MachineInfo m;
@@ -242,8 +249,9 @@ int PerfDb::import_csv(const std::string& csv_path) {
     m.mesa_version = row.text(5);
     m.lp_num_threads = row.text(6);
     m.core_pinning = row.text(7);
+    if (columns == kColumnCount) m.heap = row.text(kColumnCount - 1);
     if (m.key() != row.text(0)) {
-      row.bad(0, "the key of the machine described in columns 2-8 (" + m.key() + ")");
+      row.bad(0, "the key of the machine described in columns 2-8 and 32 (" + m.key() + ")");
     }
     const std::int64_t machine_id = add_machine(m);
     const RunInfo run{row.text(8), row.text(9), row.text(10), row.text(11)};

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "perf_rows.h"
+#include "frameplan/measure/heap.h"
 #include "sqlite_util.h"
 
 namespace frameplan::measure {
@@ -57,6 +58,10 @@ CREATE TABLE summaries(
   median REAL NOT NULL, mad REAL NOT NULL, min REAL NOT NULL, max REAL NOT NULL,
   ci_low REAL NOT NULL, ci_high REAL NOT NULL, coverage REAL NOT NULL, noisy INTEGER NOT NULL,
   PRIMARY KEY(configuration_id, metric));
+)sql",
+    // 2: what the C library did with freed memory (measure/heap.h); "" before it was kept.
+    R"sql(
+ALTER TABLE machines ADD COLUMN heap TEXT NOT NULL DEFAULT '';
 )sql",
 };
 
@@ -122,6 +127,7 @@ MachineInfo read_machine(sql::Statement& s, int first_col) {
   m.mesa_version = s.text(first_col + 4);
   m.lp_num_threads = s.text(first_col + 5);
   m.core_pinning = s.text(first_col + 6);
+  m.heap = s.text(first_col + 7);
   return m;
 }
 
@@ -147,7 +153,8 @@ SummaryRow read_summary(sql::Statement& s, int first_col) {
 std::string MachineInfo::key() const {
   const std::string joined = cpu_model + '\x1f' + std::to_string(cores) + '\x1f' +
                              std::to_string(memory_bytes) + '\x1f' + renderer + '\x1f' +
-                             mesa_version + '\x1f' + lp_num_threads + '\x1f' + core_pinning;
+                             mesa_version + '\x1f' + lp_num_threads + '\x1f' + core_pinning +
+                             (heap.empty() ? "" : '\x1f' + heap);
   return hex64(fnv1a(joined));
 }
 
@@ -167,6 +174,7 @@ MachineInfo probe_machine() {
   m.memory_bytes = mem.empty() ? 0 : std::stoll(mem) * 1024;
   if (const char* lp = std::getenv("LP_NUM_THREADS")) m.lp_num_threads = lp;
   m.core_pinning = affinity_list();
+  m.heap = heap_policy();
   return m;
 }
 
@@ -301,11 +309,11 @@ std::int64_t PerfDb::add_machine(const MachineInfo& m) {
   }
   sql::Statement insert(db_, path_,
                         "INSERT INTO machines(machine_key, cpu_model, cores, memory_bytes, "
-                        "renderer, mesa_version, lp_num_threads, core_pinning) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+                        "renderer, mesa_version, lp_num_threads, core_pinning, heap) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
   insert.bind(1, key).bind(2, m.cpu_model).bind(3, m.cores).bind(4, m.memory_bytes);
   insert.bind(5, m.renderer).bind(6, m.mesa_version).bind(7, m.lp_num_threads);
-  insert.bind(8, m.core_pinning).run();
+  insert.bind(8, m.core_pinning).bind(9, m.heap).run();
   return sqlite3_last_insert_rowid(db_);
 }
 
@@ -435,7 +443,7 @@ std::int64_t PerfDb::count_samples() const {
 std::vector<FlatSummary> PerfDb::summaries() const {
   sql::Statement s(db_, path_,
                    "SELECT m.cpu_model, m.cores, m.memory_bytes, m.renderer, m.mesa_version, "
-                   "m.lp_num_threads, m.core_pinning, m.machine_key, "
+                   "m.lp_num_threads, m.core_pinning, m.heap, m.machine_key, "
                    "r.run_key, r.git_revision, r.started_at, r.command_line, "
                    "c.config_key, c.variant, c.lights, c.dynamic_lights, c.polygons, "
                    "c.objects, c.particles, c.pixels, c.features_json, "
@@ -448,19 +456,19 @@ std::vector<FlatSummary> PerfDb::summaries() const {
   while (s.step()) {
     FlatSummary f;
     f.machine = read_machine(s, 0);
-    f.machine_key = s.text(7);
-    f.run = {s.text(8), s.text(9), s.text(10), s.text(11)};
+    f.machine_key = s.text(8);
+    f.run = {s.text(9), s.text(10), s.text(11), s.text(12)};
     ConfigurationRow& c = f.configuration;
-    c.config_key = s.text(12);
-    c.variant = s.text(13);
-    c.lights = static_cast<int>(s.int64(14));
-    c.dynamic_lights = static_cast<int>(s.int64(15));
-    c.polygons = s.int64(16);
-    c.objects = static_cast<int>(s.int64(17));
-    c.particles = static_cast<int>(s.int64(18));
-    c.pixels = s.int64(19);
-    c.features_json = s.text(20);
-    f.summary = read_summary(s, 21);
+    c.config_key = s.text(13);
+    c.variant = s.text(14);
+    c.lights = static_cast<int>(s.int64(15));
+    c.dynamic_lights = static_cast<int>(s.int64(16));
+    c.polygons = s.int64(17);
+    c.objects = static_cast<int>(s.int64(18));
+    c.particles = static_cast<int>(s.int64(19));
+    c.pixels = s.int64(20);
+    c.features_json = s.text(21);
+    f.summary = read_summary(s, 22);
     out.push_back(std::move(f));
   }
   return out;
@@ -473,7 +481,7 @@ MergeReport PerfDb::merge_from(const PerfDb& other) {
   {
     sql::Statement s(other.db_, other.path_,
                      "SELECT id, cpu_model, cores, memory_bytes, renderer, mesa_version, "
-                     "lp_num_threads, core_pinning FROM machines");
+                     "lp_num_threads, core_pinning, heap FROM machines");
     while (s.step()) machine_ids[s.int64(0)] = add_machine(read_machine(s, 1));
   }
   std::map<std::int64_t, std::int64_t> run_ids;

@@ -306,8 +306,10 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
                     (r.machine.renderer.empty() ? "no GL" : r.machine.renderer) +
                     (r.machine.lp_num_threads.empty()
                          ? std::string()
-                         : ", LP_NUM_THREADS=" + r.machine.lp_num_threads);
+                         : ", LP_NUM_THREADS=" + r.machine.lp_num_threads) +
+                    (r.machine.heap.empty() ? std::string() : ", heap " + r.machine.heap);
       out.lp_num_threads = r.machine.lp_num_threads;
+      out.heap = r.machine.heap;
       out.cpu_model = r.machine.cpu_model;
       out.cores = r.machine.cores;
       out.core_pinning = r.machine.core_pinning;
@@ -683,6 +685,7 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
                     {"cores", models.cores},
                     {"lp_num_threads", models.lp_num_threads},
                     {"core_pinning", models.core_pinning},
+                    {"heap", models.heap},
                     {"source", models.source},
                     {"source_rows", models.source_rows},
                     {"created_at", models.created_at},
@@ -738,6 +741,11 @@ ModelsFile read_models_file(const std::string& path) {
     m.lp_num_threads = doc.value("lp_num_threads", "");
     where = "core_pinning";
     m.core_pinning = doc.value("core_pinning", "");
+    where = "heap";
+    m.heap = doc.value("heap", "");
+    if (!m.heap.empty() && m.heap != "resident") {
+      throw std::invalid_argument("expected \"\" (the C library's default) or \"resident\"");
+    }
     m.source = doc.value("source", "");
     m.source_rows = doc.value("source_rows", 0);
     m.created_at = doc.value("created_at", "");

@@ -449,6 +449,51 @@ TEST_F(DbCli, BenchRecordsTheCoreSplit) {
             2);
 }
 
+// bench and run keep the heap resident unless told `--heap trim` (measure/heap.h), the
+// rows say which (the CSV's last column), and validate renders its real runs the way its
+// models' rows were measured.
+TEST_F(DbCli, BenchAndRunRecordTheHeapPolicy) {
+  std::ofstream(p("sweep.json")) << R"({"name": "heap", "axes": {"lights": [1],
+    "mesh": ["car"], "resolution": [[64, 36]]},
+    "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
+  for (const std::string heap : {"", "resident", "trim"}) {
+    const std::string db = p("h" + heap + ".sqlite"), csv = p("h" + heap + ".csv");
+    const Result r = run("bench --sweep " + p("sweep.json") + " --db " + db +
+                         (heap.empty() ? "" : " --heap " + heap) + " --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    ASSERT_EQ(run("db export " + db + " --csv " + csv).status, 0);
+    std::ifstream in(csv);
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    EXPECT_EQ(header.substr(header.rfind(',')), ",heap") << header;
+    EXPECT_EQ(row.substr(row.rfind(',')), heap == "trim" ? "," : ",resident") << row;
+  }
+  EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("x.sqlite") + " --heap huge")
+                .status,
+            2);
+
+  const std::string scene = kData + "/scenes/reference_room.json";
+  for (const std::string heap : {"resident", "trim"}) {
+    const Result r = run("run --frames 2 --warmup 0 --json --heap " + heap + " --scene " + scene);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["heap"], heap) << r.out;
+  }
+
+  std::ifstream shipped(kData + "/models/default.json");
+  nlohmann::json models = nlohmann::json::parse(shipped);
+  models["heap"] = "resident";
+  std::ofstream(p("models.json")) << models.dump();
+  std::filesystem::create_directories(p("scenarios"));
+  std::filesystem::copy_file(kData + "/scenarios/X-LI.json", p("scenarios/X-LI.json"));
+  const Result v = run("validate --mode both --resolution 64x36 --json --scenarios " +
+                       p("scenarios") + " --models " + p("models.json"));
+  ASSERT_EQ(v.status, 0) << v.err;
+  EXPECT_NE(v.err.find("real runs: the heap kept resident, as the models' rows were measured"),
+            std::string::npos)
+      << v.err;
+}
+
 TEST_F(DbCli, ValidateRendersWithTheModelsLlvmpipeThreads) {
   // Real runs beside models run the way the models' rows were measured.
   std::ifstream shipped(kData + "/models/default.json");

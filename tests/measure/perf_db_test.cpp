@@ -1,6 +1,7 @@
 #include "frameplan/measure/perf_db.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -189,7 +190,104 @@ TEST_F(PerfDbTest, CsvWithWrongHeaderOrFieldCount) {
   a.export_csv(path("a.csv"));
   std::string text = read(path("a.csv"));
   std::ofstream(path("f.csv"), std::ios::binary) << text << "x,y\n";
-  expect_import_fails_and_changes_nothing(b, path("f.csv"), ":3: expected 31 fields");
+  expect_import_fails_and_changes_nothing(b, path("f.csv"), ":3: expected 32 fields");
+}
+
+// The heap policy (measure/heap.h) is a part of the machine a row was measured on: it
+// changes the key when set, survives the database, the CSV and a merge, and files from
+// before it (no heap column, schema version 1) still read with the keys they had.
+TEST_F(PerfDbTest, HeapPolicyIsPartOfTheMachine) {
+  MachineInfo resident = machine();
+  resident.heap = "resident";
+  EXPECT_NE(resident.key(), machine().key());
+  // The key of a machine without it is the one it had before the heap column existed
+  // (pinned: the shipped reference CSV's machine key is checked on every import).
+  MachineInfo xeon;
+  xeon.cpu_model = "Intel(R) Xeon(R) Processor";
+  xeon.cores = 2;
+  xeon.memory_bytes = 25276018688;
+  xeon.renderer = "llvmpipe (LLVM 15.0.6, 256 bits)";
+  xeon.mesa_version = "22.3.6";
+  xeon.lp_num_threads = "0";
+  xeon.core_pinning = "0-1";
+  EXPECT_EQ(xeon.key(), "84017e46351272e3");
+
+  {
+    PerfDb a = PerfDb::open(path("a.sqlite"), PerfDb::Mode::kCreate);
+    const auto run_id = a.add_run(a.add_machine(resident), {"run-r", "abc", "t", "bench"});
+    ConfigurationRow c;
+    c.config_key = "frame.base/lights=4";
+    c.variant = "frame.base";
+    const SummaryRow summary{"frame_ms", summarize(std::vector<double>{1.0, 1.1, 1.2}), false};
+    a.record_configuration(run_id, c, {}, std::span(&summary, 1));
+    a.export_csv(path("a.csv"));
+  }
+  const std::string text = read(path("a.csv"));
+  EXPECT_NE(text.find(",noisy,heap\n"), std::string::npos);
+  PerfDb b = PerfDb::open(path("b.sqlite"), PerfDb::Mode::kCreate);
+  EXPECT_EQ(b.import_csv(path("a.csv")), 1);
+  const auto rows = b.summaries();
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].machine.heap, "resident");
+  EXPECT_EQ(rows[0].machine_key, resident.key());
+  PerfDb merged = PerfDb::open(path("m.sqlite"), PerfDb::Mode::kCreate);
+  merged.merge_from(PerfDb::open(path("a.sqlite"), PerfDb::Mode::kReadOnly));
+  ASSERT_EQ(merged.summaries().size(), 1u);
+  EXPECT_EQ(merged.summaries()[0].machine.heap, "resident");
+}
+
+TEST_F(PerfDbTest, CsvFromBeforeTheHeapColumnImportsWithTheDefault) {
+  PerfDb a = PerfDb::open(path("a.sqlite"), PerfDb::Mode::kCreate);
+  fill(a, 2);
+  a.export_csv(path("a.csv"));
+  // Drop the last column (",heap" and each row's empty heap field).
+  std::istringstream lines(read(path("a.csv")));
+  std::string out, line, record;
+  int quotes = 0;
+  while (std::getline(lines, line)) {
+    record += (record.empty() ? "" : "\n") + line;
+    for (char ch : line) quotes += ch == '"';
+    if (quotes % 2 != 0) continue;  // a quoted field goes on over the next line
+    const std::size_t comma = record.rfind(',');
+    ASSERT_NE(comma, std::string::npos);
+    out += record.substr(0, comma) + "\n";
+    record.clear();
+    quotes = 0;
+  }
+  ASSERT_NE(out.find(",noisy\n"), std::string::npos);
+  std::ofstream(path("old.csv"), std::ios::binary) << out;
+  PerfDb b = PerfDb::open(path("b.sqlite"), PerfDb::Mode::kCreate);
+  EXPECT_EQ(b.import_csv(path("old.csv")), 2);
+  EXPECT_EQ(b.summaries()[0].machine.heap, "");
+  EXPECT_EQ(b.summaries()[0].machine_key, machine().key());
+}
+
+TEST_F(PerfDbTest, VersionOneDatabaseIsMigratedOnceOpenedForWriting) {
+  {
+    PerfDb a = PerfDb::open(path("a.sqlite"), PerfDb::Mode::kCreate);
+    fill(a, 2);
+  }
+  // Make it a version-1 file: no heap column.
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path("a.sqlite").c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "ALTER TABLE machines DROP COLUMN heap; PRAGMA user_version=1;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  try {
+    PerfDb::open(path("a.sqlite"), PerfDb::Mode::kReadOnly);
+    ADD_FAILURE() << "a version-1 file opened read-only";
+  } catch (const DbError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema version 1 needs migrating"), std::string::npos)
+        << e.what();
+  }
+  PerfDb db = PerfDb::open(path("a.sqlite"), PerfDb::Mode::kReadWrite);
+  EXPECT_EQ(db.schema_version(), 2);
+  const auto rows = db.summaries();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].machine.heap, "");
+  EXPECT_EQ(rows[0].machine_key, machine().key());
+  EXPECT_EQ(db.add_machine(machine()), db.add_machine(machine()));
 }
 
 TEST_F(PerfDbTest, CsvWhoseMachineKeyDoesNotMatchIsRejected) {

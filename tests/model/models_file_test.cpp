@@ -272,6 +272,32 @@ TEST(Models, NegativeCoresNamesThePath) {
   std::filesystem::remove(path);
 }
 
+// The rows' heap policy (measure/heap.h) travels into the models, so validate and report
+// can render their real runs the same way; a file without it reads as the default, and a
+// value that is neither names its path.
+TEST(Models, RecordTheRowsHeapPolicy) {
+  std::vector<measure::FlatSummary> rows = dataset();
+  EXPECT_EQ(through_file(fit_models(rows, "synthetic")).heap, "");
+  for (measure::FlatSummary& r : rows) r.machine.heap = "resident";
+  const ModelsFile back = through_file(fit_models(rows, "synthetic"));
+  EXPECT_EQ(back.heap, "resident");
+  EXPECT_NE(back.machine.find("heap resident"), std::string::npos) << back.machine;
+
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("frameplan_badheap_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  std::ofstream(path) << R"({"format": "frameplan-models", "machine_key": "m", "heap": "huge",
+    "variants": {}})";
+  try {
+    read_models_file(path);
+    ADD_FAILURE() << "a heap of \"huge\" was read";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": heap: expected"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(Models, NoBaseRowsIsAClearError) {
   auto rows = dataset();
   std::erase_if(rows, [](const auto& r) { return r.configuration.variant == "frame.base"; });

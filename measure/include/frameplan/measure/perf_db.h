@@ -2,7 +2,7 @@
 // as one SQLite file in WAL mode.
 //
 // Tables: machines (what ran it: CPU, cores, memory, GL renderer, Mesa version,
-// LP_NUM_THREADS, core pinning), runs (git revision, time, command line), configurations
+// LP_NUM_THREADS, core pinning, heap policy), runs (git revision, time, command line), configurations
 // (a variant and the scene features it ran with), samples (one per frame or benchmark
 // repetition: time, per-pass times and counters as JSON) and summaries (median, MAD,
 // count, 95% interval per metric). Every row that can travel between files carries a
@@ -43,7 +43,11 @@ struct MachineInfo {
   std::string mesa_version;
   std::string lp_num_threads;  // the environment's LP_NUM_THREADS, empty when unset
   std::string core_pinning;    // the CPU affinity list, e.g. "0-1"
-  // A stable key over all the fields above, so the same machine dedupes across files.
+  // What the C library did with freed memory (measure/heap.h): "" for its default,
+  // "resident" when frameplan kept it mapped.
+  std::string heap;
+  // A stable key over all the fields above, so the same machine dedupes across files
+  // (heap joins it only when set, so keys from before it existed stay the same).
   std::string key() const;
 };
 
@@ -105,7 +109,7 @@ struct MergeReport {
 class PerfDb {
  public:
   enum class Mode { kReadOnly, kReadWrite, kCreate };
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   // kCreate makes the file when missing; kReadWrite and kReadOnly require it. Throws
   // DbError for a missing, foreign, damaged or newer-than-known file.

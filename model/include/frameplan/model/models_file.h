@@ -112,6 +112,10 @@ struct ModelsFile {
   // with these models can run the same way (cli/llvmpipe_env.h).
   std::string lp_num_threads;
   std::string core_pinning;
+  // What the C library did with freed memory when the rows were measured ("" for glibc's
+  // default, "resident": measure/heap.h): validate and report render their real runs so.
+  // "" in files written before it was recorded.
+  std::string heap;
   std::string source;   // database path or dataset name
   int source_rows = 0;
   std::string created_at;

@@ -1,0 +1,37 @@
+// What the C library does with the memory the renderer frees, a part of the set-up a
+// frame time is measured in (MachineInfo::heap, like LP_NUM_THREADS).
+//
+// llvmpipe builds each frame's command bins in memory it frees when the frame is
+// rasterized. By default glibc gives a freed stretch at the top of the heap back to the
+// kernel once it exceeds 128 KiB (M_TRIM_THRESHOLD), so the next frame faults every page
+// of it in again: zeroed by the kernel, and on a virtual machine each fault is also a
+// trip through the hypervisor. That cost is the allocator's and the kernel's, not the
+// rendering's, and it is not steady: it sets in only once a frame's bins outgrow the
+// threshold (a knee in the light count), and it costs what the host makes a page fault
+// cost at the moment. On the project's AMD EPYC machine, 320x180, LP_NUM_THREADS=0, the
+// battleship at 16 dynamic lights took 70.8 ms with 5400 page faults per frame, and
+// 14.8 ms with 50 when the heap is kept (`perf stat -e page-faults frameplan run`).
+//
+// keep_heap_resident() keeps freed memory mapped for the process's life: no trimming, and
+// no per-allocation mmap below 32 MiB. `frameplan bench` and `frameplan run` do it unless
+// told `--heap trim`; `validate` and `report` do what their models' rows were measured
+// with. glibc cannot be put back to its default afterwards, so this is decided once, at
+// the start of a command, before its first GL context.
+#pragma once
+
+#include <string>
+
+namespace frameplan::measure {
+
+// MachineInfo::heap's values: "" for the C library's default, kHeapResident once
+// keep_heap_resident() has run in this process.
+inline constexpr const char* kHeapResident = "resident";
+
+// Keeps freed memory mapped from now on (glibc mallopt). Idempotent. Returns false when
+// the C library refused (then heap_policy() stays "").
+bool keep_heap_resident();
+
+// This process's policy: "" or kHeapResident.
+std::string heap_policy();
+
+}  // namespace frameplan::measure
