@@ -547,7 +547,7 @@ TEST_F(DbCli, PredictSaysWhenTheModelsAreAnotherCpusTimes) {
     }
   }
   std::string expected;
-  for (const char* key : {"81d5c01e5e2862b1"}) {
+  for (const char* key : {"6aec72d885c7b916"}) {
     std::ifstream f(kData + "/models/" + key + ".json");
     if (nlohmann::json::parse(f).value("cpu_model", "") == cpu) expected = key;
   }

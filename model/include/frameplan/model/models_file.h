@@ -103,8 +103,9 @@ struct ModelsFile {
   std::string machine;  // human description (CPU, cores, renderer, llvmpipe threads)
   // The rows' CPU (/proc/cpuinfo's model name) and cores: costs are this machine's, and a
   // machine of the same kind may have another CPU (data/perf/84017e46351272e3/README.md:
-  // an AMD EPYC drew the battleship's light passes 2.4-2.8x slower than the reference
-  // rows' Xeon). "" and 0 in files written before they were recorded.
+  // with the heap trimmed, an AMD EPYC drew the battleship's light passes 2.4-2.8x slower
+  // than the reference rows' Xeon, mostly page faults: measure/heap.h). "" and 0 in files
+  // written before they were recorded.
   std::string cpu_model;
   int cores = 0;
   // The rows' LP_NUM_THREADS ("" when it was unset: llvmpipe's default, one thread per
