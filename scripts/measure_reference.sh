@@ -4,14 +4,17 @@
 # exported as CSV summaries under data/perf/<machine-id>/. Run it on a quiet machine: the
 # summaries record their spread, and noisy ones are flagged, not hidden.
 #   scripts/measure_reference.sh [build-dir]     (default build/release; about 25 minutes)
+#   PASSES=3 scripts/measure_reference.sh ...    (a third pass, about 13 minutes more: on a
+#                                                 host with slow stretches of minutes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fp="${1:-build/release}/cli/frameplan"
 db="$(mktemp -d)/reference.sqlite"
-# Two passes, minutes apart: the fit keeps each configuration's faster median (a slow
-# stretch of the machine lasts seconds and only slows a row down) and reports how far the
-# passes disagree (model/include/frameplan/model/models_file.h, NoiseFloor::repeated).
-for pass in 1 2; do
+# Two passes (PASSES), minutes apart: the fit keeps each configuration's fastest median (a
+# slow stretch of the machine only slows a row down; on the reference Xeon it lasts
+# seconds, on the project's EPYC minutes) and reports how far the passes disagree
+# (model/include/frameplan/model/models_file.h, NoiseFloor::repeated).
+for pass in $(seq 1 "${PASSES:-2}"); do
   for sweep in reference objects groupings physics particles; do
     # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
     # thread per core) makes the same configuration differ by 8% at the median between runs

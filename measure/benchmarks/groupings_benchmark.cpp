@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "frameplan/measure/heap.h"
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/platform.h"
 #include "frameplan/render/renderer.h"
@@ -103,6 +104,10 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Frames render with the heap kept resident, as `frameplan bench` renders them
+  // (measure/heap.h); the context tells `frameplan db import --benchmark-json`.
+  if (!frameplan::measure::keep_heap_resident()) return 1;
+  benchmark::AddCustomContext("heap", frameplan::measure::heap_policy());
   register_all();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

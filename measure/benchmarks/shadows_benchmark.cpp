@@ -23,6 +23,7 @@
 #include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 
+#include "frameplan/measure/heap.h"
 #include "frameplan/render/edge_adjacency.h"
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/platform.h"
@@ -210,6 +211,10 @@ void thakur_table(benchmark::State& state) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Frames render with the heap kept resident, as `frameplan bench` renders them
+  // (measure/heap.h); the context tells `frameplan db import --benchmark-json`.
+  if (!frameplan::measure::keep_heap_resident()) return 1;
+  benchmark::AddCustomContext("heap", frameplan::measure::heap_policy());
   for (std::string_view v : implemented_shadow_variants()) {
     benchmark::RegisterBenchmark(("shadow_frame/" + std::string(v)).c_str(), shadow_frame, std::string(v))
         ->ArgsProduct({{1, 2, 4, 8, 12, 16}, {0, 1, 2, 3}, {0, 1}, {0, 1}})

@@ -404,6 +404,16 @@ TEST_F(PerfDbTest, ImportsGoogleBenchmarkJson) {
   EXPECT_DOUBLE_EQ(real.summary.stats.median, 1600e-6);
   EXPECT_EQ(real.run.git_revision, "rev1");
   EXPECT_EQ(real.machine.cores, 2);
+  EXPECT_EQ(real.machine.heap, "");  // the benchmark binary's context names none
+
+  // The frame benchmarks (shadows, groupings) keep the heap resident and say so in the
+  // context; the importer's own policy does not leak into their rows.
+  std::string text = read(path("bm.json"));
+  text.replace(text.find("\"num_cpus\""), 0, "\"heap\": \"resident\", ");
+  std::ofstream(path("bm_heap.json")) << text;
+  PerfDb b = PerfDb::open(path("b.sqlite"), PerfDb::Mode::kCreate);
+  EXPECT_EQ(b.import_benchmark_json(path("bm_heap.json"), "rev1"), 2);
+  EXPECT_EQ(b.summaries()[0].machine.heap, "resident");
 }
 
 TEST_F(PerfDbTest, BenchmarkJsonErrorsNameThePath) {
