@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -35,7 +36,9 @@ void match_models_llvmpipe_threads(const model::ModelsFile& models, std::ostream
 void match_models_heap(const model::ModelsFile& models, std::ostream& log) {
   if (models.heap != measure::kHeapResident) return;  // glibc's default, as this process has
   apply_heap_option(models.heap);
-  log << "real runs: the heap kept resident, as the models' rows were measured\n";
+  if (measure::heap_policy() == measure::kHeapResident) {
+    log << "real runs: the heap kept resident, as the models' rows were measured\n";
+  }
 }
 
 void add_heap_option(CLI::App& command, std::string& heap) {
@@ -49,9 +52,14 @@ void add_heap_option(CLI::App& command, std::string& heap) {
 }
 
 void apply_heap_option(const std::string& heap) {
-  if (heap == measure::kHeapResident && !measure::keep_heap_resident()) {
-    throw std::runtime_error("--heap resident: the C library refused (mallopt)");
+  if (heap != measure::kHeapResident || measure::keep_heap_resident()) return;
+  if (!measure::kHeapCanBeKept) {
+    // A sanitizer build: its allocator is not glibc's. The rows say so (heap "").
+    std::cerr << "note: --heap resident: this build's allocator (AddressSanitizer's) has no "
+                 "heap to keep; the rows record the C library's default\n";
+    return;
   }
+  throw std::runtime_error("--heap resident: the C library refused (mallopt)");
 }
 
 void note_models_machine(const model::ModelsFile& models, std::ostream& log) {

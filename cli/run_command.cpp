@@ -103,7 +103,7 @@ int run_render(const RunCommandOptions& opt) {
         {"gl_renderer", s.gl_renderer},
         {"gl_version", s.gl_version},
         {"lp_num_threads", threads != nullptr ? nlohmann::json(threads) : nlohmann::json(nullptr)},
-        {"heap", opt.heap},
+        {"heap", measure::heap_policy()},  // as the rows record it: "" or "resident"
         {"resolution", {s.width, s.height}},
         {"mesh", s.mesh},
         {"mesh_triangles", s.mesh_triangles},
@@ -135,7 +135,7 @@ int run_render(const RunCommandOptions& opt) {
             << " light(s), shadows: " << s.shadow_technique << "\n"
             << "  platform   " << s.platform << " (" << s.gl_renderer << ", " << s.gl_version
             << ", LP_NUM_THREADS=" << (threads != nullptr ? threads : "unset") << ", heap "
-            << opt.heap << ")\n"
+            << (measure::heap_policy().empty() ? "default" : measure::heap_policy()) << ")\n"
             << "  frames     " << s.frames << " timed after " << s.warmup << " warm-up\n"
             << "  frame      median " << ms(s.frame_ms.median) << ", MAD " << ms(s.frame_ms.mad)
             << ", " << std::fixed << std::setprecision(1) << s.fps << " FPS\n";

@@ -11,6 +11,7 @@ std::atomic<bool> g_resident{false};
 
 bool keep_heap_resident() {
   if (g_resident.load()) return true;
+  if (!kHeapCanBeKept) return false;
   // Trimming off: a freed top of the heap stays mapped. The largest mmap threshold glibc
   // accepts (32 MiB on 64-bit): setting the trim threshold also turns off glibc's
   // adjusting of this threshold, which would otherwise stay at 128 KiB and map and unmap

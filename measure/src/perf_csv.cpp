@@ -251,7 +251,8 @@ int PerfDb::import_csv(const std::string& csv_path) {
     m.core_pinning = row.text(7);
     if (columns == kColumnCount) m.heap = row.text(kColumnCount - 1);
     if (m.key() != row.text(0)) {
-      row.bad(0, "the key of the machine described in columns 2-8 and 32 (" + m.key() + ")");
+      row.bad(0, "the key of the machine described in columns 2-8" +
+                     std::string(columns == kColumnCount ? " and 32" : "") + " (" + m.key() + ")");
     }
     const std::int64_t machine_id = add_machine(m);
     const RunInfo run{row.text(8), row.text(9), row.text(10), row.text(11)};

@@ -6,6 +6,8 @@ target_compile_definitions(frameplan_cli_tests PRIVATE
   FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FRAMEPLAN_BIN="$<TARGET_FILE:frameplan>")
 add_dependencies(frameplan_cli_tests frameplan)
+# measure/heap.h's compile-time kHeapCanBeKept only (the tests run the executable).
+target_include_directories(frameplan_cli_tests PRIVATE ${CMAKE_SOURCE_DIR}/measure/include)
 gtest_discover_tests(frameplan_cli_tests DISCOVERY_TIMEOUT 60)
 
 # A killed sweep resumes with nothing lost or twice (issue 7).

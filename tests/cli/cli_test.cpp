@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "frameplan/measure/heap.h"
+
 namespace {
 
 struct Result {
@@ -467,7 +469,9 @@ TEST_F(DbCli, BenchAndRunRecordTheHeapPolicy) {
     std::getline(in, header);
     std::getline(in, row);
     EXPECT_EQ(header.substr(header.rfind(',')), ",heap") << header;
-    EXPECT_EQ(row.substr(row.rfind(',')), heap == "trim" ? "," : ",resident") << row;
+    // An AddressSanitizer build has no glibc heap to keep (measure/heap.h): its rows say "".
+    const bool kept = heap != "trim" && frameplan::measure::kHeapCanBeKept;
+    EXPECT_EQ(row.substr(row.rfind(',')), kept ? ",resident" : ",") << row;
   }
   EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("x.sqlite") + " --heap huge")
                 .status,
@@ -477,7 +481,8 @@ TEST_F(DbCli, BenchAndRunRecordTheHeapPolicy) {
   for (const std::string heap : {"resident", "trim"}) {
     const Result r = run("run --frames 2 --warmup 0 --json --heap " + heap + " --scene " + scene);
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_EQ(nlohmann::json::parse(r.out)["heap"], heap) << r.out;
+    const bool kept = heap == "resident" && frameplan::measure::kHeapCanBeKept;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["heap"], kept ? "resident" : "") << r.out;
   }
 
   std::ifstream shipped(kData + "/models/default.json");
@@ -489,8 +494,9 @@ TEST_F(DbCli, BenchAndRunRecordTheHeapPolicy) {
   const Result v = run("validate --mode both --resolution 64x36 --json --scenarios " +
                        p("scenarios") + " --models " + p("models.json"));
   ASSERT_EQ(v.status, 0) << v.err;
-  EXPECT_NE(v.err.find("real runs: the heap kept resident, as the models' rows were measured"),
-            std::string::npos)
+  EXPECT_EQ(v.err.find("real runs: the heap kept resident, as the models' rows were measured") !=
+                std::string::npos,
+            frameplan::measure::kHeapCanBeKept)
       << v.err;
 }
 

@@ -37,6 +37,13 @@ TEST(Heap, StartsAtTheDefaultAndTheMachineSaysSo) {
 }
 
 TEST(Heap, KeptResidentMemoryIsNotFaultedInAgain) {
+  if (!kHeapCanBeKept) {
+    // An AddressSanitizer build: nothing to keep, and nothing claimed.
+    EXPECT_FALSE(keep_heap_resident());
+    EXPECT_EQ(heap_policy(), "");
+    EXPECT_EQ(probe_machine().heap, "");
+    return;
+  }
   ASSERT_TRUE(keep_heap_resident());
   EXPECT_TRUE(keep_heap_resident());  // idempotent
   EXPECT_EQ(heap_policy(), kHeapResident);

@@ -9,8 +9,8 @@
 // rendering's, and it is not steady: it sets in only once a frame's bins outgrow the
 // threshold (a knee in the light count), and it costs what the host makes a page fault
 // cost at the moment. On the project's AMD EPYC machine, 320x180, LP_NUM_THREADS=0, the
-// battleship at 16 dynamic lights took 70.8 ms with 5400 page faults per frame, and
-// 14.8 ms with 50 when the heap is kept (`perf stat -e page-faults frameplan run`).
+// battleship at 16 dynamic lights took 70.8 ms with about 5500 page faults a frame, and
+// 14.8 ms with about 100 when the heap is kept (`perf stat -e page-faults frameplan run`).
 //
 // keep_heap_resident() keeps freed memory mapped for the process's life: no trimming, and
 // no per-allocation mmap below 32 MiB. `frameplan bench` and `frameplan run` do it unless
@@ -27,8 +27,22 @@ namespace frameplan::measure {
 // keep_heap_resident() has run in this process.
 inline constexpr const char* kHeapResident = "resident";
 
+// AddressSanitizer replaces malloc with its own allocator, which has no glibc heap to
+// keep: in such a build keep_heap_resident() does nothing and returns false.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kHeapCanBeKept = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kHeapCanBeKept = false;
+#else
+inline constexpr bool kHeapCanBeKept = true;
+#endif
+#else
+inline constexpr bool kHeapCanBeKept = true;
+#endif
+
 // Keeps freed memory mapped from now on (glibc mallopt). Idempotent. Returns false when
-// the C library refused (then heap_policy() stays "").
+// it cannot (kHeapCanBeKept false, or the C library refused); heap_policy() stays "".
 bool keep_heap_resident();
 
 // This process's policy: "" or kHeapResident.

@@ -2,11 +2,11 @@
 // as one SQLite file in WAL mode.
 //
 // Tables: machines (what ran it: CPU, cores, memory, GL renderer, Mesa version,
-// LP_NUM_THREADS, core pinning, heap policy), runs (git revision, time, command line), configurations
-// (a variant and the scene features it ran with), samples (one per frame or benchmark
-// repetition: time, per-pass times and counters as JSON) and summaries (median, MAD,
-// count, 95% interval per metric). Every row that can travel between files carries a
-// text key (machine_key, run_key, config_key), so shards merge without clashes.
+// LP_NUM_THREADS, core pinning, heap policy), runs (git revision, time, command line),
+// configurations (a variant and the scene features it ran with), samples (one per frame
+// or benchmark repetition: time, per-pass times and counters as JSON) and summaries
+// (median, MAD, count, 95% interval per metric). Every row that can travel between files
+// carries a text key (machine_key, run_key, config_key), so shards merge without clashes.
 //
 // Writing is one transaction per configuration (record_configuration): a process
 // killed at any moment leaves every finished configuration complete and none half
