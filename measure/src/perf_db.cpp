@@ -131,6 +131,22 @@ MachineInfo read_machine(sql::Statement& s, int first_col) {
   return m;
 }
 
+// A configuration from the columns config_key, variant, lights, dynamic_lights, polygons,
+// objects, particles, pixels, features_json starting at `first_col`.
+ConfigurationRow read_configuration(sql::Statement& s, int first_col) {
+  ConfigurationRow c;
+  c.config_key = s.text(first_col);
+  c.variant = s.text(first_col + 1);
+  c.lights = static_cast<int>(s.int64(first_col + 2));
+  c.dynamic_lights = static_cast<int>(s.int64(first_col + 3));
+  c.polygons = s.int64(first_col + 4);
+  c.objects = static_cast<int>(s.int64(first_col + 5));
+  c.particles = static_cast<int>(s.int64(first_col + 6));
+  c.pixels = s.int64(first_col + 7);
+  c.features_json = s.text(first_col + 8);
+  return c;
+}
+
 // A summary from the columns metric, count, median, mad, min, max, ci_low, ci_high,
 // coverage, noisy starting at `first_col`.
 SummaryRow read_summary(sql::Statement& s, int first_col) {
@@ -458,16 +474,7 @@ std::vector<FlatSummary> PerfDb::summaries() const {
     f.machine = read_machine(s, 0);
     f.machine_key = s.text(8);
     f.run = {s.text(9), s.text(10), s.text(11), s.text(12)};
-    ConfigurationRow& c = f.configuration;
-    c.config_key = s.text(13);
-    c.variant = s.text(14);
-    c.lights = static_cast<int>(s.int64(15));
-    c.dynamic_lights = static_cast<int>(s.int64(16));
-    c.polygons = s.int64(17);
-    c.objects = static_cast<int>(s.int64(18));
-    c.particles = static_cast<int>(s.int64(19));
-    c.pixels = s.int64(20);
-    c.features_json = s.text(21);
+    f.configuration = read_configuration(s, 13);
     f.summary = read_summary(s, 22);
     out.push_back(std::move(f));
   }
@@ -506,20 +513,11 @@ MergeReport PerfDb::merge_from(const PerfDb& other) {
                       "noisy FROM summaries WHERE configuration_id = ? ORDER BY metric");
   while (configs.step()) {
     const std::int64_t run_id = run_ids.at(configs.int64(1));
-    ConfigurationRow c;
-    c.config_key = configs.text(2);
+    const ConfigurationRow c = read_configuration(configs, 2);
     if (configuration_exists(db_, path_, run_id, c.config_key)) {
       ++report.configurations_skipped;
       continue;
     }
-    c.variant = configs.text(3);
-    c.lights = static_cast<int>(configs.int64(4));
-    c.dynamic_lights = static_cast<int>(configs.int64(5));
-    c.polygons = configs.int64(6);
-    c.objects = static_cast<int>(configs.int64(7));
-    c.particles = static_cast<int>(configs.int64(8));
-    c.pixels = configs.int64(9);
-    c.features_json = configs.text(10);
     std::vector<SampleRow> sample_rows;
     samples.reset();
     samples.bind(1, configs.int64(0));

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "frameplan/measure/heap.h"
 
@@ -188,6 +189,27 @@ class DbCli : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string p(const std::string& name) const { return (dir_ / name).string(); }
+  // A one-configuration sweep (frame.base, car, 1 light, 64x36) as p(name + ".json").
+  std::string tiny_sweep(const std::string& name) const {
+    std::ofstream(p(name + ".json")) << R"({"name": ")" << name << R"(", "axes": {"lights": [1],
+      "mesh": ["car"], "resolution": [[64, 36]]},
+      "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
+    return p(name + ".json");
+  }
+  // `frameplan bench --sweep sweep --db p(db) <flags>`, exported as CSV: its header and
+  // first row.
+  std::pair<std::string, std::string> bench_first_row(const std::string& sweep,
+                                                      const std::string& db,
+                                                      const std::string& flags) const {
+    const Result r = run("bench --sweep " + sweep + " --db " + p(db + ".sqlite") + flags);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(run("db export " + p(db + ".sqlite") + " --csv " + p(db + ".csv")).status, 0);
+    std::ifstream in(p(db + ".csv"));
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    return {header, row};
+  }
   std::filesystem::path dir_;
 };
 
@@ -426,28 +448,17 @@ TEST(AccuracyCli, ThakurIsBuiltAndMeasured) {
 }
 
 TEST_F(DbCli, BenchRecordsTheCoreSplit) {
-  std::ofstream(p("sweep.json")) << R"({"name": "split", "axes": {"lights": [1],
-    "mesh": ["car"], "resolution": [[64, 36]]},
-    "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
+  const std::string sweep = tiny_sweep("split");
   // 1 rasterizer thread, and 0: llvmpipe rasterizes in the calling thread (the reference
   // dataset's set-up).
   for (const std::string threads : {"1", "0"}) {
-    const std::string db = p("s" + threads + ".sqlite"), csv = p("s" + threads + ".csv");
-    const Result r = run("bench --sweep " + p("sweep.json") + " --db " + db + " --lp-threads " +
-                         threads + " --pin 0 --json");
-    ASSERT_EQ(r.status, 0) << r.err;
-    ASSERT_EQ(run("db export " + db + " --csv " + csv).status, 0);
-    std::ifstream in(csv);
-    std::string header, row;
-    std::getline(in, header);
-    std::getline(in, row);
+    const auto [header, row] =
+        bench_first_row(sweep, "s" + threads, " --lp-threads " + threads + " --pin 0 --json");
     // lp_num_threads and core_pinning columns: ...,<threads>,0,<run key>...
     EXPECT_NE(row.find("," + threads + ",0,"), std::string::npos) << row;
   }
-  EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("t.sqlite") + " --pin x").status,
-            2);
-  EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("t.sqlite") + " --lp-threads -1")
-                .status,
+  EXPECT_EQ(run("bench --sweep " + sweep + " --db " + p("t.sqlite") + " --pin x").status, 2);
+  EXPECT_EQ(run("bench --sweep " + sweep + " --db " + p("t.sqlite") + " --lp-threads -1").status,
             2);
 }
 
@@ -455,27 +466,16 @@ TEST_F(DbCli, BenchRecordsTheCoreSplit) {
 // rows say which (the CSV's last column), and validate renders its real runs the way its
 // models' rows were measured.
 TEST_F(DbCli, BenchAndRunRecordTheHeapPolicy) {
-  std::ofstream(p("sweep.json")) << R"({"name": "heap", "axes": {"lights": [1],
-    "mesh": ["car"], "resolution": [[64, 36]]},
-    "repetition": {"warmup_frames": 1, "min_frames": 6, "max_frames": 6}})";
+  const std::string sweep = tiny_sweep("heap");
   for (const std::string heap : {"", "resident", "trim"}) {
-    const std::string db = p("h" + heap + ".sqlite"), csv = p("h" + heap + ".csv");
-    const Result r = run("bench --sweep " + p("sweep.json") + " --db " + db +
-                         (heap.empty() ? "" : " --heap " + heap) + " --json");
-    ASSERT_EQ(r.status, 0) << r.err;
-    ASSERT_EQ(run("db export " + db + " --csv " + csv).status, 0);
-    std::ifstream in(csv);
-    std::string header, row;
-    std::getline(in, header);
-    std::getline(in, row);
+    const auto [header, row] =
+        bench_first_row(sweep, "h" + heap, (heap.empty() ? "" : " --heap " + heap) + " --json");
     EXPECT_EQ(header.substr(header.rfind(',')), ",heap") << header;
     // An AddressSanitizer build has no glibc heap to keep (measure/heap.h): its rows say "".
     const bool kept = heap != "trim" && frameplan::measure::kHeapCanBeKept;
     EXPECT_EQ(row.substr(row.rfind(',')), kept ? ",resident" : ",") << row;
   }
-  EXPECT_EQ(run("bench --sweep " + p("sweep.json") + " --db " + p("x.sqlite") + " --heap huge")
-                .status,
-            2);
+  EXPECT_EQ(run("bench --sweep " + sweep + " --db " + p("x.sqlite") + " --heap huge").status, 2);
 
   const std::string scene = kData + "/scenes/reference_room.json";
   for (const std::string heap : {"resident", "trim"}) {
