@@ -40,6 +40,13 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
               "lights*object_pixels"},
              "as drawn passes, in view, with the objects' own fragments rasterized and "
              "depth-tested in every pass on top of the screen's"),
+        form("drawn passes, in view, filled",
+             {"1", "raster_triangles", "visible_triangles", "pixels", "object_fill",
+              "lights*raster_triangles", "lights*visible_triangles", "lights*pixels",
+              "lights*object_fill"},
+             "as drawn passes, in view, covered, with the objects' fragments those their "
+             "silhouettes fill (a share of the bounding disc that depends on the mesh: "
+             "scene::MeshProperties::projected_share)"),
     };
   }
   if (variant == "shadows.shadow_map") {

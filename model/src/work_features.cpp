@@ -79,6 +79,7 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kVertices] = static_cast<double>(mesh.vertices) * objects;
   o[Feature::kVisibleVolumeTriangles] = mesh.volume_triangles * in_view;
   o[Feature::kObjectPixels] = std::max(object_pixels, 0.0);
+  o[Feature::kObjectFill] = std::max(object_pixels, 0.0) * mesh.projected_share;
   o[Feature::kVolumePixels] = std::max(volume_pixels, 0.0);
   o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(volume_span_px, 0.0);
   return o;

@@ -47,6 +47,35 @@ TEST(MeshFeatures, CubeExpectationsAreExact) {
   EXPECT_NEAR(p.silhouette_edges, 6.0, 1e-12);
   EXPECT_NEAR(p.volume_triangles, 24.0, 1e-12);
   EXPECT_NEAR(p.raster_triangles, 6.0, 1e-12);
+  // Seen along d, a unit cube covers |dx| + |dy| + |dz|: at elevation e over all yaws, on
+  // average sin e + cos e 4 / pi, of a bounding disc of radius sqrt(3) / 2. The estimate
+  // rasterizes 24 yaws: within 0.5% of the exact mean.
+  const double se = scene::kCameraElevationSine, ce = std::sqrt(1 - se * se);
+  const double cube_share = (se + ce * 4 / std::acos(-1.0)) / (std::acos(-1.0) * 3 / 4);
+  EXPECT_NEAR(p.projected_share, cube_share, 0.005 * cube_share);
+}
+
+// The projected share does not depend on the mesh's size or where it sits: the renderer
+// fits every mesh to the same bounding radius about its box's centre.
+TEST(MeshFeatures, ProjectedShareIgnoresScaleAndPlace) {
+  const scene::MeshProperties unit = scene::obj_mesh_properties(write_obj(
+      "unit.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                  "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"));
+  const scene::MeshProperties moved = scene::obj_mesh_properties(write_obj(
+      "moved.obj", "v 10 -5 3\nv 40 -5 3\nv 40 25 3\nv 10 25 3\nv 10 -5 33\nv 40 -5 33\n"
+                   "v 40 25 33\nv 10 25 33\n"
+                   "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"));
+  EXPECT_NEAR(moved.projected_share, unit.projected_share, 1e-9);
+  // A mesh of no extent covers nothing (and is not a division by zero).
+  const scene::MeshProperties point =
+      scene::obj_mesh_properties(write_obj("point.obj", "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\n"));
+  EXPECT_EQ(point.projected_share, 0.0);
+  // A mesh the spec names only by its face count: the built-ins' mean.
+  double mean = 0;
+  for (const scene::BuiltinMeshProperties& b : scene::builtin_mesh_properties()) {
+    mean += b.properties.projected_share / 4;
+  }
+  EXPECT_NEAR(scene::estimated_mesh_properties(5000).projected_share, mean, 1e-12);
 }
 
 // One open quad: the four boundary edges are silhouette edges for every light (two-sided
@@ -60,6 +89,11 @@ TEST(MeshFeatures, OpenQuadsBoundaryAlwaysExtrudes) {
   EXPECT_NEAR(p.silhouette_edges, 4.0, 1e-12);
   EXPECT_NEAR(p.volume_triangles, 12.0, 1e-12);
   EXPECT_NEAR(p.raster_triangles, 2.0, 1e-12);
+  // Either side of a flat quad counts: cos e |sin yaw|, 2 cos e / pi on average, of a disc
+  // of radius sqrt(2) / 2.
+  const double ce = std::sqrt(1 - scene::kCameraElevationSine * scene::kCameraElevationSine);
+  const double quad_share = 4 * ce / (std::acos(-1.0) * std::acos(-1.0));
+  EXPECT_NEAR(p.projected_share, quad_share, 0.005 * quad_share);
   // The second triangle wound the other way: the diagonal is misoriented, its faces face
   // opposite ways and always disagree, which two-sided volumes count as no silhouette.
   const scene::MeshProperties flipped = scene::obj_mesh_properties(
@@ -105,6 +139,13 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   EXPECT_DOUBLE_EQ(some[Feature::kVisibleVolumeTriangles], 21.5 * tiger.volume_triangles);
   EXPECT_DOUBLE_EQ(some[Feature::kVertices], 125.0 * tiger.vertices);
   EXPECT_DOUBLE_EQ(some[Feature::kVisibleTriangles], 21.5 * tiger.raster_triangles);
+  // The pixels they fill: their bounding discs' times the share the tiger's silhouette
+  // covers (0.15 of its disc; the car 0.21).
+  const Observation covered = scene_observation(0, 2, 25 * 599, 25, 0, 57600, tiger, 9.0, 8000);
+  EXPECT_DOUBLE_EQ(covered[Feature::kObjectPixels], 8000.0);
+  EXPECT_DOUBLE_EQ(covered[Feature::kObjectFill], 8000.0 * tiger.projected_share);
+  EXPECT_LT(tiger.projected_share, scene::find_builtin_mesh_properties("car")->projected_share);
+  EXPECT_GT(tiger.projected_share, 0.0);
   const Observation past = scene_observation(0, 2, 4 * 599, 4, 0, 57600, tiger, 9.0);
   EXPECT_DOUBLE_EQ(past[Feature::kVisibleVolumeTriangles], 4 * tiger.volume_triangles);
   // A row by name, by face count, or estimated for an unknown mesh (closed, genus 0).

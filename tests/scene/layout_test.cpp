@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "frameplan/scene/features.h"
+#include "frameplan/scene/mesh_properties.h"
 
 namespace frameplan::scene {
 namespace {
@@ -58,6 +59,22 @@ TEST(SceneLayout, LightPathsDoNotDependOnHowManyLightsFollow) {
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_DOUBLE_EQ(fa[i].fill, fb[i].fill);
     EXPECT_DOUBLE_EQ(fa[i].span_px, fb[i].span_px);
+  }
+}
+
+// The mesh's projected share (scene/mesh_properties.h) is taken from the elevation the
+// scripted camera sees the objects from: the camera swings in yaw only, so at every frame.
+TEST(SceneLayout, CameraSeesTheObjectsFromTheMeshTablesElevation) {
+  for (double distance : {12.0, 20.0}) {
+    SceneSpec s;
+    s.objects = 25;
+    s.caster_distance = distance;
+    const SceneLayout l(s);
+    for (std::int64_t frame : {0, 30, 90}) {
+      const CameraPose c = l.camera(frame);
+      const glm::vec3 towards = glm::normalize(c.position - c.target);
+      EXPECT_NEAR(towards.y, kCameraElevationSine, 1e-5) << distance << " " << frame;
+    }
   }
 }
 

@@ -34,16 +34,80 @@ double disagree(const Vec& n0, const Vec& n1) {
   return std::acos(c) / kPi;
 }
 
+// The mean share of the bounding disc (radius half the bounding-box diagonal, about the
+// box's centre: how the renderer fits a mesh to its object radius) that the mesh's
+// orthographic silhouette covers, seen from `elevation_sine` above the horizon, over
+// kYaws yaws (the objects' yaws are random). Each view is rasterized at cell centres on a
+// kCells x kCells grid over the disc's square; the estimate is within a few tenths of a
+// percent of the exact share for the built-in meshes (tests/render/mesh_properties_test).
+double projected_share(const std::vector<Vec>& positions,
+                       const std::vector<std::array<std::int64_t, 3>>& triangles,
+                       double elevation_sine) {
+  constexpr int kYaws = 24, kCells = 192;
+  if (positions.empty() || triangles.empty()) return 0;
+  Vec lo = positions[0], hi = positions[0];
+  for (const Vec& v : positions) {
+    for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], v[i]), hi[i] = std::max(hi[i], v[i]);
+  }
+  const Vec centre = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  const Vec extent = sub(hi, lo);
+  const double radius = 0.5 * std::sqrt(dot(extent, extent));
+  if (!(radius > 0)) return 0;
+  const double cell = 2 * radius / kCells;
+  const double cos_e = std::sqrt(std::max(0.0, 1 - elevation_sine * elevation_sine));
+  std::vector<unsigned char> covered(static_cast<std::size_t>(kCells) * kCells);
+  std::vector<std::array<double, 2>> projected(positions.size());
+  double share = 0;
+  for (int k = 0; k < kYaws; ++k) {
+    const double yaw = 2 * kPi * (k + 0.5) / kYaws;
+    const Vec towards = {cos_e * std::cos(yaw), elevation_sine, cos_e * std::sin(yaw)};
+    Vec u = cross(towards, Vec{0, 1, 0});
+    const double ul = std::sqrt(dot(u, u));
+    u = {u[0] / ul, u[1] / ul, u[2] / ul};
+    const Vec v = cross(u, towards);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const Vec d = sub(positions[i], centre);
+      projected[i] = {(dot(d, u) + radius) / cell, (dot(d, v) + radius) / cell};
+    }
+    std::fill(covered.begin(), covered.end(), 0);
+    for (const auto& t : triangles) {
+      const auto& a = projected[static_cast<std::size_t>(t[0])];
+      const auto& b = projected[static_cast<std::size_t>(t[1])];
+      const auto& c = projected[static_cast<std::size_t>(t[2])];
+      const double area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+      if (area == 0) continue;  // edge-on: covers no cell centre
+      const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a[0], b[0], c[0]}))));
+      const int x1 = std::min(kCells - 1, static_cast<int>(std::ceil(std::max({a[0], b[0], c[0]}))));
+      const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a[1], b[1], c[1]}))));
+      const int y1 = std::min(kCells - 1, static_cast<int>(std::ceil(std::max({a[1], b[1], c[1]}))));
+      const double sign = area > 0 ? 1 : -1;
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+          const double px = x + 0.5, py = y + 0.5;
+          const double w0 = sign * ((b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]));
+          const double w1 = sign * ((c[0] - b[0]) * (py - b[1]) - (c[1] - b[1]) * (px - b[0]));
+          const double w2 = sign * ((a[0] - c[0]) * (py - c[1]) - (a[1] - c[1]) * (px - c[0]));
+          if (w0 >= 0 && w1 >= 0 && w2 >= 0) covered[static_cast<std::size_t>(y) * kCells + x] = 1;
+        }
+      }
+    }
+    double n = 0;
+    for (unsigned char c : covered) n += c;
+    share += n * cell * cell / (kPi * radius * radius);
+  }
+  return share / kYaws;
+}
+
 }  // namespace
 
 // Recomputed from the real meshes by tests/render/mesh_properties_test.cpp (which prints
 // the entries it expects when one is off).
 const std::array<BuiltinMeshProperties, 4>& builtin_mesh_properties() {
   static const std::array<BuiltinMeshProperties, 4> kTable = {{
-      {"tiger", {599, 337, 935, 73, false, 94.90, 1431.61, 599.0}},
-      {"car", {1628, 816, 2442, 0, true, 94.80, 1817.59, 814.0}},
-      {"shapes", {4136, 2070, 6204, 0, true, 175.68, 4487.37, 2068.0}},
-      {"battleship", {9664, 4834, 14496, 0, true, 376.64, 10417.27, 4832.0}},
+      {"tiger", {599, 337, 935, 73, false, 94.90, 1431.61, 599.0, 0.1519}},
+      {"car", {1628, 816, 2442, 0, true, 94.80, 1817.59, 814.0, 0.2072}},
+      {"shapes", {4136, 2070, 6204, 0, true, 175.68, 4487.37, 2068.0, 0.2086}},
+      {"battleship", {9664, 4834, 14496, 0, true, 376.64, 10417.27, 4832.0, 0.0906}},
   }};
   return kTable;
 }
@@ -140,6 +204,7 @@ MeshProperties mesh_properties(const std::vector<Vec>& positions,
     p.volume_triangles = side_triangles + 2.0 * static_cast<double>(p.faces);
     p.raster_triangles = static_cast<double>(p.faces);
   }
+  p.projected_share = projected_share(positions, triangles, kCameraElevationSine);
   return p;
 }
 
@@ -213,6 +278,9 @@ MeshProperties estimated_mesh_properties(std::int64_t faces) {
   p.silhouette_edges = ratio * std::sqrt(f);
   p.volume_triangles = f + 2 * p.silhouette_edges;
   p.raster_triangles = 0.5 * f;
+  for (const BuiltinMeshProperties& b : builtin_mesh_properties()) {
+    p.projected_share += b.properties.projected_share / builtin_mesh_properties().size();
+  }
   return p;
 }
 

@@ -53,8 +53,11 @@ enum class Feature : std::uint8_t {
   kVertices,
   // The shadow-volume triangles of the casters in view (kVolumeTriangles x visible / all).
   kVisibleVolumeTriangles,
+  // The pixels the objects in view fill: kObjectPixels (their bounding discs) x the share of
+  // its disc the mesh's silhouette covers (scene::MeshProperties::projected_share).
+  kObjectFill,
 };
-inline constexpr int kFeatureCount = 21;
+inline constexpr int kFeatureCount = 22;
 
 const char* feature_name(Feature f);
 

@@ -22,6 +22,10 @@
 //   half the time, so F); two-sided, every face twice (2F).
 // - raster_triangles: the expected triangles that reach the rasterizer per geometry pass:
 //   half of a closed mesh's faces face the viewer, an open mesh is drawn without culling.
+// - projected_share: the mean share of the mesh's bounding disc (radius half its bounding
+//   box's diagonal, the radius the renderer fits an object to) that its silhouette covers,
+//   seen from the scripted camera's elevation (kCameraElevationSine) over all yaws: how
+//   much of the disc scene::object_pixels counts the object's fragments really fill.
 //
 // The built-in meshes' properties are a table (builtin_mesh_properties): model/ does not
 // link render, which builds the meshes; tests/render/mesh_properties_test.cpp recomputes
@@ -36,6 +40,10 @@
 
 namespace frameplan::scene {
 
+// The scripted camera looks at object 0 from this direction (scene/layout.cpp): its sine
+// of elevation, 0.35 / |(1, 0.35, 0.8)|.
+inline constexpr double kCameraElevationSine = 0.26363525;
+
 struct MeshProperties {
   std::int64_t faces = 0;
   std::int64_t vertices = 0;
@@ -45,6 +53,7 @@ struct MeshProperties {
   double silhouette_edges = 0;  // expected per light
   double volume_triangles = 0;  // expected per light
   double raster_triangles = 0;  // expected per geometry pass
+  double projected_share = 0;   // of its bounding disc its silhouette covers, on average
 };
 
 struct BuiltinMeshProperties {
