@@ -38,8 +38,8 @@ double disagree(const Vec& n0, const Vec& n1) {
 // box's centre: how the renderer fits a mesh to its object radius) that the mesh's
 // orthographic silhouette covers, seen from `elevation_sine` above the horizon, over
 // kYaws yaws (the objects' yaws are random). Each view is rasterized at cell centres on a
-// kCells x kCells grid over the disc's square; the estimate is within a few tenths of a
-// percent of the exact share for the built-in meshes (tests/render/mesh_properties_test).
+// kCells x kCells grid over the disc's square. For a cube and a flat quad it is within 0.5%
+// of the exact mean (tests/model/mesh_features_test.cpp).
 double projected_share(const std::vector<Vec>& positions,
                        const std::vector<std::array<std::int64_t, 3>>& triangles,
                        double elevation_sine) {
@@ -77,9 +77,11 @@ double projected_share(const std::vector<Vec>& positions,
       const double area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
       if (area == 0) continue;  // edge-on: covers no cell centre
       const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a[0], b[0], c[0]}))));
-      const int x1 = std::min(kCells - 1, static_cast<int>(std::ceil(std::max({a[0], b[0], c[0]}))));
+      const int x1 =
+          std::min(kCells - 1, static_cast<int>(std::ceil(std::max({a[0], b[0], c[0]}))));
       const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a[1], b[1], c[1]}))));
-      const int y1 = std::min(kCells - 1, static_cast<int>(std::ceil(std::max({a[1], b[1], c[1]}))));
+      const int y1 =
+          std::min(kCells - 1, static_cast<int>(std::ceil(std::max({a[1], b[1], c[1]}))));
       const double sign = area > 0 ? 1 : -1;
       for (int y = y0; y <= y1; ++y) {
         for (int x = x0; x <= x1; ++x) {
@@ -87,7 +89,9 @@ double projected_share(const std::vector<Vec>& positions,
           const double w0 = sign * ((b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]));
           const double w1 = sign * ((c[0] - b[0]) * (py - b[1]) - (c[1] - b[1]) * (px - b[0]));
           const double w2 = sign * ((a[0] - c[0]) * (py - c[1]) - (a[1] - c[1]) * (px - c[0]));
-          if (w0 >= 0 && w1 >= 0 && w2 >= 0) covered[static_cast<std::size_t>(y) * kCells + x] = 1;
+          if (w0 >= 0 && w1 >= 0 && w2 >= 0) {
+            covered[static_cast<std::size_t>(y) * kCells + x] = 1;
+          }
         }
       }
     }

@@ -24,8 +24,8 @@
 //   half of a closed mesh's faces face the viewer, an open mesh is drawn without culling.
 // - projected_share: the mean share of the mesh's bounding disc (radius half its bounding
 //   box's diagonal, the radius the renderer fits an object to) that its silhouette covers,
-//   seen from the scripted camera's elevation (kCameraElevationSine) over all yaws: how
-//   much of the disc scene::object_pixels counts the object's fragments really fill.
+//   seen from the scripted camera's elevation (kCameraElevationSine) over all yaws: the
+//   share of the disc scene::object_pixels counts that the object's fragments fill.
 //
 // The built-in meshes' properties are a table (builtin_mesh_properties): model/ does not
 // link render, which builds the meshes; tests/render/mesh_properties_test.cpp recomputes
