@@ -78,6 +78,18 @@ TEST(MeshFeatures, ProjectedShareIgnoresScaleAndPlace) {
   EXPECT_NEAR(scene::estimated_mesh_properties(5000).projected_share, mean, 1e-12);
 }
 
+// An OBJ file's properties are memoised (a plan asks for them over and over), but a file
+// written again is read again.
+TEST(MeshFeatures, ObjFileWrittenAgainIsReadAgain) {
+  const std::string path = write_obj("rewritten.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+  EXPECT_EQ(scene::obj_mesh_properties(path).faces, 1);
+  EXPECT_EQ(scene::obj_mesh_properties(path).faces, 1);
+  write_obj("rewritten.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  EXPECT_EQ(scene::obj_mesh_properties(path).faces, 2);
+  std::filesystem::remove(path);
+  EXPECT_THROW(scene::obj_mesh_properties(path), scene::SpecError);
+}
+
 // One open quad: the four boundary edges are silhouette edges for every light (two-sided
 // volumes), the coplanar diagonal never; every face is capped twice: 2 x 2 + 2 x 4.
 TEST(MeshFeatures, OpenQuadsBoundaryAlwaysExtrudes) {

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "frameplan/scene/scene_json.h"
@@ -212,7 +215,9 @@ MeshProperties mesh_properties(const std::vector<Vec>& positions,
   return p;
 }
 
-MeshProperties obj_mesh_properties(const std::string& path) {
+namespace {
+
+MeshProperties read_obj_mesh_properties(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw SpecError(path, "", "cannot open the OBJ file for reading");
   std::vector<Vec> positions;
@@ -261,6 +266,31 @@ MeshProperties obj_mesh_properties(const std::string& path) {
   }
   if (triangles.empty()) throw SpecError(path, "", "expected at least one face");
   return mesh_properties(positions, triangles);
+}
+
+}  // namespace
+
+MeshProperties obj_mesh_properties(const std::string& path) {
+  // Memoised by path, size and modification time: a plan asks for a scene's features over
+  // and over (a 200 000-triangle file takes most of a second to read and measure).
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  const auto written = ec ? std::filesystem::file_time_type{}
+                          : std::filesystem::last_write_time(path, ec);
+  if (ec) return read_obj_mesh_properties(path);  // it says what is wrong with the file
+  using Key = std::tuple<std::string, std::uintmax_t, std::filesystem::file_time_type>;
+  static std::mutex mutex;
+  static std::map<Key, MeshProperties> memo;
+  const Key key{path, size, written};
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = memo.find(key); it != memo.end()) return it->second;
+  }
+  MeshProperties p = read_obj_mesh_properties(path);
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (memo.size() >= 64) memo.clear();
+  memo.emplace(key, p);
+  return p;
 }
 
 MeshProperties estimated_mesh_properties(std::int64_t faces) {
