@@ -182,7 +182,8 @@ int run_fit(const ModelOptions& o) {
                                          m.cv_meshes.coverage90_raw, m.cv_meshes.predictions)},
         {"noise_floor", noise_json(m.noise)},
         {"worst_heldout", m.worst},
-        {"heldout_by_group", m.by_group}};
+        {"heldout_by_group", m.by_group},
+        {"forms_tried", m.forms_tried}};
     if (o.json) continue;
     std::cout << "  " << name << " [" << m.form << "]" << (m.on_base ? " composed" : "") << ": "
               << count_hold_out(name)
@@ -197,6 +198,7 @@ int run_fit(const ModelOptions& o) {
               << m.fit.interval_scale << "\n";
     for (const std::string& g : m.by_group) std::cout << "    each held out " << g << "\n";
     for (const std::string& w : m.worst) std::cout << "    worst " << w << "\n";
+    for (const std::string& f : m.forms_tried) std::cout << "    tried " << f << "\n";
   }
   if (o.json) {
     doc["anchors"] = kAnchors;

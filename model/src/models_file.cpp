@@ -196,6 +196,35 @@ double distance_to_target(const CvResult& a, const CvResult& b) {
   return parts == 0 ? 1e300 : sum / parts;
 }
 
+// One line of VariantModel::forms_tried: a candidate's held-out errors and its distance to
+// the targets, the one chosen marked.
+std::string form_tried(const std::string& name, const std::vector<std::string>& replaces,
+                       const CvResult& lights, const CvResult& meshes, double distance,
+                       const std::string& count_name) {
+  std::string line = name;
+  for (std::size_t k = 0; k < replaces.size(); ++k) {
+    line += (k == 0 ? " over the base without " : ", ") + replaces[k];
+  }
+  char buf[160];
+  if (lights.predictions > 0) {
+    std::snprintf(buf, sizeof buf, ": by %s %.1f%% / %.1f%%", count_name.c_str(),
+                  100 * lights.median_abs_rel_error, 100 * lights.p95_abs_rel_error);
+  } else {
+    std::snprintf(buf, sizeof buf, ": by %s n/a", count_name.c_str());
+  }
+  line += buf;
+  if (meshes.predictions > 0) {
+    std::snprintf(buf, sizeof buf, ", by mesh %.1f%% / %.1f%%",
+                  100 * meshes.median_abs_rel_error, 100 * meshes.p95_abs_rel_error);
+    line += buf;
+  }
+  if (distance < 1e299) {
+    std::snprintf(buf, sizeof buf, "; %.2f from the targets", distance);
+    line += buf;
+  }
+  return line;
+}
+
 // Pools held-out results; `lists` gives each result's rows (for the noisy flags).
 HeldOut pool(const std::vector<const CvResult*>& results,
              const std::vector<const std::vector<const measure::FlatSummary*>*>& lists) {
@@ -417,10 +446,13 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
   std::size_t base_best = 0;
   double best_score = 0;
   std::vector<CvResult> base_cv_l, base_cv_m;
+  std::vector<std::string> base_tried;
   for (std::size_t k = 0; k < base_candidates.size(); ++k) {
     base_cv_l.push_back(cross_validate(base_candidates[k], base_lights, options));
     base_cv_m.push_back(cross_validate(base_candidates[k], base_meshes, options));
     const double score = distance_to_target(base_cv_l.back(), base_cv_m.back());
+    base_tried.push_back(form_tried(base_candidates[k].name, {}, base_cv_l.back(),
+                                    base_cv_m.back(), score, "light count"));
     if (k == 0 || score < best_score - 1e-12) {
       base_best = k;
       best_score = score;
@@ -454,6 +486,8 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       calibrate_nested(labels == &base_labels_l ? m.cv_lights : m.cv_meshes, *labels, rerun);
     }
     m.candidates = static_cast<int>(base_candidates.size());
+    m.forms_tried = base_tried;
+    m.forms_tried[base_best] += " (chosen)";
     m.noise = noise_floor(base_list, true, repeats);
     m.worst = worst_rows(base_list, m.cv_lights, "by lights");
     for (auto& w : worst_rows(base_list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
@@ -481,6 +515,14 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       if (choice.index < 0) continue;  // nothing could be fitted: the variant stays unmodelled
       const ModelForm& form = candidates[static_cast<std::size_t>(choice.index)];
       VariantModel m;
+      for (std::size_t k = 0; k < candidates.size(); ++k) {
+        const CvResult& r = choice.results[k];
+        m.forms_tried.push_back(
+            form_tried(candidates[k].name, {}, r, CvResult{},
+                       r.predictions > 0 ? target_distance(r) : 1e300,
+                       physics ? "object count" : "particle count") +
+            (static_cast<int>(k) == choice.index ? " (chosen)" : ""));
+      }
       m.variant = variant;
       m.form = form.name;
       m.rationale = form.rationale + " (per simulation step; held out by whole " +
@@ -513,8 +555,9 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       return std::any_of(f.terms.begin(), f.terms.end(),
                          [&](const BasisTerm& t) { return t.name == name; });
     };
-    int best = -1;
+    int best = -1, best_tried = -1;
     std::vector<std::string> replaces;
+    std::vector<std::string> tried;
     double best_variant_score = 0;
     CvResult best_lights, best_meshes;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
@@ -528,8 +571,10 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
         CvResult b = cross_validate_on_base(candidates[k], by_mesh, base_form, base_meshes,
                                             options, base_scale, way);
         const double score = distance_to_target(a, b);
+        tried.push_back(form_tried(candidates[k].name, way, a, b, score, "light count"));
         if (best < 0 || score < best_variant_score - 1e-12) {
           best = static_cast<int>(k);
+          best_tried = static_cast<int>(tried.size()) - 1;
           replaces = way;
           best_variant_score = score;
           best_lights = std::move(a);
@@ -568,6 +613,8 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     m.cv_lights = std::move(best_lights);
     m.cv_meshes = std::move(best_meshes);
     m.candidates = static_cast<int>(candidates.size());
+    m.forms_tried = std::move(tried);
+    if (best_tried >= 0) m.forms_tried[static_cast<std::size_t>(best_tried)] += " (chosen)";
     m.on_base = true;
     m.replaces_base = replaces;
     m.noise = noise_floor(list, false, repeats);
@@ -659,6 +706,7 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
         {"rows_used", m.fit.rows_used},
         {"notes", m.fit.notes},
         {"candidates", m.candidates},
+        {"forms_tried", m.forms_tried},
         {"cv_lights", cv_json(m.cv_lights)},
         {"cv_meshes", cv_json(m.cv_meshes)},
         {"heldout_errors_of", m.on_base ? "composed frame (frame.base + increment)" : "frame"},
@@ -786,6 +834,9 @@ ModelsFile read_models_file(const std::string& path) {
       vm.fit.rows_used = v.value("rows_used", 0);
       vm.fit.notes = v.value("notes", std::vector<std::string>{});
       vm.candidates = v.value("candidates", 0);
+      where = "variants." + name + ".forms_tried";
+      vm.forms_tried = v.value("forms_tried", std::vector<std::string>{});
+      where = "variants." + name;
       if (v.contains("cv_lights")) vm.cv_lights = cv_from(v["cv_lights"]);
       if (v.contains("cv_meshes")) vm.cv_meshes = cv_from(v["cv_meshes"]);
       vm.on_base = v.value("on_base", false);

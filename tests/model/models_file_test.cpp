@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -79,6 +80,29 @@ TEST(Models, FitsBaseAndIncrementsAndPredictsHeldOutConfigurations) {
   EXPECT_TRUE(p.unmodelled.empty());
 }
 
+// Every candidate form is listed with its held-out errors, the chosen one once, first in
+// its line and carrying the errors the variant reports (an increment's forms also over the
+// base without its light passes, where that applies).
+TEST(Models, SayWhichFormsWereTriedAndWhichWasChosen) {
+  const ModelsFile m = fit_models(dataset(), "synthetic");
+  for (const auto& [name, v] : m.variants) {
+    ASSERT_GE(v.forms_tried.size(), static_cast<std::size_t>(v.candidates)) << name;
+    EXPECT_LE(v.forms_tried.size(), 2u * static_cast<std::size_t>(v.candidates)) << name;
+    int chosen = 0;
+    for (const std::string& line : v.forms_tried) {
+      if (line.size() < 9 || line.compare(line.size() - 9, 9, " (chosen)") != 0) continue;
+      ++chosen;
+      EXPECT_EQ(line.rfind(v.form + (v.replaces_base.empty() ? ":" : " over the base"), 0), 0u)
+          << name << ": " << line;
+      char errors[64];
+      std::snprintf(errors, sizeof errors, "%.1f%% / %.1f%%",
+                    100 * v.cv_lights.median_abs_rel_error, 100 * v.cv_lights.p95_abs_rel_error);
+      EXPECT_NE(line.find(errors), std::string::npos) << name << ": " << line;
+    }
+    EXPECT_EQ(chosen, 1) << name;
+  }
+}
+
 TEST(Models, FileRoundTrip) {
   const ModelsFile m = fit_models(dataset(), "synthetic");
   const ModelsFile back = through_file(m);
@@ -95,6 +119,7 @@ TEST(Models, FileRoundTrip) {
     EXPECT_EQ(b.worst, v.worst);
     EXPECT_EQ(b.by_group, v.by_group);
     EXPECT_FALSE(v.by_group.empty()) << name;
+    EXPECT_EQ(b.forms_tried, v.forms_tried);
     EXPECT_EQ(b.cv_lights.coverage90, v.cv_lights.coverage90);
     EXPECT_EQ(b.cv_lights.coverage90_raw, v.cv_lights.coverage90_raw);
     EXPECT_EQ(b.fit.interval_scale, v.fit.interval_scale);

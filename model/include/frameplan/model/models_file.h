@@ -74,6 +74,12 @@ struct VariantModel {
   CvResult cv_lights;  // held out by light count
   CvResult cv_meshes;  // held out by mesh
   int candidates = 0;
+  // Every candidate form tried, one line each: its held-out errors and its distance to the
+  // targets (the mean over the hold-outs of the worse of median / 5% and p95 / 15%), the
+  // one chosen marked "(chosen)": why this form and not another. An increment's forms are
+  // tried over the whole base and, where both shade every light per pixel, over the base
+  // without its light passes (replaces_base). Empty in files written before.
+  std::vector<std::string> forms_tried;
   // true: the model is an increment over frame.base and cv_* are errors of the composed
   // frame (base + increment); false: a whole-frame model (frame.base itself).
   bool on_base = false;
