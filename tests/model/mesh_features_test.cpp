@@ -70,6 +70,23 @@ TEST(MeshFeatures, ProjectedShareIgnoresScaleAndPlace) {
   const scene::MeshProperties point =
       scene::obj_mesh_properties(write_obj("point.obj", "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\n"));
   EXPECT_EQ(point.projected_share, 0.0);
+  // Coordinates past a float's range are refused, as the renderer refuses them (a mesh
+  // 2e308 wide made every feature NaN, and predict print 0 ms with a NaN interval).
+  const std::string huge = write_obj("huge.obj", "v -1e308 0 0\nv 1e308 0 0\nv 0 1 0\nf 1 2 3\n");
+  try {
+    scene::obj_mesh_properties(huge);
+    ADD_FAILURE() << "accepted a coordinate past a float's range";
+  } catch (const scene::SpecError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(huge), std::string::npos) << what;
+    EXPECT_NE(what.find("line 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("float"), std::string::npos) << what;
+  }
+  // The widest a float allows still has a finite share.
+  const scene::MeshProperties wide = scene::obj_mesh_properties(
+      write_obj("wide.obj", "v -3e38 0 0\nv 3e38 0 0\nv 0 3e38 0\nf 1 2 3\n"));
+  EXPECT_GT(wide.projected_share, 0.0);
+  EXPECT_TRUE(std::isfinite(wide.silhouette_edges));
   // A mesh the spec names only by its face count: the built-ins' mean.
   double mean = 0;
   for (const scene::BuiltinMeshProperties& b : scene::builtin_mesh_properties()) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -55,7 +56,7 @@ double projected_share(const std::vector<Vec>& positions,
   const Vec centre = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
   const Vec extent = sub(hi, lo);
   const double radius = 0.5 * std::sqrt(dot(extent, extent));
-  if (!(radius > 0)) return 0;
+  if (!(radius > 0) || !std::isfinite(radius)) return 0;  // no extent, or past a double's
   const double cell = 2 * radius / kCells;
   const double cos_e = std::sqrt(std::max(0.0, 1 - elevation_sine * elevation_sine));
   std::vector<unsigned char> covered(static_cast<std::size_t>(kCells) * kCells);
@@ -234,6 +235,13 @@ MeshProperties read_obj_mesh_properties(const std::string& path) {
     if (line[0] == 'v') {
       Vec v{};
       if (!(words >> v[0] >> v[1] >> v[2])) fail("expected `v x y z`");
+      for (double c : v) {
+        // The renderer reads floats (render/mesh.h load_obj refuses the same lines).
+        if (!(std::fabs(c) <= std::numeric_limits<float>::max())) {
+          fail("expected `v x y z` with three finite numbers within a float's range, got \"" +
+               line + "\"");
+        }
+      }
       positions.push_back(v);
     } else if (line[0] == 'f') {
       std::vector<std::int64_t> face;
