@@ -73,8 +73,10 @@ MeshProperties mesh_properties(const std::vector<std::array<double, 3>>& positio
                                const std::vector<std::array<std::int64_t, 3>>& triangles);
 
 // Computed from an OBJ file (`v` and `f` lines; faces triangulated as fans, indices `v`,
-// `v/vt`, `v//vn`, `v/vt/vn`, negative = relative, as render/mesh.h load_obj reads them).
-// Throws SpecError naming the file and line.
+// `v/vt`, `v//vn`, `v/vt/vn`, negative = relative, as render/mesh.h load_obj reads them;
+// coordinates past a float's range refused, as it refuses them). Throws SpecError naming
+// the file and line. Memoised by path, size and modification time (a file rewritten to
+// the same size within the file system's timestamp resolution is not read again).
 MeshProperties obj_mesh_properties(const std::string& path);
 
 // For a measured row whose mesh is unknown (neither a built-in name nor face count): a
