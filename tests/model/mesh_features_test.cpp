@@ -50,7 +50,7 @@ TEST(MeshFeatures, CubeExpectationsAreExact) {
   // Seen along d, a unit cube covers |dx| + |dy| + |dz|: at elevation e over all yaws, on
   // average sin e + cos e 4 / pi, of a bounding disc of radius sqrt(3) / 2. The estimate
   // rasterizes 24 yaws: within 0.5% of the exact mean.
-  const double se = scene::kCameraElevationSine, ce = std::sqrt(1 - se * se);
+  const double se = scene::camera_elevation_sine(), ce = std::sqrt(1 - se * se);
   const double cube_share = (se + ce * 4 / std::acos(-1.0)) / (std::acos(-1.0) * 3 / 4);
   EXPECT_NEAR(p.projected_share, cube_share, 0.005 * cube_share);
 }
@@ -70,19 +70,7 @@ TEST(MeshFeatures, ProjectedShareIgnoresScaleAndPlace) {
   const scene::MeshProperties point =
       scene::obj_mesh_properties(write_obj("point.obj", "v 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\n"));
   EXPECT_EQ(point.projected_share, 0.0);
-  // Coordinates past a float's range are refused, as the renderer refuses them (a mesh
-  // 2e308 wide made every feature NaN, and predict print 0 ms with a NaN interval).
-  const std::string huge = write_obj("huge.obj", "v -1e308 0 0\nv 1e308 0 0\nv 0 1 0\nf 1 2 3\n");
-  try {
-    scene::obj_mesh_properties(huge);
-    ADD_FAILURE() << "accepted a coordinate past a float's range";
-  } catch (const scene::SpecError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(huge), std::string::npos) << what;
-    EXPECT_NE(what.find("line 1"), std::string::npos) << what;
-    EXPECT_NE(what.find("float"), std::string::npos) << what;
-  }
-  // The widest a float allows still has a finite share.
+  // The widest a float allows still has a finite share (past it: BadObjNamesFileAndLine).
   const scene::MeshProperties wide = scene::obj_mesh_properties(
       write_obj("wide.obj", "v -3e38 0 0\nv 3e38 0 0\nv 0 3e38 0\nf 1 2 3\n"));
   EXPECT_GT(wide.projected_share, 0.0);
@@ -120,7 +108,7 @@ TEST(MeshFeatures, OpenQuadsBoundaryAlwaysExtrudes) {
   EXPECT_NEAR(p.raster_triangles, 2.0, 1e-12);
   // Either side of a flat quad counts: cos e |sin yaw|, 2 cos e / pi on average, of a disc
   // of radius sqrt(2) / 2.
-  const double ce = std::sqrt(1 - scene::kCameraElevationSine * scene::kCameraElevationSine);
+  const double se = scene::camera_elevation_sine(), ce = std::sqrt(1 - se * se);
   const double quad_share = 4 * ce / (std::acos(-1.0) * std::acos(-1.0));
   EXPECT_NEAR(p.projected_share, quad_share, 0.005 * quad_share);
   // The second triangle wound the other way: the diagonal is misoriented, its faces face
@@ -131,16 +119,30 @@ TEST(MeshFeatures, OpenQuadsBoundaryAlwaysExtrudes) {
   EXPECT_NEAR(flipped.silhouette_edges, 4.0, 1e-12);
 }
 
+// The SpecError obj_mesh_properties throws for `path`, or "" when it reads the file.
+std::string obj_error(const std::string& path) {
+  try {
+    scene::obj_mesh_properties(path);
+  } catch (const scene::SpecError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(MeshFeatures, BadObjNamesFileAndLine) {
   const std::string obj = write_obj("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 7\n");
-  try {
-    scene::obj_mesh_properties(obj);
-    FAIL() << "expected SpecError";
-  } catch (const scene::SpecError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(obj), std::string::npos) << what;
-    EXPECT_NE(what.find("line 4"), std::string::npos) << what;
-  }
+  const std::string what = obj_error(obj);
+  ASSERT_FALSE(what.empty()) << "expected SpecError";
+  EXPECT_NE(what.find(obj), std::string::npos) << what;
+  EXPECT_NE(what.find("line 4"), std::string::npos) << what;
+  // Coordinates past a float's range are refused, as the renderer refuses them (a mesh
+  // 2e308 wide made every feature NaN, and predict print 0 ms with a NaN interval).
+  const std::string huge = write_obj("huge.obj", "v -1e308 0 0\nv 1e308 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string past = obj_error(huge);
+  ASSERT_FALSE(past.empty()) << "accepted a coordinate past a float's range";
+  EXPECT_NE(past.find(huge), std::string::npos) << past;
+  EXPECT_NE(past.find("line 1"), std::string::npos) << past;
+  EXPECT_NE(past.find("float"), std::string::npos) << past;
   EXPECT_THROW(scene::obj_mesh_properties(write_obj("empty.obj", "v 0 0 0\n")), scene::SpecError);
 }
 

@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include "frameplan/scene/features.h"
-#include "frameplan/scene/mesh_properties.h"
 
 namespace frameplan::scene {
 namespace {
@@ -73,7 +72,7 @@ TEST(SceneLayout, CameraSeesTheObjectsFromTheMeshTablesElevation) {
     for (std::int64_t frame : {0, 30, 90}) {
       const CameraPose c = l.camera(frame);
       const glm::vec3 towards = glm::normalize(c.position - c.target);
-      EXPECT_NEAR(towards.y, kCameraElevationSine, 1e-5) << distance << " " << frame;
+      EXPECT_NEAR(towards.y, camera_elevation_sine(), 1e-5) << distance << " " << frame;
     }
   }
 }

@@ -67,6 +67,15 @@ double covered_pixels(const SceneSpec& spec, double visible) {
   return visible * share * static_cast<double>(spec.width) * spec.height;
 }
 
+}  // namespace
+
+double camera_elevation_sine() {
+  const auto& d = kCameraDiagonal;
+  return d[1] / std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+namespace {
+
 int grid_side(int objects) {
   return static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max(objects, 0)))));
 }

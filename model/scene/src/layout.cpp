@@ -74,7 +74,9 @@ SceneLayout::SceneLayout(const SceneSpec& spec)
   Rng rng(spec.seed * 0x2545f4914f6cdd1dull + 0x1234567ull);
 
   // Object 0 and the camera.
-  const glm::vec3 diagonal = glm::normalize(glm::vec3(1.0f, 0.35f, 0.8f));
+  const glm::vec3 diagonal = glm::normalize(glm::vec3(static_cast<float>(kCameraDiagonal[0]),
+                                                     static_cast<float>(kCameraDiagonal[1]),
+                                                     static_cast<float>(kCameraDiagonal[2])));
   const float distance =
       std::max(static_cast<float>(spec.caster_distance), 1.2f * object_radius_);
   if (spec.mesh_position) {

@@ -12,6 +12,7 @@
 #include <tuple>
 #include <utility>
 
+#include "frameplan/scene/features.h"
 #include "frameplan/scene/scene_json.h"
 #include "frameplan/scene/scene_spec.h"
 
@@ -212,7 +213,7 @@ MeshProperties mesh_properties(const std::vector<Vec>& positions,
     p.volume_triangles = side_triangles + 2.0 * static_cast<double>(p.faces);
     p.raster_triangles = static_cast<double>(p.faces);
   }
-  p.projected_share = projected_share(positions, triangles, kCameraElevationSine);
+  p.projected_share = projected_share(positions, triangles, camera_elevation_sine());
   return p;
 }
 

@@ -6,6 +6,7 @@
 // bases in data/knowledge/ use.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -58,6 +59,13 @@ struct Features {
 // the `objects` copies sit on a side x side grid (side = ceil(sqrt(objects))) in the plane
 // facing the camera around object 0, nearest the grid's centre first.
 inline constexpr double kObjectRadiusShare = 0.04;
+// Object 0 sits on this diagonal of the room and the scripted camera looks back at it along
+// the diagonal (from object 0 towards the camera, not normalised), swinging in yaw only:
+// every object is seen from the diagonal's elevation.
+inline constexpr std::array<double, 3> kCameraDiagonal = {1.0, 0.35, 0.8};
+// That elevation's sine: kCameraDiagonal's y over its length (the height of
+// MeshProperties::projected_share's view).
+double camera_elevation_sine();
 // The grid's spacing in world units: min(2.6 r, 0.8 room / side).
 double object_grid_spacing(int objects, double room_size);
 // Each copy's offset from object 0 in spacings (right, up), object 0's (0, 0) first.

@@ -24,8 +24,9 @@
 //   half of a closed mesh's faces face the viewer, an open mesh is drawn without culling.
 // - projected_share: the mean share of the mesh's bounding disc (radius half its bounding
 //   box's diagonal, the radius the renderer fits an object to) that its silhouette covers,
-//   seen from the scripted camera's elevation (kCameraElevationSine) over all yaws: the
-//   share of the disc scene::object_pixels counts that the object's fragments fill.
+//   seen from the scripted camera's elevation (scene/features.h camera_elevation_sine())
+//   over all yaws: the share of the disc scene::object_pixels counts that the object's
+//   fragments fill.
 //
 // The built-in meshes' properties are a table (builtin_mesh_properties): model/ does not
 // link render, which builds the meshes; tests/render/mesh_properties_test.cpp recomputes
@@ -39,10 +40,6 @@
 #include <vector>
 
 namespace frameplan::scene {
-
-// The scripted camera looks at object 0 from this direction (scene/layout.cpp): its sine
-// of elevation, 0.35 / |(1, 0.35, 0.8)|.
-inline constexpr double kCameraElevationSine = 0.26363525;
 
 struct MeshProperties {
   std::int64_t faces = 0;
