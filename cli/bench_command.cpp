@@ -24,7 +24,7 @@ struct BenchCliOptions {
   std::string sweep, db, shard = "0/1", platform = "osmesa", command_line, pin;
   int lp_threads = -1;  // -1: leave LP_NUM_THREADS as it is
   std::string heap = measure::kHeapResident;  // or "trim": glibc's default
-  bool resume = false, quick = false, json = false;
+  bool resume = false, quick = false, json = false, pin_fastest = false;
   std::string timeline;
   bool time_passes = false;
 };
@@ -78,12 +78,17 @@ int run_bench_command(const BenchCliOptions& o) {
   }
   if (o.sweep.empty()) throw std::invalid_argument("bench: expected --sweep SWEEP.json or --timeline TIMELINE.json");
   if (o.time_passes) throw std::invalid_argument("bench: --time-passes is for --timeline (sweeps time frames only)");
+  if (o.pin_fastest && o.lp_threads != 0) {
+    throw std::invalid_argument("bench: --pin-fastest expects --lp-threads 0 (one thread draws the "
+                                "frame; with rasterizer threads the frame runs on every CPU)");
+  }
   const measure::Sweep sweep = measure::load_sweep(o.sweep, o.quick);
   measure::BenchOptions b;
   b.db_path = o.db;
   b.resume = o.resume;
   b.shard = measure::parse_shard(o.shard);
   b.harness.platform = *render::parse_platform(o.platform);
+  b.harness.pin_fastest_cpu = o.pin_fastest;
   b.git_revision = FRAMEPLAN_GIT_REVISION;
   b.command_line = o.command_line;
   const measure::BenchReport r = measure::run_bench(sweep, b, std::cerr);
@@ -132,6 +137,10 @@ void add_bench_command(CLI::App& app, Action& action, const std::string& command
                   "rasterizes in the calling thread, the most repeatable on a small shared machine")
       ->check(CLI::Range(0, 64));
   cmd->add_option("--pin", o->pin, "Pin the process to these CPUs, e.g. 0-1 or 1 (recorded)");
+  cmd->add_flag("--pin-fastest", o->pin_fastest,
+                "Frames: before each configuration, pin the drawing thread to the CPU with the "
+                "fastest host probe (measure/host_probe.h; the choice and every CPU's probe are "
+                "recorded with the rows). Needs --lp-threads 0");
   add_heap_option(*cmd, o->heap);
   cmd->add_flag("--json", o->json, "Print one JSON document on stdout");
   cmd->callback([o, &action] { action = [o] { return run_bench_command(*o); }; });

@@ -13,6 +13,7 @@ add_library(frameplan_measure
   ${CMAKE_CURRENT_LIST_DIR}/src/benchmark_import.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sweep.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/system_monitor.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/host_probe.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/timeline.cpp)
 target_include_directories(frameplan_measure PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(frameplan_measure

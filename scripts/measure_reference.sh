@@ -19,7 +19,14 @@ for pass in $(seq 1 "${PASSES:-2}"); do
     # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
     # thread per core) makes the same configuration differ by 8% at the median between runs
     # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).
-    OMP_WAIT_POLICY=passive "$fp" bench --sweep "data/sweeps/$sweep.json" --db "$db" --lp-threads 0 || status=$?
+    # --pin-fastest (frames only: the simulations' threaded levels need every core): before
+    # each configuration the drawing thread is pinned to the CPU whose host probe is fastest
+    # (measure/host_probe.h: on the project's EPYC one CPU drew 1.4x slower than the other
+    # for minutes at a time, and an unpinned thread lands on either).
+    pin=()
+    case "$sweep" in reference | objects | groupings) pin=(--pin-fastest) ;; esac
+    OMP_WAIT_POLICY=passive "$fp" bench --sweep "data/sweeps/$sweep.json" --db "$db" --lp-threads 0 \
+      "${pin[@]}" || status=$?
     # Exit 1 means some configurations were refused (a variant this build cannot run, named
     # on stderr); anything else is an error.
     if [[ "${status:-0}" != 0 && "${status:-0}" != 1 ]]; then exit "$status"; fi

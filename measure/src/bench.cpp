@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -37,6 +38,16 @@ Json utilisation_json(const Measurement& m) {
   return {{"min", m.cpu_utilisation_min}, {"max", m.cpu_utilisation_max}, {"avg", m.cpu_utilisation_avg}};
 }
 
+// Where the measuring thread ran: the frames on each CPU, and with --pin-fastest the CPU
+// chosen and every CPU's median host probe (host_probe.h).
+Json cpus_json(const ConfigMeasurement& m) {
+  std::map<std::string, int> frames;
+  for (const FrameSample& s : m.frames) ++frames[std::to_string(s.cpu)];
+  Json probes = Json::object();
+  for (const CpuProbe& p : m.cpu_probes) probes[std::to_string(p.cpu)] = p.median_ms;
+  return {{"frames", frames}, {"pinned", m.pinned_cpu}, {"probe_ms", probes}};
+}
+
 // A frame configuration's rows: per frame the times and counters of the frame harness.
 void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOptions& harness,
                ConfigurationRow& row, std::vector<SampleRow>& samples,
@@ -49,7 +60,8 @@ void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOp
                            {"instances", m.instance_medians.size()},
                            {"instance_medians_ms", m.instance_medians},
                            {"instance_spread", m.instance_spread},
-                           {"cpu_utilisation", utilisation_json(m)}}
+                           {"cpu_utilisation", utilisation_json(m)},
+                           {"cpus", cpus_json(m)}}
                           .dump();
   std::vector<double> ambient, shadow, lighting, util;
   samples.reserve(m.frames.size());
@@ -62,7 +74,8 @@ void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOp
                             {"lighting_ms", s.lighting_ms},
                             {"prepare_ms", s.prepare_ms},
                             {"reflection_ms", s.reflection_ms},
-                            {"post_ms", s.post_ms}}
+                            {"post_ms", s.post_ms},
+                            {"host_probe_ms", s.host_probe_ms}}
                            .dump(),
                        Json{{"draw_calls", k.draw_calls},
                             {"triangles", k.triangles},
@@ -84,6 +97,7 @@ void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOp
       {"frame_ms", m.frame_ms, m.noisy},          summary_of("ambient_ms", ambient, false),
       summary_of("shadow_ms", shadow, false),     summary_of("lighting_ms", lighting, false),
       summary_of("cpu_utilisation", util, false),
+      {"host_probe_ms", m.host_probe_ms, false},
   };
 }
 
@@ -115,7 +129,8 @@ void simulation_row(const SweepConfig& c, const SimMeasurement& m, Configuration
   }
   summaries = {{"frame_ms", m.step_ms, m.noisy},
                summary_of("cpu_utilisation", util, false),
-               summary_of("work", work, false)};
+               summary_of("work", work, false),
+               {"host_probe_ms", m.host_probe_ms, false}};
 }
 
 }  // namespace

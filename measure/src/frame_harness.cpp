@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
+#include "frameplan/measure/host_probe.h"
 #include "frameplan/measure/system_monitor.h"
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/renderer.h"
@@ -95,12 +97,19 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
   render::FrameStats stats;
   for (int k = 0; k < k_count; ++k) {
     instances.push_back(std::make_unique<Instance>(spec, mesh, options));
-    Instance& in = *instances.back();
-    in.platform->make_current();
-    for (std::int64_t f = 0; f < rep.warmup_frames; ++f) in.renderer->render_frame(f, stats);
   }
 
   ConfigMeasurement out;
+  std::optional<FastestCpuPin> pin;
+  if (options.pin_fastest_cpu) {
+    pin.emplace();
+    out.pinned_cpu = pin->cpu();
+    out.cpu_probes = pin->probes();
+  }
+  for (auto& in : instances) {  // warmed up on the CPU they are measured on
+    in->platform->make_current();
+    for (std::int64_t f = 0; f < rep.warmup_frames; ++f) in->renderer->render_frame(f, stats);
+  }
   out.gl_renderer = instances.front()->platform->renderer();
   out.gl_version = instances.front()->platform->version();
   const double cores = usable_cores();  // the CPUs this process may run on (pinning)
@@ -122,6 +131,8 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       const double cpu = cpu_seconds() - cpu0;
       FrameSample s;
+      s.host_probe_ms = host_probe_ms();  // outside the frame's timing and its CPU time
+      s.cpu = current_cpu();
       s.frame_ms = stats.frame_ms;
       s.ambient_ms = stats.ambient_ms;
       s.shadow_ms = stats.shadow_ms;
@@ -146,6 +157,10 @@ ConfigMeasurement measure_configuration(const scene::SceneSpec& spec,
     }
   }
   out.noisy = out.frame_ms.relative_half_width() > rep.noisy_relative_ci;
+  std::vector<double> probes;
+  probes.reserve(out.frames.size());
+  for (const FrameSample& s : out.frames) probes.push_back(s.host_probe_ms);
+  out.host_probe_ms = summarize(probes);
   for (const auto& in : instances) {
     out.instance_medians.push_back(in->times.empty() ? 0.0 : summarize(in->times).median);
   }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "frameplan/measure/host_probe.h"
 #include "frameplan/measure/system_monitor.h"
 #include "frameplan/render/particles/gpu_particles.h"
 #include "frameplan/render/physics/gpu_world.h"
@@ -39,6 +40,7 @@ void repeat(const RepetitionPolicy& rep, SimMeasurement& out, StepFn&& step) {
   std::vector<double> times;
   times.reserve(static_cast<std::size_t>(rep.max_frames));
   out.steps.reserve(static_cast<std::size_t>(rep.max_frames));
+  std::vector<double> probes;
   while (static_cast<int>(out.steps.size()) < rep.max_frames) {
     const int batch = std::min(rep.min_frames, rep.max_frames - static_cast<int>(out.steps.size()));
     for (int i = 0; i < batch; ++i) {
@@ -52,6 +54,7 @@ void repeat(const RepetitionPolicy& rep, SimMeasurement& out, StepFn&& step) {
       out.steps.push_back(s);
       times.push_back(s.step_ms);
     }
+    probes.push_back(host_probe_ms());
     out.step_ms = summarize(times);
     if (static_cast<int>(out.steps.size()) >= rep.min_frames &&
         out.step_ms.relative_half_width() <= rep.target_relative_ci) {
@@ -60,6 +63,7 @@ void repeat(const RepetitionPolicy& rep, SimMeasurement& out, StepFn&& step) {
     }
   }
   out.noisy = out.step_ms.relative_half_width() > rep.noisy_relative_ci;
+  out.host_probe_ms = summarize(probes);
   double lo = 1, hi = 0, sum = 0;
   for (const SimStep& s : out.steps) {
     lo = std::min(lo, s.cpu_utilisation);

@@ -458,6 +458,19 @@ TEST_F(DbCli, BenchRecordsTheCoreSplit) {
     EXPECT_NE(row.find("," + threads + ",0,"), std::string::npos) << row;
   }
   EXPECT_EQ(run("bench --sweep " + sweep + " --db " + p("t.sqlite") + " --pin x").status, 2);
+  // --pin-fastest pins the one drawing thread: refused unless llvmpipe draws in it.
+  const Result unpinned = run("bench --sweep " + sweep + " --db " + p("f.sqlite") + " --pin-fastest");
+  EXPECT_EQ(unpinned.status, 2);
+  EXPECT_NE(unpinned.err.find("--lp-threads 0"), std::string::npos) << unpinned.err;
+  EXPECT_FALSE(std::filesystem::exists(p("f.sqlite")));
+  // With it, each row records the CPUs' probes, the one chosen and where its frames ran.
+  ASSERT_EQ(run("bench --sweep " + sweep + " --db " + p("f.sqlite") +
+                " --lp-threads 0 --pin-fastest").status, 0);
+  ASSERT_EQ(run("db export " + p("f.sqlite") + " --csv " + p("f.csv")).status, 0);
+  std::ifstream csv(p("f.csv"));
+  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"\"cpus\"\":{\"\"frames\"\":{"), std::string::npos) << text.substr(0, 2000);
+  EXPECT_NE(text.find(",host_probe_ms,"), std::string::npos);
   EXPECT_EQ(run("bench --sweep " + sweep + " --db " + p("t.sqlite") + " --lp-threads -1").status,
             2);
 }

@@ -3,7 +3,8 @@ add_executable(frameplan_measure_tests
   perf_db_test.cpp
   heap_test.cpp
   sweep_test.cpp
-  system_monitor_test.cpp)
+  system_monitor_test.cpp
+  host_probe_test.cpp)
 target_link_libraries(frameplan_measure_tests PRIVATE
   frameplan_measure GTest::gtest_main nlohmann_json::nlohmann_json PkgConfig::SQLITE3
   frameplan_options)

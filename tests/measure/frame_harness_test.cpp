@@ -3,6 +3,7 @@
 // several fresh instances show the same animation frames, with the same work, as one
 // instance does, and each instance's median is kept.
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <map>
@@ -103,6 +104,44 @@ TEST(FrameHarness, InstancesInterleaveAndCoverTheSameAnimationAsOne) {
   const auto [lo, hi] = std::minmax_element(three.instance_medians.begin(), three.instance_medians.end());
   EXPECT_GT(*lo, 0.0);
   EXPECT_NEAR(three.instance_spread, (*hi - *lo) / three.frame_ms.median, 1e-12);
+}
+
+// Every frame is followed by a host probe, and says where it ran. Pinned, every frame (the
+// warm-up too) runs on the CPU chosen, which is the one with the fastest probe, and the
+// thread's affinity is given back; unpinned, nothing is chosen.
+TEST(FrameHarness, ProbesTheHostAndPinsToTheFastestCpuWhenAsked) {
+  cpu_set_t before;
+  CPU_ZERO(&before);
+  ASSERT_EQ(sched_getaffinity(0, sizeof before, &before), 0);
+  const int cpus = CPU_COUNT(&before);
+
+  const ConfigMeasurement free = measure_configuration(small_scene(), options(1, 6));
+  EXPECT_EQ(free.pinned_cpu, -1);
+  EXPECT_TRUE(free.cpu_probes.empty());
+  EXPECT_EQ(free.host_probe_ms.count, 6);
+  EXPECT_GT(free.host_probe_ms.median, 0.0);
+  for (const FrameSample& s : free.frames) {
+    EXPECT_GE(s.cpu, 0);
+    EXPECT_GT(s.host_probe_ms, 0.0);
+  }
+
+  HarnessOptions o = options(1, 6);
+  o.pin_fastest_cpu = true;
+  const ConfigMeasurement pinned = measure_configuration(small_scene(), o);
+  if (cpus < 2) {
+    EXPECT_EQ(pinned.pinned_cpu, -1);
+  } else {
+    ASSERT_EQ(pinned.cpu_probes.size(), static_cast<std::size_t>(cpus));
+    const auto best = std::min_element(
+        pinned.cpu_probes.begin(), pinned.cpu_probes.end(),
+        [](const CpuProbe& a, const CpuProbe& b) { return a.median_ms < b.median_ms; });
+    EXPECT_EQ(pinned.pinned_cpu, best->cpu);
+    for (const FrameSample& s : pinned.frames) EXPECT_EQ(s.cpu, pinned.pinned_cpu);
+  }
+  cpu_set_t after;
+  CPU_ZERO(&after);
+  ASSERT_EQ(sched_getaffinity(0, sizeof after, &after), 0);
+  EXPECT_TRUE(CPU_EQUAL(&before, &after));
 }
 
 TEST(FrameHarness, BadInstanceCountsAreRefused) {

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "frameplan/measure/host_probe.h"
 #include "frameplan/measure/stats.h"
 #include "frameplan/measure/sweep.h"
 #include "frameplan/render/frame_stats.h"
@@ -48,6 +49,10 @@ struct HarnessOptions {
   // glFinish around every pass gives per-pass times but serialises the passes and slows
   // the frame (up to 1.75x measured on llvmpipe), so frame totals are measured without it.
   bool time_passes = false;
+  // Pin the measuring thread, for each configuration, to the CPU with the fastest host
+  // probe (host_probe.h: FastestCpuPin), once its contexts exist: llvmpipe's rasterizer
+  // threads (LP_NUM_THREADS > 0) keep the process's CPUs. Off: the kernel places it.
+  bool pin_fastest_cpu = false;
 };
 
 struct FrameSample {
@@ -59,6 +64,8 @@ struct FrameSample {
   double reflection_ms = 0;    // the reflection grouping's cube map and reflective object
   double post_ms = 0;          // the post-processing chain
   double cpu_utilisation = 0;  // share of all cores busy in this process during the frame
+  double host_probe_ms = 0;    // the host probe timed right after the frame (host_probe.h)
+  int cpu = -1;                // the CPU the measuring thread was on after the frame
   int instance = 0;            // which instance rendered it (0 .. instances - 1)
   std::int64_t frame_index = 0;  // the animation frame it showed
   render::FrameCounters counters;
@@ -67,6 +74,9 @@ struct FrameSample {
 struct ConfigMeasurement {
   std::vector<FrameSample> frames;  // the timed frames (warm-up dropped)
   Summary frame_ms;
+  Summary host_probe_ms;  // over the frames' probes: how fast the host ran meanwhile
+  int pinned_cpu = -1;    // pin_fastest_cpu: the CPU chosen (-1: none pinned)
+  std::vector<CpuProbe> cpu_probes;  // pin_fastest_cpu: each CPU's median probe
   bool converged = false;  // the interval reached the target before max_frames
   bool noisy = false;
   std::vector<double> instance_medians;  // one per instance, in instance order

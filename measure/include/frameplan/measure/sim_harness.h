@@ -46,6 +46,9 @@ struct SimMeasurement {
   int threads = 0;              // OpenMP threads the CPU path ran with
   std::vector<SimStep> steps;   // the timed steps (warm-up dropped)
   Summary step_ms;
+  // The host probe (host_probe.h) timed after each batch of steps (a step can take a few
+  // microseconds, less than the probe): how fast the host ran meanwhile.
+  Summary host_probe_ms;
   bool converged = false;
   bool noisy = false;
   double cpu_utilisation_min = 0, cpu_utilisation_max = 0, cpu_utilisation_avg = 0;
