@@ -115,6 +115,10 @@ std::string noise_text(const model::NoiseFloor& n) {
          " rows measured in several runs (the fastest kept) disagree by median " +
          percent(n.repeat_median) + ", p95 " + percent(n.repeat_p95);
   }
+  if (n.pinned_rows > 0) {
+    s += "; " + std::to_string(n.pinned_rows) + " of " + std::to_string(n.rows) +
+         " drawn pinned to the CPU with the fastest host probe";
+  }
   return s;
 }
 

@@ -41,7 +41,8 @@ Json noise_json(const NoiseFloor& n) {
           {"twin_p95", n.twin_p95},
           {"repeated", n.repeated},
           {"repeat_median", n.repeat_median},
-          {"repeat_p95", n.repeat_p95}};
+          {"repeat_p95", n.repeat_p95},
+          {"pinned_rows", n.pinned_rows}};
 }
 
 NoiseFloor noise_from(const Json& j) {
@@ -56,6 +57,7 @@ NoiseFloor noise_from(const Json& j) {
   n.repeated = j.value("repeated", 0);
   n.repeat_median = j.value("repeat_median", 0.0);
   n.repeat_p95 = j.value("repeat_p95", 0.0);
+  n.pinned_rows = j.value("pinned_rows", 0);
   return n;
 }
 
@@ -162,6 +164,13 @@ NoiseFloor noise_floor(const std::vector<const measure::FlatSummary*>& list, boo
     const auto& c = r->configuration;
     by_work[{c.lights, c.polygons, c.objects, c.particles, c.pixels}].push_back(st.median);
     if (auto it = repeats.find(r); it != repeats.end()) repeat.push_back(it->second);
+    if (c.features_json.find("\"pinned\"") != std::string::npos) {
+      const Json f = Json::parse(c.features_json, nullptr, false);
+      if (f.is_object() && f.contains("cpus") && f["cpus"].is_object() &&
+          f["cpus"].value("pinned", -1) >= 0) {
+        ++n.pinned_rows;
+      }
+    }
   }
   n.repeated = static_cast<int>(repeat.size());
   if (!repeat.empty()) {

@@ -264,6 +264,27 @@ TEST(Models, RepeatedConfigurationsKeepTheFastestRunAndReportTheDisagreement) {
   EXPECT_EQ(fit_models(keyless, "keyless").source_rows, 2 * a.source_rows);
 }
 
+// Rows measured with `bench --pin-fastest` say so in their features (cpus.pinned, the CPU
+// chosen; -1 when the harness had one CPU or was not asked); the noise floor counts the
+// kept rows that were, and the models file keeps the count.
+TEST(Models, CountTheRowsDrawnPinnedToTheFastestCpu) {
+  std::vector<measure::FlatSummary> rows = dataset();
+  int base_pinned = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const int pinned = i % 3 == 0 ? static_cast<int>(i % 2) : -1;
+    rows[i].configuration.features_json =
+        R"({"cpus":{"frames":{"0":6},"pinned":)" + std::to_string(pinned) + R"(,"probe_ms":{}}})";
+    if (rows[i].configuration.variant == "frame.base" && pinned >= 0) ++base_pinned;
+  }
+  rows.front().configuration.features_json = "{\"pinned\": not json";  // counted as not pinned
+  if (rows.front().configuration.variant == "frame.base") --base_pinned;
+  ASSERT_GT(base_pinned, 0);
+  const ModelsFile m = fit_models(rows, "pinned");
+  EXPECT_EQ(m.variants.at("frame.base").noise.pinned_rows, base_pinned);
+  EXPECT_EQ(through_file(m).variants.at("frame.base").noise.pinned_rows, base_pinned);
+  EXPECT_EQ(fit_models(dataset(), "unpinned").variants.at("frame.base").noise.pinned_rows, 0);
+}
+
 TEST(Models, BadModelsFileNamesThePath) {
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("frameplan_badmodels_" + std::to_string(::getpid()) + ".json"))

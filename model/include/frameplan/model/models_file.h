@@ -51,6 +51,9 @@ struct NoiseFloor {
   int repeated = 0;
   double repeat_median = 0;
   double repeat_p95 = 0;
+  // Rows measured with `bench --pin-fastest` (their features say the CPU chosen,
+  // measure/host_probe.h): drawn on the CPU whose host probe was fastest.
+  int pinned_rows = 0;
 };
 
 // Held-out accuracy pooled over several models' rows (a subsystem's variants).
