@@ -1,6 +1,7 @@
 // frameplan fit / predict / plan: cost models from the performance database, frame-time
 // predictions with intervals, and what-if capacity planning.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,8 @@
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/model/composition.h"
 #include "frameplan/model/models_file.h"
+#include "frameplan/scene/features.h"
+#include "frameplan/scene/mesh_properties.h"
 #include "frameplan/scene/scene_json.h"
 #include "llvmpipe_env.h"
 
@@ -244,10 +247,29 @@ void print_prediction(const model::FramePrediction& p) {
   }
 }
 
+// A mesh whose index order makes llvmpipe shade its vertices again and again
+// (scene/mesh_properties.h shaded_vertices) costs more than the models can say.
+void note_mesh_order(const scene::SceneSpec& spec, std::ostream& log) {
+  const scene::MeshProperties mesh = scene::features(spec).mesh;
+  if (!scene::shades_past_builtins(mesh)) return;
+  const std::array<double, 2> range = scene::builtin_shaded_per_face();
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "note: %s: its index order makes llvmpipe shade %.2f vertices per triangle "
+                "(the built-in meshes the models were fitted on: %.2f-%.2f); no form counts "
+                "the re-shading, so its geometry's cost is under-predicted (a sphere's "
+                "triangles shuffled: 3.7x the shading, frames 38%% longer with 8 lights' "
+                "shadow maps; a mesh in strip order shades each vertex about once)\n",
+                spec.mesh.c_str(), mesh.shaded_vertices / static_cast<double>(mesh.faces),
+                range[0], range[1]);
+  log << text;
+}
+
 int run_predict(const ModelOptions& o) {
   const model::ModelsFile models = model::read_models_file(o.models);
   const scene::SceneSpec spec = scene::load_scene_file(o.scene);
   note_models_machine(models, std::cerr);
+  note_mesh_order(spec, std::cerr);
   const auto p =
       model::predict_frame(models, spec, {}, composition_of(o.composition), scaling_of(o));
   if (o.json) {
@@ -269,6 +291,7 @@ int run_plan(const ModelOptions& o) {
   const model::ModelsFile models = model::read_models_file(o.models);
   const scene::SceneSpec spec = scene::load_scene_file(o.scene);
   note_models_machine(models, std::cerr);
+  note_mesh_order(spec, std::cerr);
   const model::Plan plan =
       model::plan_frame(models, spec, o.target_fps, composition_of(o.composition), scaling_of(o));
   Json subsystems = Json::array();

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -534,6 +535,47 @@ TEST_F(DbCli, ValidateRendersWithTheModelsLlvmpipeThreads) {
                            "LP_NUM_THREADS=0"),
             std::string::npos)
       << other.err;
+}
+
+// A mesh whose index order makes llvmpipe shade its vertices again and again
+// (scene/mesh_properties.h) is predicted as if it did not, and predict and plan say so; the
+// same sphere in strip order is not named.
+TEST_F(DbCli, PredictAndPlanNameAMeshShadedOverAndOver) {
+  const int nu = 96, nv = 50;
+  std::string vertices, strip, scattered;
+  for (int j = 0; j <= nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      const double th = 3.14159265358979 * j / nv, ph = 2 * 3.14159265358979 * i / nu;
+      vertices += "v " + std::to_string(std::sin(th) * std::cos(ph)) + " " +
+                  std::to_string(std::cos(th)) + " " + std::to_string(std::sin(th) * std::sin(ph)) +
+                  "\n";
+    }
+  }
+  std::vector<std::string> faces;
+  for (int j = 0; j < nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      const int a = j * nu + i + 1, b = j * nu + (i + 1) % nu + 1, c = a + nu, d = b + nu;
+      faces.push_back("f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(b) + "\n");
+      faces.push_back("f " + std::to_string(b) + " " + std::to_string(c) + " " + std::to_string(d) + "\n");
+    }
+  }
+  for (const std::string& f : faces) strip += f;
+  for (std::size_t k = 0; k < 37; ++k) {
+    for (std::size_t t = k; t < faces.size(); t += 37) scattered += faces[t];
+  }
+  std::ofstream(p("strip.obj")) << vertices << strip;
+  std::ofstream(p("scattered.obj")) << vertices << scattered;
+  for (const std::string mesh : {"strip", "scattered"}) {
+    std::ofstream(p(mesh + ".json")) << R"({"mesh": ")" + p(mesh + ".obj") +
+                                            R"(", "lights": {"dynamic": 8}, "resolution": [320, 180],
+      "effects": {"shadows": "shadow_map"}})";
+    for (const std::string command : {"predict", "plan --target-fps 30"}) {
+      const Result r = run(command + " --scene " + p(mesh + ".json"));
+      ASSERT_EQ(r.status, 0) << r.err;
+      const std::size_t note = r.err.find("note: " + p(mesh + ".obj") + ": its index order");
+      EXPECT_EQ(note != std::string::npos, mesh == "scattered") << command << "\n" << r.err;
+    }
+  }
 }
 
 // Models fitted on another CPU: predict and plan still answer (their times), and say on

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -148,6 +149,58 @@ TEST(MeshFeatures, BadObjNamesFileAndLine) {
 
 // A spec's features carry its mesh's properties; every per-mesh feature scales with the
 // objects.
+// llvmpipe's vertex splitter (scene/mesh_properties.h shaded_vertex_count), by hand: an
+// index is shaded again once another index has taken its slot (index mod 256), and every
+// run of 1023 indices starts with an empty cache.
+TEST(MeshFeatures, ShadedVerticesFollowTheSplittersCache) {
+  using Tris = std::vector<std::array<std::int64_t, 3>>;
+  EXPECT_EQ(scene::shaded_vertex_count({}), 0);
+  EXPECT_EQ(scene::shaded_vertex_count(Tris{{0, 1, 2}}), 3);
+  EXPECT_EQ(scene::shaded_vertex_count(Tris{{0, 1, 2}, {2, 1, 3}}), 4);  // an edge shared
+  // 0 and 256 share a slot: each evicts the other.
+  EXPECT_EQ(scene::shaded_vertex_count(Tris{{0, 1, 256}, {0, 1, 256}}), 5);
+  // 342 copies of one triangle: 341 in the first run (3 shaded), 1 in the second (3 more).
+  EXPECT_EQ(scene::shaded_vertex_count(Tris(342, {0, 1, 2})), 6);
+  EXPECT_EQ(scene::shaded_vertex_count(Tris(341, {0, 1, 2})), 3);
+  // A 96 x 50 latitude-longitude grid in strip order, then its triangles reversed within
+  // runs of far-apart rows: order alone changes the count, the vertices stay.
+  Tris strip;
+  const std::int64_t nu = 96, nv = 50;
+  for (std::int64_t j = 0; j < nv; ++j) {
+    for (std::int64_t i = 0; i < nu; ++i) {
+      const std::int64_t a = j * nu + i, b = j * nu + (i + 1) % nu, c = a + nu, d = b + nu;
+      strip.push_back({a, c, b});
+      strip.push_back({b, c, d});
+    }
+  }
+  Tris scattered;  // every 37th triangle in turn: neighbours far apart in the stream
+  for (std::size_t k = 0; k < 37; ++k) {
+    for (std::size_t t = k; t < strip.size(); t += 37) scattered.push_back(strip[t]);
+  }
+  ASSERT_EQ(scattered.size(), strip.size());
+  const std::int64_t ordered = scene::shaded_vertex_count(strip);
+  EXPECT_GE(ordered, (nv + 1) * nu);  // every vertex at least once
+  EXPECT_LT(ordered, 2 * (nv + 1) * nu);
+  EXPECT_GT(scene::shaded_vertex_count(scattered), 2 * ordered);
+  // The built-ins shade 0.56 (car) to 0.61 (tiger) per face; past 1.5 times that, a mesh's
+  // re-shading is named (predict and plan), so the strip is not and the scattered order is.
+  const std::array<double, 2> range = scene::builtin_shaded_per_face();
+  EXPECT_NEAR(range[0], 912.0 / 1628, 1e-12);
+  EXPECT_NEAR(range[1], 363.0 / 599, 1e-12);
+  scene::MeshProperties m;
+  m.faces = static_cast<std::int64_t>(strip.size());
+  m.shaded_vertices = static_cast<double>(ordered);
+  EXPECT_FALSE(scene::shades_past_builtins(m));
+  m.shaded_vertices = static_cast<double>(scene::shaded_vertex_count(scattered));
+  EXPECT_TRUE(scene::shades_past_builtins(m));
+  m.shaded_vertices = 1.5 * range[1] * static_cast<double>(m.faces);  // at the line: not past
+  EXPECT_FALSE(scene::shades_past_builtins(m));
+  for (const auto& b : scene::builtin_mesh_properties()) {
+    EXPECT_FALSE(scene::shades_past_builtins(b.properties)) << b.name;
+  }
+  EXPECT_FALSE(scene::shades_past_builtins(scene::MeshProperties{}));
+}
+
 TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   scene::SceneSpec spec;
   spec.mesh = "tiger";
@@ -188,6 +241,9 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   EXPECT_EQ(unknown.vertices, 502);
   EXPECT_GT(unknown.silhouette_edges, 0);
   EXPECT_DOUBLE_EQ(unknown.volume_triangles, 1000 + 2 * unknown.silhouette_edges);
+  // Shaded as the built-ins are per vertex (1.08-1.20).
+  EXPECT_GT(unknown.shaded_vertices, 1.05 * 502);
+  EXPECT_LT(unknown.shaded_vertices, 1.25 * 502);
   EXPECT_EQ(scene::estimated_mesh_properties(0).faces, 0);
   EXPECT_EQ(scene::estimated_mesh_properties(0).silhouette_edges, 0);
 }

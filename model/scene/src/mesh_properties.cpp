@@ -113,10 +113,10 @@ double projected_share(const std::vector<Vec>& positions,
 // the entries it expects when one is off).
 const std::array<BuiltinMeshProperties, 4>& builtin_mesh_properties() {
   static const std::array<BuiltinMeshProperties, 4> kTable = {{
-      {"tiger", {599, 337, 935, 73, false, 94.90, 1431.61, 599.0, 0.1519}},
-      {"car", {1628, 816, 2442, 0, true, 94.80, 1817.59, 814.0, 0.2072}},
-      {"shapes", {4136, 2070, 6204, 0, true, 175.68, 4487.37, 2068.0, 0.2086}},
-      {"battleship", {9664, 4834, 14496, 0, true, 376.64, 10417.27, 4832.0, 0.0906}},
+      {"tiger", {599, 337, 935, 73, false, 94.90, 1431.61, 599.0, 0.1519, 363}},
+      {"car", {1628, 816, 2442, 0, true, 94.80, 1817.59, 814.0, 0.2072, 912}},
+      {"shapes", {4136, 2070, 6204, 0, true, 175.68, 4487.37, 2068.0, 0.2086, 2464}},
+      {"battleship", {9664, 4834, 14496, 0, true, 376.64, 10417.27, 4832.0, 0.0906, 5800}},
   }};
   return kTable;
 }
@@ -126,6 +126,39 @@ const MeshProperties* find_builtin_mesh_properties(const std::string& name) {
     if (name == b.name) return &b.properties;
   }
   return nullptr;
+}
+
+std::int64_t shaded_vertex_count(const std::vector<std::array<std::int64_t, 3>>& triangles) {
+  constexpr std::size_t kRun = 1023;  // Mesa's SEGMENT_SIZE 1024, trimmed to whole triangles
+  constexpr std::size_t kSlots = 256;  // its MAP_SIZE
+  std::array<std::int64_t, kSlots> slot{};
+  std::int64_t shaded = 0;
+  const std::size_t indices = 3 * triangles.size();
+  for (std::size_t i = 0; i < indices; ++i) {
+    if (i % kRun == 0) slot.fill(-1);
+    const std::int64_t index = triangles[i / 3][i % 3];
+    std::int64_t& s = slot[static_cast<std::size_t>(index) % kSlots];
+    if (s != index) {
+      s = index;
+      ++shaded;
+    }
+  }
+  return shaded;
+}
+
+std::array<double, 2> builtin_shaded_per_face() {
+  std::array<double, 2> range{1e300, 0};
+  for (const BuiltinMeshProperties& b : builtin_mesh_properties()) {
+    const double per = b.properties.shaded_vertices / static_cast<double>(b.properties.faces);
+    range[0] = std::min(range[0], per);
+    range[1] = std::max(range[1], per);
+  }
+  return range;
+}
+
+bool shades_past_builtins(const MeshProperties& mesh) {
+  return mesh.faces > 0 && mesh.shaded_vertices > 1.5 * builtin_shaded_per_face()[1] *
+                                                      static_cast<double>(mesh.faces);
 }
 
 MeshProperties mesh_properties(const std::vector<Vec>& positions,
@@ -214,6 +247,7 @@ MeshProperties mesh_properties(const std::vector<Vec>& positions,
     p.raster_triangles = static_cast<double>(p.faces);
   }
   p.projected_share = projected_share(positions, triangles, camera_elevation_sine());
+  p.shaded_vertices = static_cast<double>(shaded_vertex_count(triangles));
   return p;
 }
 
@@ -322,7 +356,12 @@ MeshProperties estimated_mesh_properties(std::int64_t faces) {
   p.volume_triangles = f + 2 * p.silhouette_edges;
   p.raster_triangles = 0.5 * f;
   for (const BuiltinMeshProperties& b : builtin_mesh_properties()) {
-    p.projected_share += b.properties.projected_share / builtin_mesh_properties().size();
+    const double n = static_cast<double>(builtin_mesh_properties().size());
+    p.projected_share += b.properties.projected_share / n;
+    // Shaded per vertex as the built-ins are, on average.
+    p.shaded_vertices += b.properties.shaded_vertices /
+                         static_cast<double>(b.properties.vertices) *
+                         static_cast<double>(p.vertices) / n;
   }
   return p;
 }

@@ -1,7 +1,15 @@
 // Mesh properties: what the renderer's per-mesh work depends on besides the face count,
 // from the mesh alone (no GL), for the cost models' features (model/work_features.h).
 //
-// - vertices: the vertex shader runs per (shared) vertex per pass.
+// - vertices: the distinct vertices the triangles use.
+// - shaded_vertices: the vertex shader invocations llvmpipe makes to draw the mesh once
+//   (one instance), from its index order (shaded_vertex_count below). Within a draw,
+//   Mesa's vertex splitter (gallium draw_pt_vsplit.c) takes the indices 1023 at a time
+//   and, within each run, shades an index again unless it is the last one seen in its slot
+//   of a 256-entry cache keyed by index mod 256. The built-in meshes shade 1.08-1.20 per
+//   vertex; the same sphere with its triangles shuffled shaded 3.7 times as many as in
+//   strip order and took 38% longer a frame at 8 lights' shadow maps (45.2-46.5 against
+//   32.9-33.4 ms, `frameplan run`, 320x180).
 // - edges, boundary_edges: edge adjacency as render/edge_adjacency.h builds it (an edge
 //   shared by more than two faces splits into records of at most two faces; a face with
 //   a repeated vertex index adds no edge).
@@ -51,6 +59,7 @@ struct MeshProperties {
   double volume_triangles = 0;  // expected per light
   double raster_triangles = 0;  // expected per geometry pass
   double projected_share = 0;   // of its bounding disc its silhouette covers, on average
+  double shaded_vertices = 0;   // vertex shader invocations per draw of one instance
 };
 
 struct BuiltinMeshProperties {
@@ -63,6 +72,22 @@ const std::array<BuiltinMeshProperties, 4>& builtin_mesh_properties();
 
 // The properties of a built-in mesh by name, or nullptr.
 const MeshProperties* find_builtin_mesh_properties(const std::string& name);
+
+// The vertex shader invocations of one draw of these triangles, in this order, on
+// llvmpipe: runs of 1023 indices (341 triangles), each with an empty 256-entry direct-mapped
+// cache (slot = index mod 256); an index is shaded unless its slot holds it.
+std::int64_t shaded_vertex_count(const std::vector<std::array<std::int64_t, 3>>& triangles);
+
+// The built-in meshes' shaded vertices per face, lowest and highest (0.56 and 0.61): the
+// index orders every shipped model was measured with.
+std::array<double, 2> builtin_shaded_per_face();
+// A mesh whose index order shades more than 1.5 times the built-ins' highest per face:
+// its re-shaded vertices are a cost no fitted form counts (predict and plan say so). The
+// 96 x 50 sphere in strip order shades 0.79 per face, and the EPYC's models predict it at 8
+// lights' shadow maps within 2% (33.7 ms against 32.9-33.4 measured); shuffled, 2.90, and
+// 26% under (45.2-46.5 ms measured; `frameplan run --frames 40`, pinned to the faster
+// CPU, 320x180, one object, 8 dynamic lights).
+bool shades_past_builtins(const MeshProperties& mesh);
 
 // Computed from positions and counter-clockwise triangles (indices into positions). Throws
 // std::invalid_argument for an index out of range.
