@@ -257,9 +257,9 @@ void note_mesh_order(const scene::SceneSpec& spec, std::ostream& log) {
   std::snprintf(text, sizeof text,
                 "note: %s: its index order makes llvmpipe shade %.2f vertices per triangle "
                 "(the built-in meshes the models were fitted on: %.2f-%.2f); no form counts "
-                "the re-shading, so its geometry's cost is under-predicted (a sphere's "
-                "triangles shuffled: 3.7x the shading, frames 38%% longer with 8 lights' "
-                "shadow maps; a mesh in strip order shades each vertex about once)\n",
+                "the re-shading, so its geometry's cost is under-predicted (a sphere with its "
+                "triangles shuffled shaded 3.7x as many as in strip order, and its frames "
+                "took 38%% longer with 8 lights' shadow maps)\n",
                 spec.mesh.c_str(), mesh.shaded_vertices / static_cast<double>(mesh.faces),
                 range[0], range[1]);
   log << text;

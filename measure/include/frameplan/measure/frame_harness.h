@@ -18,6 +18,11 @@
 // sampled_frame(n), a low-discrepancy sequence over the swing period: any prefix samples
 // the whole animation, and the median estimates the median over the whole cycle.
 //
+// After every timed frame (outside its timing) the harness times the host probe
+// (host_probe.h) and notes the CPU the thread is on: the row says how fast the host ran
+// and where. With pin_fastest_cpu the thread is first pinned to the CPU whose probe is
+// fastest, for the configuration.
+//
 // With `instances` K > 1 the configuration lives in K fresh instances at once (each its
 // own context, renderer and shadow technique, each warmed up), and every batch is split
 // round-robin among them (timed frame n in instance n mod K), so the pooled frames follow

@@ -7,9 +7,9 @@
 //   Mesa's vertex splitter (gallium draw_pt_vsplit.c) takes the indices 1023 at a time
 //   and, within each run, shades an index again unless it is the last one seen in its slot
 //   of a 256-entry cache keyed by index mod 256. The built-in meshes shade 1.08-1.20 per
-//   vertex; the same sphere with its triangles shuffled shaded 3.7 times as many as in
-//   strip order and took 38% longer a frame at 8 lights' shadow maps (45.2-46.5 against
-//   32.9-33.4 ms, `frameplan run`, 320x180).
+//   vertex; a 9 600-triangle sphere with its triangles shuffled shaded 3.7 times as many
+//   as in strip order and took 38% longer a frame at 8 lights' shadow maps (45.2-46.5
+//   against 32.9-33.4 ms, `frameplan run`, 320x180).
 // - edges, boundary_edges: edge adjacency as render/edge_adjacency.h builds it (an edge
 //   shared by more than two faces splits into records of at most two faces; a face with
 //   a repeated vertex index adds no edge).
