@@ -10,7 +10,6 @@
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/model/composition.h"
 #include "frameplan/model/models_file.h"
-#include "frameplan/scene/features.h"
 #include "frameplan/scene/mesh_properties.h"
 #include "frameplan/scene/scene_json.h"
 #include "llvmpipe_env.h"
@@ -250,7 +249,7 @@ void print_prediction(const model::FramePrediction& p) {
 // A mesh whose index order makes llvmpipe shade its vertices again and again
 // (scene/mesh_properties.h shaded_vertices) costs more than the models can say.
 void note_mesh_order(const scene::SceneSpec& spec, std::ostream& log) {
-  const scene::MeshProperties mesh = scene::features(spec).mesh;
+  const scene::MeshProperties mesh = scene::mesh_properties_of(spec.mesh);
   if (!scene::shades_past_builtins(mesh)) return;
   const std::array<double, 2> range = scene::builtin_shaded_per_face();
   char text[400];

@@ -132,13 +132,9 @@ Features features(const SceneSpec& spec) {
   f.static_lights = spec.static_lights;
   f.dynamic_lights = spec.dynamic_lights;
   f.lights = spec.lights();
-  if (const BuiltinMesh* m = find_builtin_mesh(spec.mesh)) {
-    f.polygons_per_object = m->faces;
-    f.mesh = *find_builtin_mesh_properties(spec.mesh);
-  } else {
-    f.polygons_per_object = count_obj_triangles(spec.mesh);
-    f.mesh = obj_mesh_properties(spec.mesh);
-  }
+  const BuiltinMesh* builtin = find_builtin_mesh(spec.mesh);
+  f.polygons_per_object = builtin != nullptr ? builtin->faces : count_obj_triangles(spec.mesh);
+  f.mesh = mesh_properties_of(spec.mesh);
   f.objects = spec.objects;
   f.visible_objects = visible_objects(spec);
   f.object_pixels = covered_pixels(spec, f.visible_objects);

@@ -336,6 +336,11 @@ MeshProperties obj_mesh_properties(const std::string& path) {
   return p;
 }
 
+MeshProperties mesh_properties_of(const std::string& name_or_path) {
+  if (const MeshProperties* b = find_builtin_mesh_properties(name_or_path)) return *b;
+  return obj_mesh_properties(name_or_path);
+}
+
 MeshProperties estimated_mesh_properties(std::int64_t faces) {
   double ratio = 0;
   int closed = 0;

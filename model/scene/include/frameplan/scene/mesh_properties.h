@@ -101,6 +101,9 @@ MeshProperties mesh_properties(const std::vector<std::array<double, 3>>& positio
 // the same size within the file system's timestamp resolution is not read again).
 MeshProperties obj_mesh_properties(const std::string& path);
 
+// A spec's mesh: a built-in's table entry by name, else obj_mesh_properties of the path.
+MeshProperties mesh_properties_of(const std::string& name_or_path);
+
 // For a measured row whose mesh is unknown (neither a built-in name nor face count): a
 // closed, genus-0 mesh of `faces` triangles (V = F/2 + 2, E = 3F/2), its expected
 // silhouette the closed built-ins' mean silhouette_edges / sqrt(faces) times sqrt(faces)
