@@ -1,6 +1,6 @@
 // frameplan scene check FILE...: validates scene specs and prints the features they imply.
 // frameplan scene layout FILE: where the layout puts the camera and lights, and each light's
-// shadow-volume estimates.
+// shadow-volume and cube-map estimates.
 #include <CLI/CLI.hpp>
 #include <iomanip>
 #include <iostream>
@@ -30,6 +30,8 @@ nlohmann::json features_json(const scene::Features& f) {
           {"object_pixels", f.object_pixels},
           {"volume_pixels", f.volume_pixels},
           {"volume_span_px", f.volume_span_px},
+          {"cube_faces", f.cube_faces},
+          {"cube_texels", f.cube_texels},
           {"polygons", f.polygons},
           {"particles", f.particles},
           {"pixels", f.pixels},
@@ -57,7 +59,9 @@ void print_text(const std::string& file, const scene::Features& f) {
   if (f.volume_pixels > 0 || f.volume_span_px > 0) {
     std::cout << "  shadow volumes   " << fixed(f.volume_pixels, 0)
               << " pixels filled, extrusions over " << fixed(f.volume_span_px, 0)
-              << " pixels\n";
+              << " pixels\n"
+              << "  cube maps        casters reach " << fixed(f.cube_faces, 1)
+              << " faces, cover " << fixed(f.cube_texels, 0) << " texels\n";
   }
   std::cout << "  particles        " << f.particles << "\n"
             << "  pixels           " << f.pixels << "\n"
@@ -115,7 +119,8 @@ std::string vec_text(const glm::vec3& v) {
 }
 
 // Where the scene layout puts the camera and the lights at a frame, and each light's
-// shadow-volume estimates (scene/layout.h), whether or not the spec calls for shadows.
+// shadow-volume and cube-map estimates (scene/layout.h), whether or not the spec calls for
+// shadows.
 int run_scene_layout(const SceneLayoutOptions& opt) {
   scene::SceneSpec spec;
   try {
@@ -134,7 +139,9 @@ int run_scene_layout(const SceneLayoutOptions& opt) {
                         {"dynamic", layout.light_paths()[i].dynamic},
                         {"position", vec_json(layout.light_position(i, opt.frame))},
                         {"volume_fill", coverage[i].fill},
-                        {"volume_span_px", coverage[i].span_px}});
+                        {"volume_span_px", coverage[i].span_px},
+                        {"cube_faces", coverage[i].cube_faces},
+                        {"cube_texels", coverage[i].cube_texels}});
     }
     std::cout << nlohmann::json{{"file", opt.file},
                                 {"frame", opt.frame},
@@ -153,12 +160,16 @@ int run_scene_layout(const SceneLayoutOptions& opt) {
             << fixed(layout.object_radius(), 2) << "), frame " << opt.frame << "\n"
             << "  camera at " << vec_text(camera.position) << " looking at "
             << vec_text(camera.target) << "\n"
-            << "  light  kind     position                    volume fill  volume span\n";
+            << "  light  kind     position                    volume fill  volume span"
+               "  cube faces  cube texels\n";
   for (std::size_t i = 0; i < layout.light_paths().size(); ++i) {
     std::cout << "  " << std::left << std::setw(6) << i << " " << std::setw(8)
               << (layout.light_paths()[i].dynamic ? "dynamic" : "static") << " " << std::setw(27)
               << vec_text(layout.light_position(i, opt.frame)) << " " << std::setw(12)
-              << fixed(coverage[i].fill, 3) << " " << fixed(coverage[i].span_px, 0) << " px\n"
+              << fixed(coverage[i].fill, 3) << " " << std::setw(11)
+              << (fixed(coverage[i].span_px, 0) + " px") << "  " << std::setw(10)
+              << fixed(coverage[i].cube_faces, 2) << "  " << fixed(coverage[i].cube_texels, 0)
+              << "\n"
               << std::right;
   }
   return kExitOk;
@@ -182,8 +193,9 @@ void add_scene_command(CLI::App& app, Action& action) {
   CLI::App* layout = scene->add_subcommand(
       "layout",
       "Print where the scene layout puts the camera and the lights at a frame, and each "
-      "light's shadow-volume estimates (screens filled, extrusions' span in pixels, averaged "
-      "over the camera's swing), as the cost models read them");
+      "light's shadow-volume estimates (screens filled, extrusions' span in pixels) and "
+      "cube-map estimates (faces the casters reach, texels their discs cover), averaged over "
+      "the camera's swing, as the cost models read them");
   layout->add_option("file", lopt->file, "Scene spec JSON file")->required();
   layout->add_option("--frame", lopt->frame, "Frame for the positions (default 0)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));

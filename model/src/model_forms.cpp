@@ -57,6 +57,12 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              "as cube maps, the casters' work counted in the vertices shaded: each light "
              "draws every caster into six faces, and a face's frustum clips most of them "
              "after their vertices are shaded"),
+        form("cube maps, reached faces",
+             {"1", "lights", "lights*vertices", "cube_triangles", "cube_texels", "lights*pixels"},
+             "as cube maps, shaded vertices, with a caster's triangles (both sides: casters "
+             "are drawn unculled) set up only in the faces its bounding sphere reaches from "
+             "where the light sits, and the texels its silhouette fills there "
+             "(scene/layout.h)"),
         form("casters only", {"1", "lights", "lights*polygons"},
              "map rendering dominates, lookups negligible"),
         form("texels only", {"1", "lights", "lights*pixels"}, "map clears and lookups"),

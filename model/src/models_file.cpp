@@ -104,7 +104,7 @@ Observation observation_of(const measure::ConfigurationRow& c) {
   // The row's mesh: the name its spec gives (features_json), else found by face count.
   // The objects in view: from the layout of its spec (scene::visible_objects), else all.
   std::string mesh;
-  double visible = -1, covered = 0, volumes = 0, span = 0;
+  double visible = -1, covered = 0, volumes = 0, span = 0, cube_faces = 0, cube_texels = 0;
   const Json features = Json::parse(c.features_json, nullptr, false);
   if (features.is_object() && features.contains("spec") && features["spec"].is_object()) {
     const Json& spec = features["spec"];
@@ -115,17 +115,22 @@ Observation observation_of(const measure::ConfigurationRow& c) {
       covered = f.object_pixels;
       volumes = f.volume_pixels;
       span = f.volume_span_px;
+      cube_faces = f.cube_faces;
+      cube_texels = f.cube_texels;
     } catch (const std::exception&) {
       visible = -1;  // a spec this build cannot read: every object counts, none covers
       covered = 0;
       volumes = 0;
       span = 0;
+      cube_faces = 0;
+      cube_texels = 0;
     }
   }
   const std::int64_t faces = c.objects > 0 ? c.polygons / c.objects : c.polygons;
   return part_observation(
       scene_observation(c.lights - c.dynamic_lights, c.dynamic_lights, c.polygons, c.objects,
-                        c.particles, c.pixels, mesh_for_row(mesh, faces), visible, covered, volumes, span),
+                        c.particles, c.pixels, mesh_for_row(mesh, faces), visible, covered, volumes, span,
+                        cube_faces, cube_texels),
       c.variant, c.variant == "illumination.low");
 }
 

@@ -58,7 +58,7 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
                               int objects, int particles, std::int64_t pixels,
                               const scene::MeshProperties& mesh, double visible_objects,
                               double object_pixels, double volume_pixels,
-                              double volume_span_px) {
+                              double volume_span_px, double cube_faces, double cube_texels) {
   Observation o;
   o[Feature::kStaticLights] = static_lights;
   o[Feature::kDynamicLights] = dynamic_lights;
@@ -82,6 +82,8 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kObjectFill] = std::max(object_pixels, 0.0) * mesh.projected_share;
   o[Feature::kVolumePixels] = std::max(volume_pixels, 0.0);
   o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(volume_span_px, 0.0);
+  o[Feature::kCubeTriangles] = static_cast<double>(mesh.faces) * std::max(cube_faces, 0.0);
+  o[Feature::kCubeTexels] = mesh.projected_share * std::max(cube_texels, 0.0);
   return o;
 }
 
@@ -96,6 +98,8 @@ Observation part_observation(const Observation& scene, std::string_view variant,
     o[Feature::kStaticLights] = scene[Feature::kStaticLights] * shaded / lights;
     o[Feature::kVolumePixels] = scene[Feature::kVolumePixels] * shaded / lights;
     o[Feature::kVolumeSpan] = scene[Feature::kVolumeSpan] * shaded / lights;
+    o[Feature::kCubeTriangles] = scene[Feature::kCubeTriangles] * shaded / lights;
+    o[Feature::kCubeTexels] = scene[Feature::kCubeTexels] * shaded / lights;
   }
   bool parallel = false;
   if (starts_with(variant, "physics.cpu.")) {

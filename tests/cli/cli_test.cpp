@@ -93,13 +93,17 @@ TEST(Cli, SceneCheckShowsTheLayoutsEstimates) {
   EXPECT_GT(shadows["object_pixels"].get<double>(), 0.0);
   EXPECT_GT(shadows["volume_pixels"].get<double>(), 0.0);
   EXPECT_GT(shadows["volume_span_px"].get<double>(), 0.0);
+  EXPECT_GE(shadows["cube_faces"].get<double>(), 1.0);  // one light, one caster
+  EXPECT_GT(shadows["cube_texels"].get<double>(), 0.0);
   const nlohmann::json& none = doc[1]["features"];  // physics and particles, no shadows
   EXPECT_GT(none["visible_objects"].get<double>(), 1.0);
   EXPECT_LT(none["visible_objects"].get<double>(), 125.0);
   EXPECT_EQ(none["volume_pixels"], 0.0);
   EXPECT_EQ(none["volume_span_px"], 0.0);
+  EXPECT_EQ(none["cube_faces"], 0.0);
   const Result text = run("scene check " + kData + "/scenes/reference_room.json");
   EXPECT_NE(text.out.find("shadow volumes"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("cube maps"), std::string::npos) << text.out;
 }
 
 TEST(Cli, SceneLayoutGivesEachLightsPlaceAndEstimates) {
@@ -115,6 +119,10 @@ TEST(Cli, SceneLayoutGivesEachLightsPlaceAndEstimates) {
     ASSERT_EQ(l["position"].size(), 3u);
     EXPECT_GE(l["volume_fill"].get<double>(), 0.0);
     EXPECT_GE(l["volume_span_px"].get<double>(), 0.0);
+    // Each of the objects is in one to six faces of the light's cube map.
+    EXPECT_GE(l["cube_faces"].get<double>(), spec["objects"].get<double>());
+    EXPECT_LE(l["cube_faces"].get<double>(), 6 * spec["objects"].get<double>());
+    EXPECT_GT(l["cube_texels"].get<double>(), 0.0);
   }
   // The lights move: another frame, other places for the dynamic ones.
   const nlohmann::json later = nlohmann::json::parse(

@@ -10,6 +10,8 @@
 #include "frameplan/model/models_file.h"
 #include "frameplan/render/lighting/illumination.h"
 #include "frameplan/render/physics/gpu_world.h"
+#include "frameplan/render/shadows/settings.h"
+#include "frameplan/scene/layout.h"
 #include "synthetic_rows.h"
 
 namespace frameplan::model {
@@ -20,6 +22,11 @@ using test_rows::synthetic_row;
 // The model's N is the renderer's: the frame harness renders with the default settings.
 TEST(WorkFeatures, IlluminationLowLightCapIsTheRenderersDefault) {
   EXPECT_EQ(kIlluminationLowMaxLights, render::IlluminationSettings{}.low_max_lights);
+}
+
+// The cube maps the layout counts texels in are the ones shadow_map and chan_durand draw.
+TEST(WorkFeatures, CubeMapSizeIsTheRenderersDefault) {
+  EXPECT_EQ(scene::kCubeMapSize, render::ShadowSettings{}.shadow_map_size);
 }
 
 // The model's hashed-grid table is the GPU world's, at the floor, around it and far past it.

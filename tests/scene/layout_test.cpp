@@ -101,14 +101,82 @@ TEST(VolumeFill, LightBehindTheCameraDoublesTheCastersDisc) {
 }
 
 TEST(VolumeFill, AVolumeBehindTheCameraCostsNothing) {
-  // The caster behind the camera, its volume running further away (-z).
+  // The caster behind the camera, its volume running further away (-z). The light's cube
+  // map still gets the caster (the camera does not matter to it).
   const SceneSpec s = one_caster({0, 0, -40}, {0, 0, -20});
-  EXPECT_EQ(volume_coverage_per_light(s).at(0), VolumeCoverage{});
+  const VolumeCoverage c = volume_coverage_per_light(s).at(0);
+  EXPECT_EQ(c.fill, 0.0);
+  EXPECT_EQ(c.span_px, 0.0);
+  EXPECT_EQ(c.cube_faces, 1.0);
 }
 
 TEST(VolumeFill, ALightInsideItsCasterCastsNoVolume) {
+  // No volume, and every face of the cube map is the caster's, all of it.
   const SceneSpec s = one_caster({0, 0, 20}, {0, 1, 20});
-  EXPECT_EQ(volume_coverage_per_light(s).at(0), VolumeCoverage{});
+  const VolumeCoverage c = volume_coverage_per_light(s).at(0);
+  EXPECT_EQ(c.fill, 0.0);
+  EXPECT_EQ(c.span_px, 0.0);
+  EXPECT_EQ(c.cube_faces, 6.0);
+  EXPECT_EQ(c.cube_texels, 6.0 * kCubeMapSize * kCubeMapSize);
+}
+
+// The texels of a sphere (radius 4, the default room's casters) at `offset` from the
+// light, whose direction is at face coordinates with u^2 + v^2 = q: its solid angle times
+// (size / 2)^2 (1 + q)^(3/2) per steradian.
+double disc_texels(double distance, double q) {
+  const double solid = 2 * kPi * (1 - std::sqrt(1 - 16 / (distance * distance)));
+  return solid * 0.25 * kCubeMapSize * kCubeMapSize * std::pow(1 + q, 1.5);
+}
+
+TEST(CubeCoverage, ACasterOnAnAxisIsInOneFaceAtItsCentre) {
+  const VolumeCoverage c = volume_coverage_per_light(one_caster({0, 0, 40}, {0, 0, 20})).at(0);
+  EXPECT_EQ(c.cube_faces, 1.0);
+  EXPECT_NEAR(c.cube_texels, disc_texels(20, 0), 1e-6 * disc_texels(20, 0));
+  // About 8 300 texels: a sphere of radius 4 at 20 covers 0.127 sr, at 256^2 per steradian.
+  EXPECT_NEAR(c.cube_texels, 8.3e3, 0.1e3);
+}
+
+TEST(CubeCoverage, OffTheFacesCentreATexelSpansLess) {
+  // At (20, 10, 0) from the light: face +x at u = 0.5, 1.25^1.5 = 1.40 times the centre's
+  // texels per steradian, and outside face +y's frustum (10 - 20 = -10, beyond the sphere's
+  // reach of -4 sqrt 2): one face.
+  const VolumeCoverage c = volume_coverage_per_light(one_caster({20, 10, 30}, {0, 0, 30})).at(0);
+  EXPECT_EQ(c.cube_faces, 1.0);
+  const double d = std::sqrt(500.0);
+  EXPECT_NEAR(c.cube_texels, disc_texels(d, 0.25), 1e-5 * disc_texels(d, 0.25));
+}
+
+TEST(CubeCoverage, ACasterOnAnEdgeOrACornerIsInEveryFaceItTouches) {
+  // On the diagonal between faces +x and +y, then on the corner of +x, +y and +z.
+  EXPECT_EQ(volume_coverage_per_light(one_caster({15, 15, 0}, {0, 0, 0})).at(0).cube_faces,
+            2.0);
+  EXPECT_EQ(volume_coverage_per_light(one_caster({15, 15, 15}, {0, 0, 0})).at(0).cube_faces,
+            3.0);
+  // Just past face +y's frustum (10 - 20 = -10, beyond -4 sqrt 2 = -5.66) and just inside
+  // it (16 - 20 = -4).
+  EXPECT_EQ(volume_coverage_per_light(one_caster({20, 10, 0}, {0, 0, 0})).at(0).cube_faces,
+            1.0);
+  EXPECT_EQ(volume_coverage_per_light(one_caster({20, 16, 0}, {0, 0, 0})).at(0).cube_faces,
+            2.0);
+}
+
+TEST(CubeCoverage, AFarCasterStaysInsideTheMapAndFinite) {
+  // Far (the disc a fifth of a texel: casters stay in the room, lights placed by the spec
+  // need not), and with 200 000 casters (sampled and scaled).
+  const VolumeCoverage far =
+      volume_coverage_per_light(one_caster({0, 0, 0}, {0, 0, -4000})).at(0);
+  EXPECT_EQ(far.cube_faces, 1.0);
+  EXPECT_GT(far.cube_texels, 0.0);
+  EXPECT_LT(far.cube_texels, 1.0);
+  SceneSpec s;
+  s.objects = 200000;
+  s.static_lights = 1;
+  s.dynamic_lights = 0;
+  const VolumeCoverage many = volume_coverage_per_light(s).at(0);
+  EXPECT_TRUE(std::isfinite(many.cube_faces));
+  EXPECT_TRUE(std::isfinite(many.cube_texels));
+  EXPECT_GE(many.cube_faces, 200000.0);
+  EXPECT_LE(many.cube_faces, 6.0 * 200000);
 }
 
 TEST(VolumeFill, HardPlacementsStayFiniteAndBounded) {
@@ -211,6 +279,15 @@ TEST(VolumeFill, FeaturesSumTheLightsTimesThePixels) {
   const Features f = features(s);
   EXPECT_NEAR(f.volume_pixels, sum * s.width * s.height, 1e-9 * sum * s.width * s.height);
   EXPECT_NEAR(f.volume_span_px, span, 1e-9 * span);
+  double faces = 0, texels = 0;
+  for (const VolumeCoverage& c : volume_coverage_per_light(s)) {
+    faces += c.cube_faces;
+    texels += c.cube_texels;
+  }
+  EXPECT_NEAR(f.cube_faces, faces, 1e-9 * faces);
+  EXPECT_NEAR(f.cube_texels, texels, 1e-9 * texels);
+  // Nine casters, three lights: each caster in at least one face of each light's map.
+  EXPECT_GE(faces, 27.0);
   EXPECT_GT(sum, 0.0);
   EXPECT_GT(span, 0.0);
 }

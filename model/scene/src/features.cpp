@@ -145,6 +145,8 @@ Features features(const SceneSpec& spec) {
     for (const VolumeCoverage& c : volume_coverage_per_light(spec)) {
       f.volume_pixels += c.fill * static_cast<double>(f.pixels);
       f.volume_span_px += c.span_px;
+      f.cube_faces += c.cube_faces;
+      f.cube_texels += c.cube_texels;
     }
   }
   f.caster_distance = spec.caster_distance;

@@ -247,6 +247,39 @@ double screen_span(const glm::dmat4& m, const glm::dvec3& p, const glm::dvec3& d
   return std::hypot(0.5 * e.x * width, 0.5 * e.y * height);
 }
 
+// What a sphere (centre c from the light, radius r) gets in the light's cube map
+// (layout.h, VolumeCoverage::cube_faces and cube_texels).
+struct CubeReach {
+  int faces = 0;
+  double texels = 0;
+};
+
+CubeReach cube_reach(const glm::dvec3& c, double r) {
+  constexpr double kPiD = 3.14159265358979323846;
+  const double whole = 6.0 * kCubeMapSize * kCubeMapSize;
+  const double d2 = glm::dot(c, c);
+  if (d2 <= r * r) return {6, whole};  // the light inside the caster
+  CubeReach out;
+  // Face +a's frustum: c_a >= |c_b| and c_a >= |c_c|; the sphere reaches it when it is
+  // within r of all four side planes (conservative by a sliver at the frustum's edges).
+  const double slack = r * std::sqrt(2.0);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int b = (axis + 1) % 3, e = (axis + 2) % 3;
+    for (double sign : {1.0, -1.0}) {
+      const double along = sign * c[axis];
+      if (along - std::fabs(c[b]) >= -slack && along - std::fabs(c[e]) >= -slack) ++out.faces;
+    }
+  }
+  // The disc's texels: the solid angle times the density of the face its centre is in.
+  const double solid = 2.0 * kPiD * (1.0 - std::sqrt(1.0 - r * r / d2));
+  const glm::dvec3 a = glm::abs(c);
+  const double major = std::max({a.x, a.y, a.z});
+  const double q = (glm::dot(a, a) - major * major) / (major * major);  // u^2 + v^2
+  const double half = 0.5 * kCubeMapSize;
+  out.texels = std::min(whole, solid * half * half * std::pow(1.0 + q, 1.5));
+  return out;
+}
+
 // Every `stride`-th caster of the layout, at most `most` of them, evenly over the list
 // (nearest the grid's centre first), and the weight that scales their sum to all of them.
 struct CasterSample {
@@ -311,12 +344,17 @@ VolumeCoverage volume_coverage(const SceneLayout& layout, std::size_t light, int
     for (const glm::dvec3& p : spanned.centres) {
       const glm::dvec3 away = p - lp;
       const double len = glm::length(away);
+      const CubeReach reach = cube_reach(away, r);
+      out.cube_faces += spanned.weight * reach.faces;
+      out.cube_texels += spanned.weight * reach.texels;
       if (len <= r) continue;
       out.span_px += spanned.weight * screen_span(m, p, away / len, width, height);
     }
   }
   out.fill /= static_cast<double>(kFillFrames) * kRaysAcross * kRaysDown;
   out.span_px /= kFillFrames;
+  out.cube_faces /= kFillFrames;
+  out.cube_texels /= kFillFrames;
   return out;
 }
 
@@ -380,6 +418,8 @@ std::vector<VolumeCoverage> volume_coverage_per_light(const SceneSpec& spec) {
   for (std::size_t i = static_cast<std::size_t>(placed); i < exact; ++i) {
     mean.fill += out[i].fill / static_cast<double>(seeded);
     mean.span_px += out[i].span_px / static_cast<double>(seeded);
+    mean.cube_faces += out[i].cube_faces / static_cast<double>(seeded);
+    mean.cube_texels += out[i].cube_texels / static_cast<double>(seeded);
   }
   out.resize(static_cast<std::size_t>(lights), mean);
   return out;

@@ -56,8 +56,15 @@ enum class Feature : std::uint8_t {
   // The pixels the objects in view fill: kObjectPixels (their bounding discs) x the share of
   // its disc the mesh's silhouette covers (scene::MeshProperties::projected_share).
   kObjectFill,
+  // The casters in the lights' cube maps (shadow_map, chan_durand), summed over the lights
+  // and the casters (scene::volume_coverage_per_light, cube_faces and cube_texels): the
+  // triangles set up in the faces their bounding spheres reach (the faces reached x the
+  // mesh's faces: drawn two-sided, every one of them), and the texels their silhouettes
+  // fill (the discs' texels x scene::MeshProperties::projected_share).
+  kCubeTriangles,
+  kCubeTexels,
 };
-inline constexpr int kFeatureCount = 22;
+inline constexpr int kFeatureCount = 24;
 
 const char* feature_name(Feature f);
 

@@ -33,8 +33,12 @@
 // - Per-mesh work: the mesh's expected shadow-volume triangles per light and its triangles
 //   past culling per pass (scene/mesh_properties.h), each times the objects. (Its vertex,
 //   edge and expected silhouette-edge counts were tried as features too and lowered no
-//   held-out error on the reference dataset: data/perf/84017e46351272e3/README.md.) A spec's mesh gives them (the built-in table or the OBJ file); a
-//   measured row's mesh is the built-in its spec names or whose face count it has.
+//   held-out error on the reference dataset: data/perf/84017e46351272e3/README.md.) A
+//   spec's mesh gives them (the built-in table or the OBJ file); a measured row's mesh is
+//   the built-in its spec names or whose face count it has.
+// - Cube maps: the faces the casters reach from where each light sits times the mesh's
+//   faces, and the texels their discs cover times its projected_share (scene/layout.h,
+//   VolumeCoverage), each summed over the lights.
 #pragma once
 
 #include <cstdint>
@@ -66,12 +70,14 @@ double particle_share(std::string_view variant);
 // is one object's mesh; `visible_objects` of the objects are in view (scene::
 // visible_objects; below 0: all of them), covering `object_pixels` (scene::object_pixels;
 // 0 when unknown); their shadow volumes cover `volume_pixels` and their extrusions run
-// over `volume_span_px` (scene::Features; 0 when unknown).
+// over `volume_span_px`; in the lights' cube maps they reach `cube_faces` faces and cover
+// `cube_texels` texels (scene::Features; 0 when unknown).
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels,
                               const scene::MeshProperties& mesh, double visible_objects = -1,
                               double object_pixels = 0, double volume_pixels = 0,
-                              double volume_span_px = 0);
+                              double volume_span_px = 0, double cube_faces = 0,
+                              double cube_texels = 0);
 // As above, the mesh found from the face count (mesh_for_row with no name).
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels);

@@ -39,6 +39,11 @@ struct Features {
   // calls for no shadows: no volumes are built.
   double volume_pixels = 0;
   double volume_span_px = 0;
+  // The casters in the lights' cube maps, summed over lights and casters (the same
+  // function): the faces their bounding spheres reach and the texels their discs cover. 0
+  // when the spec calls for no shadows.
+  double cube_faces = 0;
+  double cube_texels = 0;
   std::int64_t polygons = 0;  // polygons_per_object x objects
   int particles = 0;
   std::int64_t pixels = 0;

@@ -111,11 +111,27 @@ class SceneLayout {
 // for that many, evenly over the layout's list, and scaled to all of them (the span past
 // kVolumeSpanCastObjects), so a plan searching up to a million objects stays quick.
 // Memoised per layout (thread-safe): the fit asks for the same layouts over and over.
+//
+// The same pass over the layout also gives what the light's cube map (shadow_map and
+// chan_durand: six faces of kCubeMapSize^2 texels, every caster drawn into every face, both
+// sides of its triangles) gets from the casters, each again its bounding sphere:
+// - `cube_faces`: the faces whose 90-degree frustum the sphere reaches, summed over the
+//   casters. In the other faces the caster's triangles are clipped away after their
+//   vertices are shaded; in these every triangle is set up.
+// - `cube_texels`: the texels the spheres' discs cover, from their solid angle and the
+//   face's texel density in their direction ((size / 2)^2 (1 + u^2 + v^2)^(3/2) per
+//   steradian at face coordinates u, v), at most the whole map.
+// Both are exact for every caster up to kVolumeSpanCastObjects, averaged over the frames.
 struct VolumeCoverage {
   double fill = 0;
   double span_px = 0;
+  double cube_faces = 0;
+  double cube_texels = 0;
   bool operator==(const VolumeCoverage&) const = default;
 };
+// render::ShadowSettings::shadow_map_size's default, which the frame harness
+// keeps (a test pins the two together).
+inline constexpr int kCubeMapSize = 512;
 inline constexpr int kVolumeFillExactLights = 32;
 inline constexpr std::size_t kVolumeFillCastObjects = 256;
 inline constexpr std::size_t kVolumeSpanCastObjects = 8192;
