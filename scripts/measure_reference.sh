@@ -15,7 +15,7 @@ db="$(mktemp -d)/reference.sqlite"
 # seconds, on the project's EPYC minutes) and reports how far the passes disagree
 # (model/include/frameplan/model/models_file.h, NoiseFloor::repeated).
 for pass in $(seq 1 "${PASSES:-2}"); do
-  for sweep in reference objects groupings physics particles; do
+  for sweep in reference objects objects_meshes groupings physics particles; do
     # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
     # thread per core) makes the same configuration differ by 8% at the median between runs
     # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).
@@ -24,7 +24,7 @@ for pass in $(seq 1 "${PASSES:-2}"); do
     # (measure/host_probe.h: on the project's EPYC one CPU drew 1.4x slower than the other
     # for minutes at a time, and an unpinned thread lands on either).
     pin=()
-    case "$sweep" in reference | objects | groupings) pin=(--pin-fastest) ;; esac
+    case "$sweep" in reference | objects | objects_meshes | groupings) pin=(--pin-fastest) ;; esac
     OMP_WAIT_POLICY=passive "$fp" bench --sweep "data/sweeps/$sweep.json" --db "$db" --lp-threads 0 \
       "${pin[@]}" || status=$?
     # Exit 1 means some configurations were refused (a variant this build cannot run, named
