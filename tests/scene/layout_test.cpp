@@ -160,23 +160,14 @@ TEST(CubeCoverage, ACasterOnAnEdgeOrACornerIsInEveryFaceItTouches) {
             2.0);
 }
 
-TEST(CubeCoverage, AFarCasterStaysInsideTheMapAndFinite) {
-  // Far (the disc a fifth of a texel: casters stay in the room, lights placed by the spec
-  // need not), and with 200 000 casters (sampled and scaled).
+TEST(CubeCoverage, AFarCastersDiscCoversAFractionOfATexel) {
+  // Far: the disc a fifth of a texel (casters stay in the room, lights placed by the spec
+  // need not). 200 000 casters: VolumeFill.ManyCastersAreSampledAndScaled.
   const VolumeCoverage far =
       volume_coverage_per_light(one_caster({0, 0, 0}, {0, 0, -4000})).at(0);
   EXPECT_EQ(far.cube_faces, 1.0);
   EXPECT_GT(far.cube_texels, 0.0);
   EXPECT_LT(far.cube_texels, 1.0);
-  SceneSpec s;
-  s.objects = 200000;
-  s.static_lights = 1;
-  s.dynamic_lights = 0;
-  const VolumeCoverage many = volume_coverage_per_light(s).at(0);
-  EXPECT_TRUE(std::isfinite(many.cube_faces));
-  EXPECT_TRUE(std::isfinite(many.cube_texels));
-  EXPECT_GE(many.cube_faces, 200000.0);
-  EXPECT_LE(many.cube_faces, 6.0 * 200000);
 }
 
 TEST(VolumeFill, HardPlacementsStayFiniteAndBounded) {
@@ -318,6 +309,11 @@ TEST(VolumeFill, ManyCastersAreSampledAndScaled) {
   EXPECT_TRUE(std::isfinite(many.fill));
   EXPECT_TRUE(std::isfinite(many.span_px));
   EXPECT_GT(many.fill, 0.0);
+  // Each caster in one to six faces of the cube map, its texels finite.
+  EXPECT_GE(many.cube_faces, 200000.0);
+  EXPECT_LE(many.cube_faces, 6.0 * 200000);
+  EXPECT_TRUE(std::isfinite(many.cube_texels));
+  EXPECT_GT(many.cube_texels, 0.0);
 }
 
 }  // namespace
