@@ -3,8 +3,8 @@
 # (issue 8): every sweep in data/sweeps/ that the reference is made of, into one database,
 # exported as CSV summaries under data/perf/<machine-id>/. Run it on a quiet machine: the
 # summaries record their spread, and noisy ones are flagged, not hidden.
-#   scripts/measure_reference.sh [build-dir]     (default build/release; about 40 minutes)
-#   PASSES=3 scripts/measure_reference.sh ...    (a third pass, about 20 minutes more: on a
+#   scripts/measure_reference.sh [build-dir]     (default build/release; about 55 minutes)
+#   PASSES=3 scripts/measure_reference.sh ...    (a third pass, about 28 minutes more: on a
 #                                                 host with slow stretches of minutes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
