@@ -120,7 +120,7 @@ TEST(VolumeFill, ALightInsideItsCasterCastsNoVolume) {
   EXPECT_EQ(c.cube_texels, 6.0 * kCubeMapSize * kCubeMapSize);
 }
 
-// The texels of a sphere (radius 4, the default room's casters) at `offset` from the
+// The texels of a sphere (radius 4, the default room's casters) `distance` from the
 // light, whose direction is at face coordinates with u^2 + v^2 = q: its solid angle times
 // (size / 2)^2 (1 + q)^(3/2) per steradian.
 double disc_texels(double distance, double q) {
