@@ -13,8 +13,7 @@ namespace {
 Observation observation_of_spec(const scene::SceneSpec& spec) {
   const scene::Features f = scene::features(spec);
   return scene_observation(f.static_lights, f.dynamic_lights, f.polygons, f.objects, f.particles,
-                           f.pixels, f.mesh, f.visible_objects, f.object_pixels,
-                           f.volume_pixels, f.volume_span_px, f.cube_faces, f.cube_texels);
+                           f.pixels, f.mesh, layout_work(f));
 }
 
 // Highest first, among the subsystem's variants that have a model.

@@ -104,33 +104,21 @@ Observation observation_of(const measure::ConfigurationRow& c) {
   // The row's mesh: the name its spec gives (features_json), else found by face count.
   // The objects in view: from the layout of its spec (scene::visible_objects), else all.
   std::string mesh;
-  double visible = -1, covered = 0, volumes = 0, span = 0, cube_faces = 0, cube_texels = 0;
+  LayoutWork layout;
   const Json features = Json::parse(c.features_json, nullptr, false);
   if (features.is_object() && features.contains("spec") && features["spec"].is_object()) {
     const Json& spec = features["spec"];
     if (spec.contains("mesh") && spec["mesh"].is_string()) mesh = spec["mesh"].get<std::string>();
     try {
-      const scene::Features f = scene::features(scene::parse_scene(spec.dump(), "row"));
-      visible = f.visible_objects;
-      covered = f.object_pixels;
-      volumes = f.volume_pixels;
-      span = f.volume_span_px;
-      cube_faces = f.cube_faces;
-      cube_texels = f.cube_texels;
+      layout = layout_work(scene::features(scene::parse_scene(spec.dump(), "row")));
     } catch (const std::exception&) {
-      visible = -1;  // a spec this build cannot read: every object counts, none covers
-      covered = 0;
-      volumes = 0;
-      span = 0;
-      cube_faces = 0;
-      cube_texels = 0;
+      layout = {};  // a spec this build cannot read: every object counts, none covers
     }
   }
   const std::int64_t faces = c.objects > 0 ? c.polygons / c.objects : c.polygons;
   return part_observation(
       scene_observation(c.lights - c.dynamic_lights, c.dynamic_lights, c.polygons, c.objects,
-                        c.particles, c.pixels, mesh_for_row(mesh, faces), visible, covered, volumes, span,
-                        cube_faces, cube_texels),
+                        c.particles, c.pixels, mesh_for_row(mesh, faces), layout),
       c.variant, c.variant == "illumination.low");
 }
 

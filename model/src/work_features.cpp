@@ -1,5 +1,7 @@
 #include "frameplan/model/work_features.h"
 
+#include "frameplan/scene/features.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -48,6 +50,11 @@ std::int64_t gpu_grid_buckets(std::int64_t bodies) {
   return b;
 }
 
+LayoutWork layout_work(const scene::Features& f) {
+  return {f.visible_objects, f.object_pixels, f.volume_pixels,
+          f.volume_span_px,  f.cube_faces,    f.cube_texels};
+}
+
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels) {
   return scene_observation(static_lights, dynamic_lights, polygons, objects, particles, pixels,
@@ -56,9 +63,7 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
 
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels,
-                              const scene::MeshProperties& mesh, double visible_objects,
-                              double object_pixels, double volume_pixels,
-                              double volume_span_px, double cube_faces, double cube_texels) {
+                              const scene::MeshProperties& mesh, const LayoutWork& layout) {
   Observation o;
   o[Feature::kStaticLights] = static_lights;
   o[Feature::kDynamicLights] = dynamic_lights;
@@ -74,16 +79,18 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kParallel] = 0;
   o[Feature::kVolumeTriangles] = mesh.volume_triangles * objects;
   o[Feature::kRasterTriangles] = mesh.raster_triangles * objects;
-  const double in_view = visible_objects < 0 ? objects : std::min<double>(visible_objects, objects);
+  const double in_view = layout.visible_objects < 0
+                              ? objects
+                              : std::min<double>(layout.visible_objects, objects);
   o[Feature::kVisibleTriangles] = mesh.raster_triangles * in_view;
   o[Feature::kVertices] = static_cast<double>(mesh.vertices) * objects;
   o[Feature::kVisibleVolumeTriangles] = mesh.volume_triangles * in_view;
-  o[Feature::kObjectPixels] = std::max(object_pixels, 0.0);
-  o[Feature::kObjectFill] = std::max(object_pixels, 0.0) * mesh.projected_share;
-  o[Feature::kVolumePixels] = std::max(volume_pixels, 0.0);
-  o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(volume_span_px, 0.0);
-  o[Feature::kCubeTriangles] = static_cast<double>(mesh.faces) * std::max(cube_faces, 0.0);
-  o[Feature::kCubeTexels] = mesh.projected_share * std::max(cube_texels, 0.0);
+  o[Feature::kObjectPixels] = std::max(layout.object_pixels, 0.0);
+  o[Feature::kObjectFill] = std::max(layout.object_pixels, 0.0) * mesh.projected_share;
+  o[Feature::kVolumePixels] = std::max(layout.volume_pixels, 0.0);
+  o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(layout.volume_span_px, 0.0);
+  o[Feature::kCubeTriangles] = static_cast<double>(mesh.faces) * std::max(layout.cube_faces, 0.0);
+  o[Feature::kCubeTexels] = mesh.projected_share * std::max(layout.cube_texels, 0.0);
   return o;
 }
 

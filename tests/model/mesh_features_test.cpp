@@ -219,31 +219,37 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   // A closed mesh: half its faces past culling.
   EXPECT_DOUBLE_EQ(scene_observation(0, 1, 1628, 1, 0, 1)[Feature::kRasterTriangles], 814.0);
   // The casters in view: their share of the volume triangles, the vertices of every one.
-  const Observation some = scene_observation(0, 2, 125 * 599, 125, 0, 57600, tiger, 21.5);
+  const Observation some = scene_observation(0, 2, 125 * 599, 125, 0, 57600, tiger,
+                                               {.visible_objects = 21.5});
   EXPECT_DOUBLE_EQ(some[Feature::kVisibleVolumeTriangles], 21.5 * tiger.volume_triangles);
   EXPECT_DOUBLE_EQ(some[Feature::kVertices], 125.0 * tiger.vertices);
   EXPECT_DOUBLE_EQ(some[Feature::kVisibleTriangles], 21.5 * tiger.raster_triangles);
   // The pixels they fill: their bounding discs' times the share the tiger's silhouette
   // covers (0.15 of its disc; the car 0.21).
-  const Observation covered = scene_observation(0, 2, 25 * 599, 25, 0, 57600, tiger, 9.0, 8000);
+  const Observation covered = scene_observation(0, 2, 25 * 599, 25, 0, 57600, tiger,
+                                                  {.visible_objects = 9.0, .object_pixels = 8000});
   EXPECT_DOUBLE_EQ(covered[Feature::kObjectPixels], 8000.0);
   EXPECT_DOUBLE_EQ(covered[Feature::kObjectFill], 8000.0 * tiger.projected_share);
   EXPECT_LT(tiger.projected_share, scene::find_builtin_mesh_properties("car")->projected_share);
   EXPECT_GT(tiger.projected_share, 0.0);
   // In the lights' cube maps: every face a caster reaches sets up all its triangles (both
   // sides), and its silhouette fills its share of the texels its disc covers.
-  const Observation cubed = scene_observation(0, 2, 25 * 599, 25, 0, 57600, tiger, 9.0, 8000,
-                                              0, 0, 70.0, 4.0e5);
+  const Observation cubed = scene_observation(
+      0, 2, 25 * 599, 25, 0, 57600, tiger,
+      {.visible_objects = 9.0, .object_pixels = 8000, .cube_faces = 70.0, .cube_texels = 4.0e5});
   EXPECT_DOUBLE_EQ(cubed[Feature::kCubeTriangles], 70.0 * 599);
   EXPECT_DOUBLE_EQ(cubed[Feature::kCubeTexels], 4.0e5 * tiger.projected_share);
   EXPECT_EQ(covered[Feature::kCubeTriangles], 0.0);
   // Illumination low: only the shaded lights' cube maps are drawn.
   const Observation low_cubed = part_observation(
-      scene_observation(0, 16, 599, 1, 0, 57600, tiger, 1.0, 3000, 0, 0, 24.0, 1.6e5),
+      scene_observation(0, 16, 599, 1, 0, 57600, tiger,
+                        {.visible_objects = 1.0, .object_pixels = 3000, .cube_faces = 24.0,
+                         .cube_texels = 1.6e5}),
       "shadows.shadow_map", true);
   EXPECT_DOUBLE_EQ(low_cubed[Feature::kCubeTriangles], 24.0 * 599 * 8 / 16);
   EXPECT_DOUBLE_EQ(low_cubed[Feature::kCubeTexels], 1.6e5 * tiger.projected_share * 8 / 16);
-  const Observation past = scene_observation(0, 2, 4 * 599, 4, 0, 57600, tiger, 9.0);
+  const Observation past = scene_observation(0, 2, 4 * 599, 4, 0, 57600, tiger,
+                                               {.visible_objects = 9.0});
   EXPECT_DOUBLE_EQ(past[Feature::kVisibleVolumeTriangles], 4 * tiger.volume_triangles);
   // A row by name, by face count, or estimated for an unknown mesh (closed, genus 0).
   EXPECT_EQ(mesh_for_row("car", 1628).edges, 2442);

@@ -48,6 +48,10 @@
 #include "frameplan/model/basis.h"
 #include "frameplan/scene/mesh_properties.h"
 
+namespace frameplan::scene {
+struct Features;
+}
+
 namespace frameplan::model {
 
 inline constexpr int kIlluminationLowMaxLights = 8;
@@ -66,18 +70,26 @@ std::int64_t gpu_grid_buckets(std::int64_t bodies);
 // (low 0.25, medium 0.5, high 0.75, very_high 1); 1 for any other variant.
 double particle_share(std::string_view variant);
 
+// What the scene layout estimates for a spec (scene::Features): `visible_objects` of the
+// objects are in view (below 0: unknown, all of them), covering `object_pixels`; their
+// shadow volumes cover `volume_pixels` and their extrusions run over `volume_span_px`; in
+// the lights' cube maps they reach `cube_faces` faces and cover `cube_texels` texels (0
+// when unknown).
+struct LayoutWork {
+  double visible_objects = -1;
+  double object_pixels = 0;
+  double volume_pixels = 0;
+  double volume_span_px = 0;
+  double cube_faces = 0;
+  double cube_texels = 0;
+};
+LayoutWork layout_work(const scene::Features& f);
+
 // A scene's features with every light shaded (no variant's settings applied yet); `mesh`
-// is one object's mesh; `visible_objects` of the objects are in view (scene::
-// visible_objects; below 0: all of them), covering `object_pixels` (scene::object_pixels;
-// 0 when unknown); their shadow volumes cover `volume_pixels` and their extrusions run
-// over `volume_span_px`; in the lights' cube maps they reach `cube_faces` faces and cover
-// `cube_texels` texels (scene::Features; 0 when unknown).
+// is one object's mesh, `layout` what the layout puts where.
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels,
-                              const scene::MeshProperties& mesh, double visible_objects = -1,
-                              double object_pixels = 0, double volume_pixels = 0,
-                              double volume_span_px = 0, double cube_faces = 0,
-                              double cube_texels = 0);
+                              const scene::MeshProperties& mesh, const LayoutWork& layout = {});
 // As above, the mesh found from the face count (mesh_for_row with no name).
 Observation scene_observation(int static_lights, int dynamic_lights, std::int64_t polygons,
                               int objects, int particles, std::int64_t pixels);
