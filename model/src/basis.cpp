@@ -11,7 +11,8 @@ constexpr const char* kFeatureNames[kFeatureCount] = {
     "pixels", "scene_lights",  "silhouette",     "serial",   "parallel",
     "volume_triangles", "raster_triangles", "visible_triangles",
     "object_pixels", "volume_pixels", "volume_span", "grid_buckets", "bucket_load",
-    "vertices", "visible_volume_triangles", "object_fill", "cube_triangles", "cube_texels"};
+    "vertices", "visible_volume_triangles", "object_fill", "cube_triangles", "cube_texels",
+    "edge_pixels"};
 
 std::string feature_list() {
   std::string s;

@@ -47,6 +47,24 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              "as drawn passes, in view, covered, with the objects' fragments those their "
              "silhouettes fill (a share of the bounding disc that depends on the mesh: "
              "scene::MeshProperties::projected_share)"),
+        form("clipped passes, in view, filled",
+             {"1", "polygons", "visible_triangles", "pixels", "object_fill",
+              "lights*polygons", "lights*visible_triangles", "lights*pixels",
+              "lights*object_fill"},
+             "as drawn passes, in view, filled, every object's faces counted in every pass, "
+             "culled or not: llvmpipe shades an object's vertices and clips its triangles "
+             "before it culls back faces, and an object out of view costs per face whatever "
+             "its mesh (measured: 8.2 ns per face and pass for all four meshes, "
+             "data/sweeps/objects_offscreen.json)"),
+        form("clipped passes, in view, edges",
+             {"1", "polygons", "visible_triangles", "pixels", "edge_pixels",
+              "lights*polygons", "lights*visible_triangles", "lights*pixels",
+              "lights*edge_pixels"},
+             "as clipped passes, in view, filled, the objects' fragments counted in the "
+             "blocks along their triangles' edges (sqrt(triangles x fill)) instead of their "
+             "area: each pixel is shaded once in a lit pass, an object's or the wall's behind "
+             "it, and what objects add is the partly covered blocks the rasterizer walks "
+             "along the edges of their small triangles"),
     };
   }
   if (variant == "shadows.shadow_map") {

@@ -91,6 +91,7 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(layout.volume_span_px, 0.0);
   o[Feature::kCubeTriangles] = static_cast<double>(mesh.faces) * std::max(layout.cube_faces, 0.0);
   o[Feature::kCubeTexels] = mesh.projected_share * std::max(layout.cube_texels, 0.0);
+  o[Feature::kEdgePixels] = std::sqrt(o[Feature::kVisibleTriangles] * o[Feature::kObjectFill]);
   return o;
 }
 

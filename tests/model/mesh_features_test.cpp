@@ -232,6 +232,16 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   EXPECT_DOUBLE_EQ(covered[Feature::kObjectFill], 8000.0 * tiger.projected_share);
   EXPECT_LT(tiger.projected_share, scene::find_builtin_mesh_properties("car")->projected_share);
   EXPECT_GT(tiger.projected_share, 0.0);
+  // The pixels along their triangles' edges: 9 tigers' 5 391 triangles in view share the
+  // fill, each about fill / triangles pixels, its edges the square root of that long.
+  const double fill = 8000.0 * tiger.projected_share, drawn = 9.0 * tiger.raster_triangles;
+  EXPECT_DOUBLE_EQ(covered[Feature::kEdgePixels], std::sqrt(drawn * fill));
+  EXPECT_NEAR(covered[Feature::kEdgePixels], drawn * std::sqrt(fill / drawn), 1e-9 * fill);
+  // Nothing in view, or no fill known: no edges.
+  EXPECT_EQ(o[Feature::kEdgePixels], 0.0);
+  EXPECT_EQ(scene_observation(0, 2, 25 * 599, 25, 0, 57600, tiger,
+                              {.visible_objects = 0.0, .object_pixels = 0})[Feature::kEdgePixels],
+            0.0);
   // In the lights' cube maps: every face a caster reaches sets up all its triangles (both
   // sides), and its silhouette fills its share of the texels its disc covers.
   const Observation cubed = scene_observation(

@@ -240,20 +240,23 @@ TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
 
 // Where the reference dataset meets issue 8's accuracy targets (held out, median <= 5%,
 // p95 <= 15%; composed full frames <= 8% median), pinned so a change to the models that
-// loses them shows. The base frame (p95 17.5-19%), the shadow algorithms with 5 to 125
+// loses them shows. The base frame (p95 16-18%), the shadow algorithms with 5 to 125
 // objects (p95 19-25%) and particles (p95 21%) do not meet them yet:
 // data/perf/84017e46351272e3/README.md.
 TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   const ModelsFile& m = refitted();
   EXPECT_LE(m.subsystems.at("frame").lights.median_abs_rel_error, 0.05);
   EXPECT_LE(m.subsystems.at("frame").meshes.median_abs_rel_error, 0.05);
-  // The objects' fragments are those their silhouettes fill, a share of the bounding disc
-  // that differs by mesh (0.09 for the battleship to 0.21 for shapes): held out by mesh
-  // the base frame's p95 is 17.5%, 22.2% when every mesh filled the same share of its disc
-  // (by light count 19.0%, from 20.5%).
-  EXPECT_NE(m.variants.at("frame.base").form.find("filled"), std::string::npos);
-  EXPECT_LE(m.subsystems.at("frame").meshes.p95_abs_rel_error, 0.18);
-  EXPECT_LE(m.subsystems.at("frame").lights.p95_abs_rel_error, 0.195);
+  // Every object's faces cost in every pass, culled or in view or not, and the fragment
+  // work objects add is the blocks along their triangles' edges (basis.h kEdgePixels):
+  // held out by light count the base frame's p95 is 16.1%, 19.0% with the form that
+  // counted the fill their silhouettes cover and the triangles past culling (by mesh
+  // 18.1%, from 17.5%). On the EPYC, whose rows include cameras that see every object
+  // small or none (data/sweeps/objects_wide.json, objects_offscreen.json), 12.3% and 14.0%,
+  // from 19.0% and 22.0%.
+  EXPECT_NE(m.variants.at("frame.base").form.find("edges"), std::string::npos);
+  EXPECT_LE(m.subsystems.at("frame").meshes.p95_abs_rel_error, 0.185);
+  EXPECT_LE(m.subsystems.at("frame").lights.p95_abs_rel_error, 0.165);
   for (const char* name : {"shading", "illumination", "reflection", "post"}) {
     const SubsystemAccuracy& a = m.subsystems.at(name);
     EXPECT_LE(a.lights.median_abs_rel_error, 0.05) << name;
@@ -283,12 +286,12 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   // the many-object rows by 40-80%: without it, depth_fail 9.8% / 40.9% and octree_sse
   // 8.6% / 32.6% (median / p95), the shadows subsystem 5.0% / 31.2%. (In this test, not
   // one of its own: each test refits in its own process, 25 s, 80 s under ASan.)
-  // Since the base frame counts the fragments the objects' silhouettes fill (below),
-  // octree_sse's median is 5.1% (4.6% over the base that counted their bounding discs).
+  // octree_sse's median is 5.5% over the base frame above (5.1% over the one that counted
+  // the objects' filled fragments, 4.6% over the one that counted their bounding discs).
   for (const char* name : {"shadows.depth_fail", "shadows.octree_sse"}) {
     const VariantModel& v = m.variants.at(name);
     EXPECT_NE(v.form.find("spanned"), std::string::npos) << name << ": " << v.form;
-    EXPECT_LE(v.cv_lights.median_abs_rel_error, 0.053) << name;
+    EXPECT_LE(v.cv_lights.median_abs_rel_error, 0.056) << name;
     EXPECT_LE(v.cv_lights.p95_abs_rel_error, 0.22) << name;
   }
   EXPECT_LE(m.subsystems.at("shadows").lights.median_abs_rel_error, 0.05);

@@ -1,5 +1,6 @@
 // The scene layout (scene/layout.h): light paths independent of the light count, and the
-// shadow volumes' fill estimate against geometry worked out by hand.
+// shadow volumes' fill, the cube maps' reach and the objects' view coverage against
+// geometry worked out by hand.
 #include "frameplan/scene/layout.h"
 
 #include <cmath>
@@ -314,6 +315,94 @@ TEST(VolumeFill, ManyCastersAreSampledAndScaled) {
   EXPECT_LE(many.cube_faces, 6.0 * 200000);
   EXPECT_TRUE(std::isfinite(many.cube_texels));
   EXPECT_GT(many.cube_texels, 0.0);
+}
+
+// The objects on the camera's screen (view_coverage): the fixed camera of one_caster, the
+// caster's image against the ellipse its tangent cone cuts from the image plane. The rays
+// are a 160 x 90 grid, so an image of a few hundred rays is right to a few percent.
+TEST(ViewCoverage, ACasterOnTheAxisCoversItsDisc) {
+  const SceneSpec s = one_caster({0, 0, 20}, {0, 10, 0});
+  const ViewCoverage v = view_coverage(SceneLayout(s));
+  EXPECT_EQ(v.in_view, 1.0);  // wholly inside the view's side planes
+  const double disc = disc_share(4, 20, 320.0 / 180.0);
+  EXPECT_NEAR(v.sphere_screens, disc, 0.03 * disc);
+}
+
+TEST(ViewCoverage, OffTheAxisTheImageStretches) {
+  // Centre 25 degrees off the axis, 20 away: the ellipse's semi-axes are
+  // (tan(25 + a) - tan(25 - a)) / 2 and sin a / sqrt(cos^2 25 - sin^2 a), sin a = 4 / 20.
+  const double theta = 25.0 * kPi / 180.0, a = std::asin(0.2);
+  const SceneSpec s = one_caster({20 * std::sin(theta), 0, 20 * std::cos(theta)}, {0, 10, 0});
+  const ViewCoverage v = view_coverage(SceneLayout(s));
+  EXPECT_EQ(v.in_view, 1.0);
+  const double along = 0.5 * (std::tan(theta + a) - std::tan(theta - a));
+  const double across = std::sin(a) / std::sqrt(std::cos(theta) * std::cos(theta) - 0.04);
+  const double tan_half = std::tan(30.0 * kPi / 180.0);
+  const double screen = 4 * tan_half * tan_half * 320.0 / 180.0;  // the image plane's area
+  const double expected = kPi * along * across / screen;
+  EXPECT_NEAR(v.sphere_screens, expected, 0.03 * expected);
+  EXPECT_GT(v.sphere_screens, disc_share(4, 20, 320.0 / 180.0) * 1.2);  // not the disc
+}
+
+TEST(ViewCoverage, ACasterOnTheViewsEdgeIsHalfInView) {
+  // Centred on the right side plane: half its surface, and so half its triangles, on each
+  // side (though the inner half's image is the smaller: it is nearer the axis).
+  const double half_w = std::tan(30.0 * kPi / 180.0) * 320.0 / 180.0;
+  const double z = 20 / std::sqrt(1 + half_w * half_w);
+  const ViewCoverage edge = view_coverage(SceneLayout(one_caster({z * half_w, 0, z}, {0, 10, 0})));
+  EXPECT_NEAR(edge.in_view, 0.5, 1e-6);  // the layout keeps positions in floats
+  // A quarter of its radius further out: the cap inside is 3/4 r high, 3/8 of the surface.
+  const glm::dvec3 centre(z * half_w, 0, z);
+  const glm::dvec3 normal = glm::normalize(glm::dvec3(1, 0, -half_w));  // the plane's, outwards
+  const glm::dvec3 beyond = centre + 1.0 * normal;  // r = 4
+  const ViewCoverage past =
+      view_coverage(SceneLayout(one_caster({beyond.x, beyond.y, beyond.z}, {0, 10, 0})));
+  EXPECT_NEAR(past.in_view, 0.375, 1e-6);
+}
+
+TEST(ViewCoverage, BehindTheCameraOrBesideTheViewNothingIsSeen) {
+  for (Vec3 caster : {Vec3{0, 0, -20}, Vec3{40, 0, 5}, Vec3{0, -30, 3}}) {
+    const ViewCoverage v = view_coverage(SceneLayout(one_caster(caster, {0, 10, 0})));
+    EXPECT_EQ(v.in_view, 0.0) << caster[0] << ", " << caster[1] << ", " << caster[2];
+    EXPECT_EQ(v.sphere_screens, 0.0);
+  }
+}
+
+TEST(ViewCoverage, AnEyeInsideItsCasterSeesItEverywhere) {
+  // Every pixel is the sphere's; only the part of its surface inside the view's frustum
+  // is in view.
+  const ViewCoverage v = view_coverage(SceneLayout(one_caster({0, 0, 1}, {0, 10, 0})));
+  EXPECT_GT(v.in_view, 0.0);
+  EXPECT_LT(v.in_view, 0.5);
+  EXPECT_DOUBLE_EQ(v.sphere_screens, 1.0);
+}
+
+TEST(ViewCoverage, TheScriptedGridAndItsSampling) {
+  // The default room and camera: one object wholly in view at every swing frame; a grid
+  // of 125 with some in view, the rest beside it.
+  SceneSpec s;
+  s.objects = 1;
+  EXPECT_EQ(view_coverage_of(s).in_view, 1.0);
+  s.objects = 125;
+  const ViewCoverage grid = view_coverage_of(s);
+  EXPECT_GT(grid.in_view, 10.0);
+  EXPECT_LT(grid.in_view, 60.0);
+  EXPECT_GT(grid.sphere_screens, 1.0);  // the spheres overlap: their pixels count again
+  // Neither the lights nor the mesh move an object or the camera.
+  SceneSpec other = s;
+  other.mesh = "battleship";
+  other.static_lights = 7;
+  EXPECT_EQ(view_coverage_of(other), grid);
+  EXPECT_EQ(view_coverage(SceneLayout(s)), grid);
+  // 200 000 objects: sampled, finite, at most all of them in view.
+  s.objects = 200000;
+  const ViewCoverage many = view_coverage_of(s);
+  EXPECT_TRUE(std::isfinite(many.in_view));
+  EXPECT_GT(many.in_view, 0.0);
+  EXPECT_LE(many.in_view, 200000.0);
+  EXPECT_TRUE(std::isfinite(many.sphere_screens));
+  s.objects = 0;
+  EXPECT_EQ(view_coverage_of(s).in_view, 0.0);
 }
 
 }  // namespace

@@ -53,21 +53,6 @@ std::map<std::string, double> Features::facts() const {
   };
 }
 
-namespace {
-
-// The pixels `visible` objects in view cover (object_pixels()).
-double covered_pixels(const SceneSpec& spec, double visible) {
-  if (spec.objects <= 0 || spec.width <= 0 || spec.height <= 0) return 0;
-  const double r = kObjectRadiusShare * spec.room_size;
-  const double distance = std::max(spec.caster_distance, 1.2 * r);
-  constexpr double kTanHalfFov = 0.57735026918962576;  // tan 30 degrees
-  const double aspect = static_cast<double>(spec.width) / spec.height;
-  const double radius_share = std::min(1.0, r / (distance * kTanHalfFov));  // of half the height
-  const double share = 3.14159265358979323846 * radius_share * radius_share / (4 * aspect);
-  return visible * share * static_cast<double>(spec.width) * spec.height;
-}
-
-}  // namespace
 
 double camera_elevation_sine() {
   const auto& d = kCameraDiagonal;
@@ -105,27 +90,11 @@ std::vector<std::pair<double, double>> object_grid_offsets(int objects) {
   return cells;
 }
 
-double visible_objects(const SceneSpec& spec) {
-  const int n = spec.objects;
-  if (n <= 0) return 0;
-  if (spec.camera.has_value()) return n;
-  const double r = kObjectRadiusShare * spec.room_size;
-  const double distance = std::max(spec.caster_distance, 1.2 * r);
-  const double spacing = object_grid_spacing(n, spec.room_size);
-  constexpr double kHalfFovRadians = 30.0 * 3.14159265358979323846 / 180.0;
-  const double half_height = distance * std::tan(kHalfFovRadians);
-  const double half_width = half_height * spec.width / std::max(spec.height, 1);
-  auto inside = [&](double offset, double half) {
-    return std::clamp((half + r - std::fabs(offset)) / (2 * r), 0.0, 1.0);
-  };
-  double visible = 0;
-  for (const auto& [x, y] : object_grid_offsets(n)) {
-    visible += inside(x * spacing, half_width) * inside(y * spacing, half_height);
-  }
-  return visible;
-}
+double visible_objects(const SceneSpec& spec) { return view_coverage_of(spec).in_view; }
 
-double object_pixels(const SceneSpec& spec) { return covered_pixels(spec, visible_objects(spec)); }
+double object_pixels(const SceneSpec& spec) {
+  return view_coverage_of(spec).sphere_screens * static_cast<double>(spec.width) * spec.height;
+}
 
 Features features(const SceneSpec& spec) {
   Features f;
@@ -136,11 +105,12 @@ Features features(const SceneSpec& spec) {
   f.polygons_per_object = builtin != nullptr ? builtin->faces : count_obj_triangles(spec.mesh);
   f.mesh = mesh_properties_of(spec.mesh);
   f.objects = spec.objects;
-  f.visible_objects = visible_objects(spec);
-  f.object_pixels = covered_pixels(spec, f.visible_objects);
   f.polygons = f.polygons_per_object * spec.objects;
   f.particles = spec.particles;
   f.pixels = static_cast<std::int64_t>(spec.width) * spec.height;
+  const ViewCoverage view = view_coverage_of(spec);
+  f.visible_objects = view.in_view;
+  f.object_pixels = view.sphere_screens * static_cast<double>(f.pixels);
   if (spec.effects.count(Subsystem::kShadows) != 0) {
     for (const VolumeCoverage& c : volume_coverage_per_light(spec)) {
       f.volume_pixels += c.fill * static_cast<double>(f.pixels);

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <limits>
 #include <tuple>
+#include <vector>
 
 #include <glm/common.hpp>
 #include <glm/ext/matrix_transform.hpp>
@@ -280,6 +281,27 @@ CubeReach cube_reach(const glm::dvec3& c, double r) {
   return out;
 }
 
+// The camera's frame: its eye, its unit forward, right and up axes, and the tangent of
+// half its vertical field of view (the renderer's lookAt and perspective).
+struct ViewBasis {
+  glm::dvec3 eye{0.0}, forward{0, 0, 1}, right{1, 0, 0}, up{0, 1, 0};
+  double tan_half = 1;
+};
+
+ViewBasis view_basis(const CameraPose& cam) {
+  ViewBasis v;
+  v.eye = glm::dvec3(cam.position);
+  glm::dvec3 forward = glm::dvec3(cam.target) - v.eye;
+  if (!(glm::length(forward) > 1e-6)) forward = glm::dvec3(0, 0, 1);
+  v.forward = glm::normalize(forward);
+  glm::dvec3 up(0, 1, 0);
+  if (glm::length(glm::cross(v.forward, up)) < 1e-4) up = glm::dvec3(0, 0, 1);
+  v.right = glm::normalize(glm::cross(v.forward, up));
+  v.up = glm::cross(v.right, v.forward);
+  v.tan_half = std::tan(glm::radians(static_cast<double>(cam.fov_deg)) / 2);
+  return v;
+}
+
 // Every `stride`-th caster of the layout, at most `most` of them, evenly over the list
 // (nearest the grid's centre first), and the weight that scales their sum to all of them.
 struct CasterSample {
@@ -308,16 +330,10 @@ VolumeCoverage volume_coverage(const SceneLayout& layout, std::size_t light, int
   const CasterSample spanned = sample_casters(layout, kVolumeSpanCastObjects);
   for (int f = 0; f < kFillFrames; ++f) {
     const std::int64_t frame = static_cast<std::int64_t>(f) * kCameraSwingPeriodFrames / kFillFrames;
-    const CameraPose cam = layout.camera(frame);
-    const glm::dvec3 eye(cam.position);
-    glm::dvec3 forward = glm::dvec3(cam.target) - eye;
-    if (!(glm::length(forward) > 1e-6)) forward = glm::dvec3(0, 0, 1);
-    forward = glm::normalize(forward);
-    glm::dvec3 up(0, 1, 0);
-    if (glm::length(glm::cross(forward, up)) < 1e-4) up = glm::dvec3(0, 0, 1);
-    const glm::dvec3 right = glm::normalize(glm::cross(forward, up));
-    up = glm::cross(right, forward);
-    const double tan_half = std::tan(glm::radians(static_cast<double>(cam.fov_deg)) / 2);
+    const ViewBasis basis = view_basis(layout.camera(frame));
+    const glm::dvec3 &eye = basis.eye, &forward = basis.forward, &right = basis.right;
+    const glm::dvec3& up = basis.up;
+    const double tan_half = basis.tan_half;
     const double aspect = layout.aspect();
     const glm::dvec3 lp(layout.light_position(light, frame));
     for (int j = 0; j < kRaysDown; ++j) {
@@ -423,6 +439,128 @@ std::vector<VolumeCoverage> volume_coverage_per_light(const SceneSpec& spec) {
   }
   out.resize(static_cast<std::size_t>(lights), mean);
   return out;
+}
+
+namespace {
+
+// The share of a sphere's surface between two parallel planes, at signed distances h1 and
+// h2 from its centre (positive towards the space between them): a cap of height t holds
+// t / 2r of the surface (Archimedes), so each plane leaves (1 + h / r) / 2 of it inside.
+double share_between(double h1, double h2, double r) {
+  auto inside = [r](double h) { return std::clamp(0.5 * (1.0 + h / r), 0.0, 1.0); };
+  return std::max(0.0, inside(h1) + inside(h2) - 1.0);
+}
+
+}  // namespace
+
+ViewCoverage view_coverage(const SceneLayout& layout, std::size_t cast_objects) {
+  ViewCoverage out;
+  const CasterSample cast = sample_casters(layout, std::max<std::size_t>(cast_objects, 1));
+  const double r = layout.object_radius();
+  const double aspect = layout.aspect();
+  const int frames = layout.camera_scripted() ? kFillFrames : 1;
+  constexpr int kRays = kViewRaysAcross * kViewRaysDown;
+  std::vector<glm::dvec3> rays(kRays);
+  double hits = 0;
+  for (int f = 0; f < frames; ++f) {
+    const std::int64_t frame = static_cast<std::int64_t>(f) * kCameraSwingPeriodFrames / frames;
+    const ViewBasis view = view_basis(layout.camera(frame));
+    const double half_h = view.tan_half, half_w = view.tan_half * aspect;
+    // Ray (i, j) runs through the centre of cell (i, j) of the image plane at unit distance.
+    for (int j = 0; j < kViewRaysDown; ++j) {
+      const double v = (1.0 - 2.0 * (j + 0.5) / kViewRaysDown) * half_h;
+      for (int i = 0; i < kViewRaysAcross; ++i) {
+        const double u = (2.0 * (i + 0.5) / kViewRaysAcross - 1.0) * half_w;
+        rays[static_cast<std::size_t>(j * kViewRaysAcross + i)] =
+            glm::normalize(view.forward + u * view.right + v * view.up);
+      }
+    }
+    const double across_cos = 1.0 / std::sqrt(1.0 + half_w * half_w);  // cos atan(half_w)
+    const double down_cos = 1.0 / std::sqrt(1.0 + half_h * half_h);
+    for (const glm::dvec3& c : cast.centres) {
+      const glm::dvec3 p = c - view.eye;
+      const double x = glm::dot(p, view.right), y = glm::dot(p, view.up);
+      const double z = glm::dot(p, view.forward);
+      if (z <= -r) continue;  // behind the eye
+      // The share of its surface, and so of its triangles, between the view's side planes,
+      // each at distance (z tan - x) cos from the centre.
+      const double share = share_between((z * half_w - x) * across_cos,
+                                         (z * half_w + x) * across_cos, r) *
+                           share_between((z * half_h - y) * down_cos,
+                                         (z * half_h + y) * down_cos, r);
+      if (!(share > 0)) continue;
+      out.in_view += cast.weight * share;
+      int i0 = 0, i1 = kViewRaysAcross - 1, j0 = 0, j1 = kViewRaysDown - 1;
+      if (z > r) {  // only the rays through the image of the sphere's bounding box
+        const double u_lo = std::min((x - r) / (z - r), (x - r) / (z + r));
+        const double u_hi = std::max((x + r) / (z - r), (x + r) / (z + r));
+        const double v_lo = std::min((y - r) / (z - r), (y - r) / (z + r));
+        const double v_hi = std::max((y + r) / (z - r), (y + r) / (z + r));
+        auto index = [](double a, int n) {  // the (fractional) ray index at a in [-1, 1]
+          return std::clamp((a + 1.0) * 0.5 * n - 0.5, -1.0, static_cast<double>(n));
+        };
+        i0 = std::max(0, static_cast<int>(std::ceil(index(u_lo / half_w, kViewRaysAcross))));
+        i1 = std::min(kViewRaysAcross - 1,
+                      static_cast<int>(std::floor(index(u_hi / half_w, kViewRaysAcross))));
+        j0 = std::max(0, static_cast<int>(std::ceil(index(-v_hi / half_h, kViewRaysDown))));
+        j1 = std::min(kViewRaysDown - 1,
+                      static_cast<int>(std::floor(index(-v_lo / half_h, kViewRaysDown))));
+      }
+      const double p2 = glm::dot(p, p);
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) {
+          const std::size_t k = static_cast<std::size_t>(j * kViewRaysAcross + i);
+          const double t = glm::dot(p, rays[k]);
+          const double miss2 = p2 - t * t;  // the ray's squared distance from the centre
+          if (miss2 < r * r && t + std::sqrt(r * r - miss2) > kNearPlane) hits += cast.weight;
+        }
+      }
+    }
+  }
+  const double per_ray = 1.0 / (static_cast<double>(frames) * kRays);
+  out.in_view /= frames;
+  out.sphere_screens = hits * per_ray;
+  return out;
+}
+
+namespace {
+
+// What the objects' places and the camera depend on (not the lights, nor the mesh: every
+// mesh is fitted to the same bounding sphere).
+using ViewKey = std::tuple<std::uint64_t, int, double, double, int, int, std::vector<double>>;
+
+ViewKey view_key(const SceneSpec& spec) {
+  std::vector<double> placed;
+  if (spec.mesh_position) {
+    placed.push_back(1);
+    placed.insert(placed.end(), spec.mesh_position->begin(), spec.mesh_position->end());
+  }
+  if (spec.camera) {
+    placed.push_back(2);
+    placed.insert(placed.end(), spec.camera->position.begin(), spec.camera->position.end());
+    placed.insert(placed.end(), spec.camera->target.begin(), spec.camera->target.end());
+    placed.push_back(spec.camera->fov_deg);
+  }
+  return {spec.seed, spec.objects, spec.room_size, spec.caster_distance, spec.width,
+          spec.height, std::move(placed)};
+}
+
+}  // namespace
+
+ViewCoverage view_coverage_of(const SceneSpec& spec) {
+  if (spec.objects <= 0 || spec.width <= 0 || spec.height <= 0) return {};
+  static std::mutex mutex;
+  static std::map<ViewKey, ViewCoverage> memo;
+  ViewKey key = view_key(spec);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = memo.find(key); it != memo.end()) return it->second;
+  }
+  ViewCoverage view = view_coverage(SceneLayout(spec));
+  std::lock_guard<std::mutex> lock(mutex);
+  if (memo.size() >= kFillMemoLimit) memo.clear();
+  memo.emplace(std::move(key), view);
+  return view;
 }
 
 }  // namespace frameplan::scene

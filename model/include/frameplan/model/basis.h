@@ -63,8 +63,15 @@ enum class Feature : std::uint8_t {
   // fill (the discs' texels x scene::MeshProperties::projected_share).
   kCubeTriangles,
   kCubeTexels,
+  // The pixels along the edges of the triangles the objects in view draw:
+  // sqrt(kVisibleTriangles x kObjectFill). T triangles sharing F pixels are about F / T
+  // pixels each, their edges sqrt(F / T) long: T sqrt(F / T) = sqrt(T F) in all. A
+  // rasterizer walks a triangle block by block (llvmpipe: 4 x 4 pixels), so the blocks a
+  // triangle touches are its area / 16 plus those its edges cross: where triangles are
+  // small, the edges' blocks are most of the fragment work.
+  kEdgePixels,
 };
-inline constexpr int kFeatureCount = 24;
+inline constexpr int kFeatureCount = 25;
 
 const char* feature_name(Feature f);
 

@@ -31,8 +31,9 @@ struct Features {
   std::int64_t polygons_per_object = 0;  // triangles of the chosen mesh
   MeshProperties mesh;                   // of one object (mesh_properties.h)
   int objects = 0;
-  double visible_objects = 0;  // of them, in the camera's view (visible_objects())
-  double object_pixels = 0;    // the pixels they cover (object_pixels())
+  // What the objects put on the camera's screen (view_coverage_of, scene/layout.h):
+  double visible_objects = 0;  // of them, in view (visible_objects())
+  double object_pixels = 0;    // the pixels their bounding spheres cover (object_pixels())
   // The shadow volumes on the screen, summed over lights and casters
   // (volume_coverage_per_light, scene/layout.h): the pixels their faces cover (pixels x
   // fill) and the pixels the casters' extrusions run over (span_px). 0 when the spec
@@ -76,18 +77,14 @@ double object_grid_spacing(int objects, double room_size);
 // Each copy's offset from object 0 in spacings (right, up), object 0's (0, 0) first.
 std::vector<std::pair<double, double>> object_grid_offsets(int objects);
 
-// Objects in the scripted camera's view at the middle of its swing, from that layout seen
-// through the camera's 60-degree vertical field of view from caster_distance (at least
-// 1.2 r). An object straddling the view's edge counts by the share of its bounding square
-// inside. With a fixed camera (spec.camera) every object counts. A test renders the
-// layout with the renderer's camera and pins the two together
-// (tests/render/visible_objects_test.cpp).
+// Objects in the camera's view, averaged over its swing (ViewCoverage::in_view): each by
+// the share of its bounding sphere's image on the screen. A test renders the layout with
+// the renderer's camera and pins the two together (tests/render/visible_objects_test.cpp).
 double visible_objects(const SceneSpec& spec);
 
-// The pixels the objects in view cover, each by its bounding disc seen from
-// caster_distance: visible_objects x pi (r / (d tan 30 degrees))^2 / (4 aspect) x pixels,
-// overlaps counted each time (every object's fragments are rasterized and depth-tested in
-// every geometry pass, the walls' behind them too).
+// The pixels the objects' bounding spheres cover, averaged over the swing, overlaps counted
+// each time (ViewCoverage::sphere_screens x pixels): every object's fragments are
+// rasterized and depth-tested in every geometry pass, the walls' behind them too.
 double object_pixels(const SceneSpec& spec);
 
 // Throws SpecError when the mesh is an OBJ file that cannot be read.

@@ -141,4 +141,29 @@ std::vector<VolumeCoverage> volume_coverage_per_light(const SceneSpec& spec);
 VolumeCoverage volume_coverage(const SceneLayout& layout, std::size_t light, int width_px,
                                int height_px, std::size_t fill_casters = kVolumeFillCastObjects);
 
+// What the objects put on the camera's screen, averaged over the frames of one camera swing
+// (the fixed camera's one view when spec.camera is set), each object its bounding sphere:
+// - `in_view`: the objects in view, each by the share of its sphere's surface between the
+//   view's four side planes (a plane at height h over the centre leaves (1 + h / r) / 2 of
+//   it inside: a cap's area is linear in its height). It is the share of its triangles
+//   that survive clipping and reach triangle setup: llvmpipe clips without a guard band,
+//   and a triangle wholly outside a side plane is dropped after its vertices are shaded.
+// - `sphere_screens`: the screens (1 = every pixel once) the spheres' images cover, a
+//   pixel counted again for every sphere over it, cast with a grid of kViewRaysAcross x
+//   kViewRaysDown view rays spread evenly over the screen (an off-axis sphere's image is
+//   an ellipse, larger than the disc on the axis).
+// At the same 8 frames as the shadow volumes' fill; past kVolumeSpanCastObjects objects an
+// even sample over the layout's list, weighted, as for the volumes' span.
+inline constexpr int kViewRaysAcross = 160;
+inline constexpr int kViewRaysDown = 90;
+struct ViewCoverage {
+  double in_view = 0;
+  double sphere_screens = 0;
+  bool operator==(const ViewCoverage&) const = default;
+};
+ViewCoverage view_coverage(const SceneLayout& layout,
+                           std::size_t cast_objects = kVolumeSpanCastObjects);
+// The spec's, memoised (thread-safe) on what the objects' places and the camera depend on.
+ViewCoverage view_coverage_of(const SceneSpec& spec);
+
 }  // namespace frameplan::scene
