@@ -3,8 +3,8 @@
 # (issue 8): every sweep in data/sweeps/ that the reference is made of, into one database,
 # exported as CSV summaries under data/perf/<machine-id>/. Run it on a quiet machine: the
 # summaries record their spread, and noisy ones are flagged, not hidden.
-#   scripts/measure_reference.sh [build-dir]     (default build/release; about 60 minutes)
-#   PASSES=3 scripts/measure_reference.sh ...    (a third pass, about 30 minutes more: on a
+#   scripts/measure_reference.sh [build-dir]     (default build/release; about 65 minutes)
+#   PASSES=3 scripts/measure_reference.sh ...    (a third pass, about 32 minutes more: on a
 #                                                 host with slow stretches of minutes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,8 +15,8 @@ db="$(mktemp -d)/reference.sqlite"
 # seconds, on the project's EPYC minutes) and reports how far the passes disagree
 # (model/include/frameplan/model/models_file.h, NoiseFloor::repeated).
 for pass in $(seq 1 "${PASSES:-2}"); do
-  for sweep in reference objects objects_meshes objects_offscreen objects_wide groupings physics \
-    particles; do
+  for sweep in reference objects objects_meshes objects_offscreen objects_wide objects_hd \
+    groupings physics particles; do
     # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
     # thread per core) makes the same configuration differ by 8% at the median between runs
     # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).
@@ -26,7 +26,8 @@ for pass in $(seq 1 "${PASSES:-2}"); do
     # for minutes at a time, and an unpinned thread lands on either).
     pin=()
     case "$sweep" in
-      reference | objects | objects_meshes | objects_offscreen | objects_wide | groupings)
+      reference | objects | objects_meshes | objects_offscreen | objects_wide | objects_hd | \
+        groupings)
         pin=(--pin-fastest)
         ;;
     esac
