@@ -182,6 +182,16 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
                            "as volumes+overhead, with the depth-fail fill of the pixels each "
                            "light's rebuilt volumes cover, from where the light sits "
                            "(scene/layout.h)"));
+      forms.push_back(form("cube depth maps, reached faces, extrusion, filled",
+                           {"1", "lights", "lights*vertices", "cube_triangles",
+                            "lights*silhouette", "lights*pixels", "volume_pixels"},
+                           "per light a cube depth map of every caster (six faces, each "
+                           "caster's vertices shaded in all of them, its triangles set up in "
+                           "the faces its bounding sphere reaches: scene/layout.h, as "
+                           "shadow_map's cube maps), read back and searched for depth edges, "
+                           "the rebuilt volume's side quads growing with the casters' "
+                           "silhouettes, and its depth-fail fill of the pixels the volumes "
+                           "cover from where the light sits"));
       forms.push_back(form("volumes+extrusion, spanned",
                            {"1", "lights", "lights*polygons", "lights*silhouette",
                             "lights*pixels", "volume_span"},
