@@ -380,9 +380,9 @@ namespace {
 // (layout.h: light i's path does not depend on that).
 using FillKey = std::tuple<std::uint64_t, int, int, double, double, int, int, std::vector<double>>;
 
-FillKey fill_key(const SceneSpec& spec) {
-  std::vector<double> placed;
-  for (const Vec3& v : spec.light_positions) placed.insert(placed.end(), v.begin(), v.end());
+// Object 0's place and the fixed camera, when the spec gives them, tagged so that neither
+// can pass for the other.
+void append_placement(const SceneSpec& spec, std::vector<double>& placed) {
   if (spec.mesh_position) {
     placed.push_back(1);
     placed.insert(placed.end(), spec.mesh_position->begin(), spec.mesh_position->end());
@@ -393,6 +393,12 @@ FillKey fill_key(const SceneSpec& spec) {
     placed.insert(placed.end(), spec.camera->target.begin(), spec.camera->target.end());
     placed.push_back(spec.camera->fov_deg);
   }
+}
+
+FillKey fill_key(const SceneSpec& spec) {
+  std::vector<double> placed;
+  for (const Vec3& v : spec.light_positions) placed.insert(placed.end(), v.begin(), v.end());
+  append_placement(spec, placed);
   return {spec.seed, spec.objects, spec.static_lights, spec.room_size, spec.caster_distance,
           spec.width, spec.height, std::move(placed)};
 }
@@ -531,16 +537,7 @@ using ViewKey = std::tuple<std::uint64_t, int, double, double, int, int, std::ve
 
 ViewKey view_key(const SceneSpec& spec) {
   std::vector<double> placed;
-  if (spec.mesh_position) {
-    placed.push_back(1);
-    placed.insert(placed.end(), spec.mesh_position->begin(), spec.mesh_position->end());
-  }
-  if (spec.camera) {
-    placed.push_back(2);
-    placed.insert(placed.end(), spec.camera->position.begin(), spec.camera->position.end());
-    placed.insert(placed.end(), spec.camera->target.begin(), spec.camera->target.end());
-    placed.push_back(spec.camera->fov_deg);
-  }
+  append_placement(spec, placed);
   return {spec.seed, spec.objects, spec.room_size, spec.caster_distance, spec.width,
           spec.height, std::move(placed)};
 }

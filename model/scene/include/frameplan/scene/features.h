@@ -78,8 +78,9 @@ double object_grid_spacing(int objects, double room_size);
 std::vector<std::pair<double, double>> object_grid_offsets(int objects);
 
 // Objects in the camera's view, averaged over its swing (ViewCoverage::in_view): each by
-// the share of its bounding sphere's image on the screen. A test renders the layout with
-// the renderer's camera and pins the two together (tests/render/visible_objects_test.cpp).
+// the share of its bounding sphere's surface between the view's side planes. A test
+// renders the layout with the renderer's camera and pins the two together
+// (tests/render/visible_objects_test.cpp).
 double visible_objects(const SceneSpec& spec);
 
 // The pixels the objects' bounding spheres cover, averaged over the swing, overlaps counted
