@@ -39,6 +39,11 @@
 // - Cube maps: the faces the casters reach from where each light sits times the mesh's
 //   faces, and the texels their discs cover times its projected_share (scene/layout.h,
 //   VolumeCoverage), each summed over the lights.
+// - The camera's view: the objects in view and the pixels their bounding spheres cover
+//   (scene/layout.h, ViewCoverage); the in-view share of the triangles past culling
+//   (visible_triangles), the fill their silhouettes cover (object_fill = object_pixels x
+//   projected_share), and the pixels along those triangles' edges, sqrt(visible_triangles
+//   x object_fill) (edge_pixels).
 #pragma once
 
 #include <cstdint>
