@@ -5,7 +5,7 @@
 // field of view and the room's clamping are the renderer's own, so this test lays the
 // scene out with the real SceneScript and projects every object's bounding sphere through
 // the camera at the same frames of the swing: the estimate, which counts an object
-// straddling the view's edge by the share of its image inside, must lie between the
+// straddling the view's edge by the share of its surface inside, must lie between the
 // objects wholly in view and those that touch it.
 #include <gtest/gtest.h>
 
