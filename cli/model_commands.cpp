@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -26,6 +28,7 @@ constexpr const char* kAnchors =
 
 struct ModelOptions {
   std::string db, out, models = FRAMEPLAN_DATA_DIR "/models/default.json", scene;
+  std::string residuals;  // fit: where to write every held-out prediction (CSV)
   std::string machine_key, composition = "sum";
   double target_fps = 60, gpu_speed = 1, cpu_speed = 1;
   bool json = false;
@@ -124,10 +127,47 @@ std::string noise_text(const model::NoiseFloor& n) {
   return s;
 }
 
+// Every held-out prediction of every model's chosen form, one CSV row each (the signed
+// error is (predicted - measured) / measured), written beside the target and renamed.
+void write_residuals(const model::ModelsFile& models, const std::string& path) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream f(partial);
+    f << "variant,hold_out,group,config_key,measured_ms,predicted_ms,base_ms,error,inside90\n";
+    for (const auto& [name, m] : models.variants) {
+      for (const model::HeldOutRow& r : m.held_out) {
+        char nums[128];
+        std::snprintf(nums, sizeof nums, "%.6f,%.6f,%.6f,%.5f,%d", r.measured_ms, r.predicted_ms,
+                      r.base_ms,
+                      (r.predicted_ms - r.measured_ms) / r.measured_ms, r.inside90 ? 1 : 0);
+        f << name << ',' << r.hold_out << ',' << r.group << ",\"" << r.config_key << "\","
+          << nums << '\n';
+      }
+    }
+    f.flush();
+    if (!f) {
+      std::error_code ignored;
+      std::filesystem::remove(partial, ignored);
+      throw std::runtime_error(path + ": cannot write the residuals file");
+    }
+  }
+  std::filesystem::rename(partial, path);
+}
+
 int run_fit(const ModelOptions& o) {
+  if (!o.residuals.empty()) {
+    // Refused before fitting, so a bad path does not leave a models file written and the
+    // residuals missing.
+    const std::filesystem::path dir = std::filesystem::path(o.residuals).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+      throw std::invalid_argument("--residuals " + o.residuals + ": no such directory " +
+                                  dir.string() + "; expected a path in an existing directory");
+    }
+  }
   const measure::PerfDb db = measure::PerfDb::open(o.db, measure::PerfDb::Mode::kReadOnly);
   model::ModelsFile models = model::fit_models(db.summaries(), o.db, o.machine_key);
   model::write_models_file(models, o.out);
+  if (!o.residuals.empty()) write_residuals(models, o.residuals);
   Json doc = {{"out", o.out},
               {"source_rows", models.source_rows},
               {"targets", {{"median", 0.05}, {"p95", 0.15}, {"composed_median", 0.08}}},
@@ -363,6 +403,8 @@ void add_model_commands(CLI::App& app, Action& action) {
   fit->add_option("--db", o->db, "Performance database")->required();
   fit->add_option("--out", o->out, "Models file to write")->required();
   fit->add_option("--machine", o->machine_key, "Machine key, when the database holds several");
+  fit->add_option("--residuals", o->residuals,
+                  "Also write every held-out prediction of the chosen forms as CSV");
   fit->add_flag("--json", o->json, "Print one JSON document on stdout");
   fit->callback([o, &action] { action = [o] { return run_fit(*o); }; });
 

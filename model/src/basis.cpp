@@ -12,7 +12,8 @@ constexpr const char* kFeatureNames[kFeatureCount] = {
     "volume_triangles", "raster_triangles", "visible_triangles",
     "object_pixels", "volume_pixels", "volume_span", "grid_buckets", "bucket_load",
     "vertices", "visible_volume_triangles", "object_fill", "cube_triangles", "cube_texels",
-    "edge_pixels"};
+    "edge_pixels", "silhouette_edges", "volume_side_span",
+    "cube_edge_texels", "side_length"};
 
 std::string feature_list() {
   std::string s;

@@ -26,11 +26,13 @@ void finish(CvResult& out) {
 
 // `fixed_half`: the part of the interval not scaled (the base's, calibrated); `half`: the
 // fold model's own covariance half-width; `raw_half`: the whole uncalibrated half-width.
-void record(CvResult& out, std::size_t index, double measured, double predicted, double fixed_half,
-            double half, double raw_half) {
+void record(CvResult& out, std::size_t index, double measured, double predicted, double base,
+            double fixed_half, double half, double raw_half) {
   const double e = std::fabs(predicted - measured);
   out.abs_rel_errors.push_back(e / measured);
   out.row_index.push_back(index);
+  out.predicted_ms.push_back(predicted);
+  out.base_ms.push_back(base);
   out.inside90_raw.push_back(e <= raw_half);
   const double need = e * e - fixed_half * fixed_half;
   double score = 0;
@@ -100,7 +102,7 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
       if (r.group != g || !measured(r)) continue;
       const Prediction p = predict(model, r);
       const double half = p.high_ms - p.frame_ms;
-      record(out, i, r.frame_ms, r.offset_ms + p.frame_ms, 0, half, half);
+      record(out, i, r.frame_ms, r.offset_ms + p.frame_ms, 0, 0, half, half);
     }
   }
   finish(out);
@@ -110,18 +112,29 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
 CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observation> rows,
                                 const ModelForm& base_form, std::span<const Observation> base_rows,
                                 const FitOptions& options, double base_interval_scale,
-                                std::span<const std::string> replaces_base) {
+                                std::span<const std::string> replaces_base,
+                                const BaseFolds* base_folds) {
   CvResult out;
   std::set<std::string> groups;
   for (const Observation& r : rows) groups.insert(r.group);
   if (groups.size() < 2) return out;
   std::vector<Observation> base_train, train;
   for (const std::string& g : groups) {
-    base_train.clear();
-    for (const Observation& r : base_rows) {
-      if (r.group != g) base_train.push_back(r);
+    FitResult fitted_here;
+    const FitResult* found = nullptr;
+    if (base_folds != nullptr) {
+      const auto it = base_folds->find(g);
+      if (it != base_folds->end()) found = &it->second;
     }
-    const FitResult whole_base = fit(base_form, base_train, options);
+    if (found == nullptr) {
+      base_train.clear();
+      for (const Observation& r : base_rows) {
+        if (r.group != g) base_train.push_back(r);
+      }
+      fitted_here = fit(base_form, base_train, options);
+      found = &fitted_here;
+    }
+    const FitResult& whole_base = *found;
     if (!whole_base.usable()) continue;
     const FitResult base = without_terms(whole_base, replaces_base);
     train.clear();
@@ -142,10 +155,26 @@ CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observati
       const Prediction p = predict(model, o);
       const double frame = b.frame_ms + p.frame_ms;
       const double hb = b.high_ms - b.frame_ms, hp = p.high_ms - p.frame_ms;
-      record(out, i, o.frame_ms, frame, base_interval_scale * hb, hp, std::sqrt(hb * hb + hp * hp));
+      record(out, i, o.frame_ms, frame, b.frame_ms, base_interval_scale * hb, hp,
+             std::sqrt(hb * hb + hp * hp));
     }
   }
   finish(out);
+  return out;
+}
+
+BaseFolds fit_base_folds(const ModelForm& base_form, std::span<const Observation> base_rows,
+                         std::span<const std::string> groups, const FitOptions& options) {
+  BaseFolds out;
+  std::vector<Observation> train;
+  for (const std::string& g : groups) {
+    if (out.count(g) != 0) continue;
+    train.clear();
+    for (const Observation& r : base_rows) {
+      if (r.group != g) train.push_back(r);
+    }
+    out.emplace(g, fit(base_form, train, options));
+  }
   return out;
 }
 

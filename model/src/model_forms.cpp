@@ -81,6 +81,27 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              "are drawn unculled) set up only in the faces its bounding sphere reaches from "
              "where the light sits, and the texels its silhouette fills there "
              "(scene/layout.h)"),
+        form("cube maps, reached faces, texel edges",
+             {"1", "lights", "lights*vertices", "cube_triangles", "cube_texels",
+              "cube_edge_texels", "lights*pixels"},
+             "as cube maps, reached faces, with the casters' fragments also counted in the "
+             "blocks along their triangles' edges (cube_edge_texels = sqrt(triangles set up x "
+             "texels filled), as the base frame's edge_pixels): a caster 20 units from the "
+             "light is a few dozen texels across in a 512-texel face, and the battleship's "
+             "9664 triangles are far smaller than a texel"),
+        form("cube maps, texel edges",
+             {"1", "lights", "lights*vertices", "cube_texels", "cube_edge_texels",
+              "lights*pixels"},
+             "as cube maps, reached faces, texel edges, the triangles set up in the faces "
+             "reached counted by their edges' blocks alone: a triangle smaller than a texel "
+             "costs its setup and the one block it lands in"),
+        form("cube maps, texel edges, lit edges",
+             {"1", "lights", "lights*vertices", "cube_texels", "cube_edge_texels",
+              "lights*pixels", "lights*edge_pixels"},
+             "as cube maps, texel edges, with the lookup's cost following the lit passes' "
+             "fragment work as the base frame counts it: every pixel (lights*pixels) and the "
+             "partly covered blocks along the objects' triangles' edges (lights*edge_pixels), "
+             "whose fragments run the lookup too"),
         form("casters only", {"1", "lights", "lights*polygons"},
              "map rendering dominates, lookups negligible"),
         form("texels only", {"1", "lights", "lights*pixels"}, "map clears and lookups"),
@@ -122,6 +143,21 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
              {"1", "lights", "dynamic_lights*polygons", "lights*volume_triangles",
               "lights*pixels", "volume_span", "volume_pixels"},
              "as spanned, with the stencil fill of the pixels the volumes cover"),
+        form("kept static volumes, built triangles, spanned and filled, side quads",
+             {"1", "lights", "dynamic_lights*polygons", "lights*volume_triangles",
+              "lights*pixels", "volume_span", "volume_side_span", "volume_pixels"},
+             "as spanned and filled, with the side quads' screen area: each silhouette "
+             "edge's length times its extrusion's span (volume_side_span). A closed mesh's "
+             "caps and its silhouette grow together, so without the quads' own terms a fit "
+             "to closed meshes puts their cost on the caps and misses an open mesh's: the "
+             "open tiger's volumes cost what the closed car's do, with the same silhouette "
+             "(94.9 and 94.8 edges) and fewer cap triangles"),
+        form("kept static volumes, silhouettes, spanned and filled, side quads",
+             {"1", "lights", "dynamic_lights*volume_triangles", "lights*silhouette_edges",
+              "lights*pixels", "volume_span", "volume_side_span", "volume_pixels"},
+             "as spanned and filled, side quads, with the triangles built (and sorted into "
+             "the octree) for dynamic lights only, and per light a cost per expected "
+             "silhouette edge (the quads' setup) in place of every volume triangle's"),
     };
   }
   if (starts_with(variant, "shadows.")) {
@@ -175,6 +211,74 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
                            {"1", "lights", "lights*volume_triangles", "lights*pixels",
                             "volume_span", "volume_pixels"},
                            "as spanned, with the stencil fill of the pixels the volumes cover"));
+      forms.push_back(form("volumes, built triangles, spanned, side quads",
+                           {"1", "lights", "lights*volume_triangles", "lights*pixels",
+                            "volume_span", "volume_side_span"},
+                           "as spanned, with the side quads' screen area: each silhouette "
+                           "edge's length times its extrusion's span (volume_side_span; see "
+                           "octree_sse's side quads)"));
+      forms.push_back(form("volumes, built triangles, spanned and filled, side quads",
+                           {"1", "lights", "lights*volume_triangles", "lights*pixels",
+                            "volume_span", "volume_side_span", "volume_pixels"},
+                           "as spanned, side quads, with the stencil fill of the pixels the "
+                           "volumes cover"));
+    }
+    if (variant == "shadows.mccool") {
+      forms.push_back(form("cube depth maps, texel edges, silhouettes, filled",
+                           {"1", "lights", "lights*vertices", "cube_triangles",
+                            "cube_edge_texels", "lights*silhouette_edges", "lights*pixels",
+                            "volume_pixels"},
+                           "as cube depth maps, reached faces, extrusion, filled, with the "
+                           "maps' fragments counted in the blocks along the casters' "
+                           "triangles' edges (cube_edge_texels: a caster is a few texels "
+                           "across in a 64-texel face, its triangles far smaller than a "
+                           "texel) and the rebuilt side quads per expected silhouette edge "
+                           "of the mesh (the depth edges the search finds lie along it)"));
+      forms.push_back(form("cube depth maps, texel edges, extrusion, filled",
+                           {"1", "lights", "lights*vertices", "cube_edge_texels",
+                            "lights*silhouette", "lights*pixels", "volume_pixels"},
+                           "as cube depth maps, texel edges, silhouettes, filled, with the "
+                           "triangles set up in the faces reached left to the texel edges and "
+                           "the side quads per sqrt(faces)"));
+    }
+    if (variant == "shadows.chan_durand") {
+      forms.push_back(form("volumes, built triangles in view, casters' fill",
+                           {"1", "lights", "lights*volume_triangles",
+                            "lights*visible_volume_triangles", "lights*pixels",
+                            "lights*object_fill"},
+                           "as volumes, built triangles in view, covered, with the pixels the "
+                           "casters in view fill (object_fill: their discs times the share "
+                           "their mesh's silhouette covers) in place of their discs'"));
+      forms.push_back(form("volumes, built triangles in view, casters' fill and edges",
+                           {"1", "lights", "lights*volume_triangles",
+                            "lights*visible_volume_triangles", "lights*pixels",
+                            "lights*object_fill", "lights*edge_pixels"},
+                           "as volumes, built triangles in view, casters' fill, with per light "
+                           "the pixels along the casters' triangles' edges (edge_pixels): the "
+                           "map's test is ambiguous at depth discontinuities, so the "
+                           "stencil-masked volumes and the taps' extra work sit along the "
+                           "casters' outlines and creases on the screen"));
+    }
+    if (variant == "shadows.thakur") {
+      forms.push_back(form("tables, silhouettes",
+                           {"1", "lights", "lights*polygons", "lights*silhouette_edges",
+                            "lights*pixels"},
+                           "per light on the CPU: the ridge-edge test over the mesh's faces "
+                           "and the ridge loops, one per expected silhouette edge of the mesh "
+                           "(scene/mesh_properties.h), rasterised into the angular table; a "
+                           "fixed cost per light for the table's upload; lookups per lit "
+                           "pixel"));
+      forms.push_back(form("tables, silhouettes and their length",
+                           {"1", "lights", "lights*polygons", "lights*silhouette_edges",
+                            "lights*side_length", "lights*pixels"},
+                           "as tables, silhouettes, with the ridge loops' angular spans "
+                           "growing with the silhouette's length (side_length)"));
+      forms.push_back(form("tables, shaded vertices, silhouettes and their length",
+                           {"1", "lights", "lights*vertices", "lights*silhouette_edges",
+                            "lights*side_length", "lights*pixels"},
+                           "as tables, silhouettes and their length, with the per-light pass "
+                           "over the mesh counted per vertex (the table builder transforms "
+                           "each vertex once per light and tests faces from them)"));
     }
     if (variant == "shadows.mccool") {
       forms.push_back(form("volumes+overhead, filled",

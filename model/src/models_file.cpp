@@ -440,6 +440,18 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     return format_groups(errors, how);
   };
 
+  auto held_out_rows = [](std::vector<HeldOutRow>& out_rows,
+                          const std::vector<const measure::FlatSummary*>& list,
+                          const std::vector<Observation>& obs, const CvResult& cv,
+                          const std::string& how) {
+    for (std::size_t k = 0; k < cv.abs_rel_errors.size(); ++k) {
+      const std::size_t i = cv.row_index[k];
+      out_rows.push_back({how, obs[i].group, list[i]->configuration.config_key, obs[i].frame_ms,
+                          cv.predicted_ms[k], cv.base_ms[k],
+                          k < cv.inside90.size() && cv.inside90[k]});
+    }
+  };
+
   // 1. The base frame.
   const auto& base_list = by_variant.at("frame.base");
   const std::vector<Observation> base_lights = observations(base_list, false);
@@ -495,6 +507,8 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     for (auto& w : worst_rows(base_list, m.cv_meshes, "by mesh")) m.worst.push_back(w);
     m.by_group = {group_errors("frame.base", base_lights, m.cv_lights, "by lights"),
                   group_errors("frame.base", base_meshes, m.cv_meshes, "by mesh")};
+    held_out_rows(m.held_out, base_list, base_lights, m.cv_lights, "lights");
+    held_out_rows(m.held_out, base_list, base_meshes, m.cv_meshes, "mesh");
     out.variants["frame.base"] = m;
   }
   const FitResult& base_fit = out.variants.at("frame.base").fit;
@@ -543,6 +557,7 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       m.worst = worst_rows(list, m.cv_lights, physics ? "by objects" : "by particles");
       m.by_group = {
           group_errors(variant, obs, m.cv_lights, physics ? "by objects" : "by particles")};
+      held_out_rows(m.held_out, list, obs, m.cv_lights, physics ? "objects" : "particles");
       out.variants[variant] = std::move(m);
       continue;
     }
@@ -557,6 +572,9 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       return std::any_of(f.terms.begin(), f.terms.end(),
                          [&](const BasisTerm& t) { return t.name == name; });
     };
+    // The base refitted without each group, once for every form tried (cross_validation.h).
+    const BaseFolds folds_l = fit_base_folds(base_form, base_lights, labels_of(obs), options);
+    const BaseFolds folds_m = fit_base_folds(base_form, base_meshes, labels_of(by_mesh), options);
     int best = -1, best_tried = -1;
     std::vector<std::string> replaces;
     std::vector<std::string> tried;
@@ -569,9 +587,9 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       }
       for (const std::vector<std::string>& way : ways) {
         CvResult a = cross_validate_on_base(candidates[k], obs, base_form, base_lights, options,
-                                            base_scale, way);
+                                            base_scale, way, &folds_l);
         CvResult b = cross_validate_on_base(candidates[k], by_mesh, base_form, base_meshes,
-                                            options, base_scale, way);
+                                            options, base_scale, way, &folds_m);
         const double score = distance_to_target(a, b);
         tried.push_back(form_tried(candidates[k].name, way, a, b, score, "light count"));
         if (best < 0 || score < best_variant_score - 1e-12) {
@@ -626,6 +644,8 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
     if (m.cv_meshes.predictions > 0) {
       m.by_group.push_back(group_errors(variant, by_mesh, m.cv_meshes, "by mesh"));
     }
+    held_out_rows(m.held_out, list, obs, m.cv_lights, "lights");
+    held_out_rows(m.held_out, list, by_mesh, m.cv_meshes, "mesh");
     out.variants[variant] = std::move(m);
   }
 

@@ -78,6 +78,8 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kSerial] = 1;
   o[Feature::kParallel] = 0;
   o[Feature::kVolumeTriangles] = mesh.volume_triangles * objects;
+  o[Feature::kSilhouetteEdges] = mesh.silhouette_edges * objects;
+  o[Feature::kSideLength] = mesh.side_length * objects;
   o[Feature::kRasterTriangles] = mesh.raster_triangles * objects;
   const double in_view = layout.visible_objects < 0
                               ? objects
@@ -89,9 +91,11 @@ Observation scene_observation(int static_lights, int dynamic_lights, std::int64_
   o[Feature::kObjectFill] = std::max(layout.object_pixels, 0.0) * mesh.projected_share;
   o[Feature::kVolumePixels] = std::max(layout.volume_pixels, 0.0);
   o[Feature::kVolumeSpan] = mesh.silhouette_edges * std::max(layout.volume_span_px, 0.0);
+  o[Feature::kVolumeSideSpan] = mesh.side_length * std::max(layout.volume_span_px, 0.0);
   o[Feature::kCubeTriangles] = static_cast<double>(mesh.faces) * std::max(layout.cube_faces, 0.0);
   o[Feature::kCubeTexels] = mesh.projected_share * std::max(layout.cube_texels, 0.0);
   o[Feature::kEdgePixels] = std::sqrt(o[Feature::kVisibleTriangles] * o[Feature::kObjectFill]);
+  o[Feature::kCubeEdgeTexels] = std::sqrt(o[Feature::kCubeTriangles] * o[Feature::kCubeTexels]);
   return o;
 }
 
@@ -106,8 +110,10 @@ Observation part_observation(const Observation& scene, std::string_view variant,
     o[Feature::kStaticLights] = scene[Feature::kStaticLights] * shaded / lights;
     o[Feature::kVolumePixels] = scene[Feature::kVolumePixels] * shaded / lights;
     o[Feature::kVolumeSpan] = scene[Feature::kVolumeSpan] * shaded / lights;
+    o[Feature::kVolumeSideSpan] = scene[Feature::kVolumeSideSpan] * shaded / lights;
     o[Feature::kCubeTriangles] = scene[Feature::kCubeTriangles] * shaded / lights;
     o[Feature::kCubeTexels] = scene[Feature::kCubeTexels] * shaded / lights;
+    o[Feature::kCubeEdgeTexels] = scene[Feature::kCubeEdgeTexels] * shaded / lights;
   }
   bool parallel = false;
   if (starts_with(variant, "physics.cpu.")) {

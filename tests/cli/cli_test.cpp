@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
 #include <string>
 #include <utility>
 
@@ -255,6 +259,91 @@ TEST_F(DbCli, MergeIntoExistingFileExitsTwo) {
 TEST_F(DbCli, ImportNeedsASource) {
   EXPECT_EQ(run("db import " + p("a.sqlite")).status, 2);
   EXPECT_FALSE(std::filesystem::exists(p("a.sqlite")));
+}
+
+// frameplan fit --residuals: every held-out prediction of the chosen forms, one CSV row
+// each, agreeing with the errors the fit reports. Fitted from the reference dataset's base
+// frame and shadow_map rows (a few seconds).
+TEST_F(DbCli, FitWritesEveryHeldOutPrediction) {
+  {
+    std::ifstream in(kData + "/perf/84017e46351272e3/reference.csv");
+    std::ofstream out(p("part.csv"));
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line)) {
+      const bool wanted = line.find("variant=frame.base;") != std::string::npos ||
+                          line.find("variant=shadows.shadow_map;") != std::string::npos;
+      if (wanted && line.find(",frame_ms,") != std::string::npos) out << line << "\n";
+    }
+  }
+  ASSERT_EQ(run("db import " + p("part.sqlite") + " --csv " + p("part.csv")).status, 0);
+  // A path in no directory is refused before fitting: no models file either.
+  const Result bad = run("fit --db " + p("part.sqlite") + " --out " + p("m.json") +
+                         " --residuals " + p("none/r.csv"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("no such directory"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(p("m.json")));
+
+  const Result r = run("fit --db " + p("part.sqlite") + " --out " + p("m.json") +
+                       " --residuals " + p("r.csv") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  std::ifstream in(p("r.csv"));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "variant,hold_out,group,config_key,measured_ms,predicted_ms,base_ms,error,inside90");
+  std::map<std::string, std::vector<double>> errors;  // by variant and hold-out
+  std::map<std::string, int> inside;
+  while (std::getline(in, line)) {
+    // The config key is quoted and holds no comma; the rest are plain fields.
+    const std::size_t q0 = line.find('"'), q1 = line.find('"', q0 + 1);
+    ASSERT_NE(q1, std::string::npos) << line;
+    std::vector<std::string> head, tail;
+    std::stringstream h(line.substr(0, q0)), t(line.substr(q1 + 2));
+    for (std::string f; std::getline(h, f, ',');) head.push_back(f);
+    for (std::string f; std::getline(t, f, ',');) tail.push_back(f);
+    ASSERT_EQ(head.size(), 3u) << line;
+    ASSERT_EQ(tail.size(), 5u) << line;
+    const std::string key = line.substr(q0 + 1, q1 - q0 - 1);
+    const std::string& variant = head[0];
+    EXPECT_NE(key.find("variant=" + variant + ";"), std::string::npos) << line;
+    EXPECT_TRUE(head[1] == "lights" || head[1] == "mesh") << line;
+    EXPECT_EQ(head[2].rfind(head[1] == "lights" ? "lights=" : "mesh=", 0), 0u) << line;
+    const double measured = std::stod(tail[0]), predicted = std::stod(tail[1]);
+    const double base = std::stod(tail[2]), error = std::stod(tail[3]);
+    EXPECT_GT(measured, 0) << line;
+    EXPECT_GT(predicted, 0) << line;
+    EXPECT_NEAR(error, (predicted - measured) / measured, 1e-4) << line;
+    // The base frame is a whole model; shadow_map's prediction is the base's plus its own.
+    if (variant == "frame.base") {
+      EXPECT_EQ(base, 0) << line;
+    } else {
+      EXPECT_GT(base, 0) << line;
+      EXPECT_LT(base, predicted) << line;
+    }
+    errors[variant + " " + head[1]].push_back(std::fabs(error));
+    inside[variant + " " + head[1]] += tail[4] == "1" ? 1 : 0;
+  }
+  ASSERT_EQ(errors.size(), 4u);
+  for (const char* variant : {"frame.base", "shadows.shadow_map"}) {
+    for (const char* how : {"lights", "meshes"}) {
+      const auto& reported = doc["variants"][variant]["heldout_" + std::string(how)];
+      std::vector<double>& e = errors[std::string(variant) + " " +
+                                      (std::string(how) == "lights" ? "lights" : "mesh")];
+      ASSERT_EQ(static_cast<int>(e.size()), reported["predictions"].get<int>()) << variant << how;
+      std::sort(e.begin(), e.end());
+      const double pos = 0.5 * static_cast<double>(e.size() - 1);
+      const auto lo = static_cast<std::size_t>(pos);
+      const double median = e[lo] + (pos - lo) * (e[std::min(lo + 1, e.size() - 1)] - e[lo]);
+      EXPECT_NEAR(median, reported["median_abs_rel_error"].get<double>(), 2e-4) << variant << " " << how;
+      const int in90 = inside[std::string(variant) + " " +
+                              (std::string(how) == "lights" ? "lights" : "mesh")];
+      EXPECT_NEAR(in90 / static_cast<double>(e.size()), reported["coverage90"].get<double>(),
+                  1e-9)
+          << variant << " " << how;
+    }
+  }
 }
 
 // frameplan select: the thesis's shadow table (T4.2) on the shipped scenes.

@@ -48,6 +48,8 @@ TEST(MeshFeatures, CubeExpectationsAreExact) {
   EXPECT_NEAR(p.silhouette_edges, 6.0, 1e-12);
   EXPECT_NEAR(p.volume_triangles, 24.0, 1e-12);
   EXPECT_NEAR(p.raster_triangles, 6.0, 1e-12);
+  // The silhouette's length: half of the twelve unit edges, in bounding radii (sqrt(3) / 2).
+  EXPECT_NEAR(p.side_length, 6.0 / (std::sqrt(3.0) / 2), 1e-12);
   // Seen along d, a unit cube covers |dx| + |dy| + |dz|: at elevation e over all yaws, on
   // average sin e + cos e 4 / pi, of a bounding disc of radius sqrt(3) / 2. The estimate
   // rasterizes 24 yaws: within 0.5% of the exact mean.
@@ -107,6 +109,8 @@ TEST(MeshFeatures, OpenQuadsBoundaryAlwaysExtrudes) {
   EXPECT_NEAR(p.silhouette_edges, 4.0, 1e-12);
   EXPECT_NEAR(p.volume_triangles, 12.0, 1e-12);
   EXPECT_NEAR(p.raster_triangles, 2.0, 1e-12);
+  // The four unit boundary edges, once each, in bounding radii (sqrt(2) / 2).
+  EXPECT_NEAR(p.side_length, 4.0 / (std::sqrt(2.0) / 2), 1e-12);
   // Either side of a flat quad counts: cos e |sin yaw|, 2 cos e / pi on average, of a disc
   // of radius sqrt(2) / 2.
   const double se = scene::camera_elevation_sine(), ce = std::sqrt(1 - se * se);
@@ -118,6 +122,24 @@ TEST(MeshFeatures, OpenQuadsBoundaryAlwaysExtrudes) {
       write_obj("flipped.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 4 3\n"));
   EXPECT_FALSE(flipped.closed);
   EXPECT_NEAR(flipped.silhouette_edges, 4.0, 1e-12);
+  EXPECT_NEAR(flipped.side_length, 4.0 / (std::sqrt(2.0) / 2), 1e-12);
+}
+
+// A two-sided interior edge extrudes twice: two unit quads folded at 90 degrees along a
+// shared edge, wound the same way round it (consistently). Seen from a light, the fold is
+// a silhouette edge when the faces disagree (1/2 of the directions: 90 / 180), and
+// two-sided volumes extrude it in both faces' volumes. The bounding box is 1 x 1 x 1.
+TEST(MeshFeatures, FoldedQuadsSideLengthCountsTheFoldTwice) {
+  const scene::MeshProperties p = scene::obj_mesh_properties(
+      write_obj("fold.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 1 1\nv 1 1 1\n"
+                            "f 1 2 3 4\nf 4 3 6 5\n"));
+  EXPECT_FALSE(p.closed);
+  EXPECT_EQ(p.boundary_edges, 6);
+  // Six boundary edges of length 1 always; the fold (length 1) half the time, twice.
+  const double radius = std::sqrt(3.0) / 2;
+  EXPECT_NEAR(p.silhouette_edges, 6.5, 1e-12);
+  EXPECT_NEAR(p.side_length, (6.0 + 2 * 0.5) / radius, 1e-12);
+  EXPECT_NEAR(p.volume_triangles, 2 * 6 + 4 * 0.5 + 2 * 4, 1e-12);
 }
 
 // The SpecError obj_mesh_properties throws for `path`, or "" when it reads the file.
@@ -237,6 +259,12 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   const double fill = 8000.0 * tiger.projected_share, drawn = 9.0 * tiger.raster_triangles;
   EXPECT_DOUBLE_EQ(covered[Feature::kEdgePixels], std::sqrt(drawn * fill));
   EXPECT_NEAR(covered[Feature::kEdgePixels], drawn * std::sqrt(fill / drawn), 1e-9 * fill);
+  // The silhouettes: the mesh's expected edges and their length, times the objects.
+  EXPECT_DOUBLE_EQ(o[Feature::kSilhouetteEdges], 3 * tiger.silhouette_edges);
+  EXPECT_DOUBLE_EQ(o[Feature::kSideLength], 3 * tiger.side_length);
+  // The tiger (open, 599 faces) and the car (closed, 1628) have the same silhouette.
+  EXPECT_NEAR(tiger.silhouette_edges, scene::find_builtin_mesh_properties("car")->silhouette_edges,
+              0.2);
   // Nothing in view, or no fill known: no edges.
   EXPECT_EQ(o[Feature::kEdgePixels], 0.0);
   EXPECT_EQ(scene_observation(0, 2, 25 * 599, 25, 0, 57600, tiger,
@@ -250,6 +278,16 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   EXPECT_DOUBLE_EQ(cubed[Feature::kCubeTriangles], 70.0 * 599);
   EXPECT_DOUBLE_EQ(cubed[Feature::kCubeTexels], 4.0e5 * tiger.projected_share);
   EXPECT_EQ(covered[Feature::kCubeTriangles], 0.0);
+  // The texels along the triangles' edges set up there: sqrt(triangles x texels).
+  EXPECT_DOUBLE_EQ(cubed[Feature::kCubeEdgeTexels],
+                   std::sqrt(70.0 * 599 * 4.0e5 * tiger.projected_share));
+  EXPECT_EQ(covered[Feature::kCubeEdgeTexels], 0.0);
+  // The volumes' side quads: the extrusions' span times the silhouette's length (edges
+  // times span for their slivers' walk, kVolumeSpan).
+  const Observation spanned = scene_observation(0, 2, 25 * 599, 25, 0, 57600, tiger,
+                                                  {.volume_span_px = 3000.0});
+  EXPECT_DOUBLE_EQ(spanned[Feature::kVolumeSideSpan], 3000.0 * tiger.side_length);
+  EXPECT_DOUBLE_EQ(spanned[Feature::kVolumeSpan], 3000.0 * tiger.silhouette_edges);
   // Illumination low: only the shaded lights' cube maps are drawn.
   const Observation low_cubed = part_observation(
       scene_observation(0, 16, 599, 1, 0, 57600, tiger,
@@ -258,6 +296,12 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
       "shadows.shadow_map", true);
   EXPECT_DOUBLE_EQ(low_cubed[Feature::kCubeTriangles], 24.0 * 599 * 8 / 16);
   EXPECT_DOUBLE_EQ(low_cubed[Feature::kCubeTexels], 1.6e5 * tiger.projected_share * 8 / 16);
+  EXPECT_NEAR(low_cubed[Feature::kCubeEdgeTexels],
+              std::sqrt(24.0 * 599 * 1.6e5 * tiger.projected_share) * 8 / 16, 1e-6);
+  const Observation low_spanned = part_observation(
+      scene_observation(0, 16, 599, 1, 0, 57600, tiger, {.volume_span_px = 4000.0}),
+      "shadows.depth_fail", true);
+  EXPECT_DOUBLE_EQ(low_spanned[Feature::kVolumeSideSpan], 4000.0 * tiger.side_length * 8 / 16);
   const Observation past = scene_observation(0, 2, 4 * 599, 4, 0, 57600, tiger,
                                                {.visible_objects = 9.0});
   EXPECT_DOUBLE_EQ(past[Feature::kVisibleVolumeTriangles], 4 * tiger.volume_triangles);
@@ -275,6 +319,13 @@ TEST(MeshFeatures, SpecAndRowsFindTheirMesh) {
   EXPECT_LT(unknown.shaded_vertices, 1.25 * 502);
   EXPECT_EQ(scene::estimated_mesh_properties(0).faces, 0);
   EXPECT_EQ(scene::estimated_mesh_properties(0).silhouette_edges, 0);
+  // Its silhouette's length: the closed built-ins' mean, whatever its faces.
+  const double closed_mean = (scene::find_builtin_mesh_properties("car")->side_length +
+                              scene::find_builtin_mesh_properties("shapes")->side_length +
+                              scene::find_builtin_mesh_properties("battleship")->side_length) /
+                             3;
+  EXPECT_NEAR(unknown.side_length, closed_mean, 1e-12);
+  EXPECT_NEAR(mesh_for_row("", 90000).side_length, closed_mean, 1e-12);
 }
 
 // A stencil-volume algorithm whose per-light cost is the volume's triangles (the open

@@ -240,9 +240,9 @@ TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
 
 // Where the reference dataset meets issue 8's accuracy targets (held out, median <= 5%,
 // p95 <= 15%; composed full frames <= 8% median), pinned so a change to the models that
-// loses them shows. The base frame (p95 16-18%), the shadow algorithms with 5 to 125
-// objects (p95 19-25%) and particles (p95 21%) do not meet them yet:
-// data/perf/84017e46351272e3/README.md.
+// loses them shows. The base frame (p95 16-18%), the shadow algorithms held out by mesh
+// (p95 17%) and particles (p95 21%) do not meet them yet on these rows, which lack the
+// EPYC's camera sweeps: data/perf/84017e46351272e3/README.md.
 TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   const ModelsFile& m = refitted();
   EXPECT_LE(m.subsystems.at("frame").lights.median_abs_rel_error, 0.05);
@@ -286,16 +286,30 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   // the many-object rows by 40-80%: without it, depth_fail 9.8% / 40.9% and octree_sse
   // 8.6% / 32.6% (median / p95), the shadows subsystem 5.0% / 31.2%. (In this test, not
   // one of its own: each test refits in its own process, 25 s, 80 s under ASan.)
-  // octree_sse's median is 5.5% over the base frame above (5.1% over the one that counted
-  // the objects' filled fragments, 4.6% over the one that counted their bounding discs).
+  // With the side quads' terms below, depth_fail is 3.9% / 13.9% and octree_sse 2.4% /
+  // 13.3%.
   for (const char* name : {"shadows.depth_fail", "shadows.octree_sse"}) {
     const VariantModel& v = m.variants.at(name);
     EXPECT_NE(v.form.find("spanned"), std::string::npos) << name << ": " << v.form;
-    EXPECT_LE(v.cv_lights.median_abs_rel_error, 0.056) << name;
-    EXPECT_LE(v.cv_lights.p95_abs_rel_error, 0.22) << name;
+    EXPECT_LE(v.cv_lights.median_abs_rel_error, 0.045) << name;
+    EXPECT_LE(v.cv_lights.p95_abs_rel_error, 0.15) << name;
   }
   EXPECT_LE(m.subsystems.at("shadows").lights.median_abs_rel_error, 0.05);
-  EXPECT_LE(m.subsystems.at("shadows").lights.p95_abs_rel_error, 0.20);
+  // A shadow volume's cost is its silhouette's, not its faces': with the side quads' own
+  // terms (the mesh's expected silhouette edges and their length, basis.h kSilhouetteEdges,
+  // kVolumeSideSpan), the cube maps' fragments counted along the casters' triangles' edges
+  // (kCubeEdgeTexels) and thakur's ridge loops per silhouette edge, the shadows subsystem
+  // is 2.6% / 12.3% held out by light count and 3.2% / 17.2% by mesh (from 4.1% / 18.3%
+  // and 6.6% / 25.4%); on the EPYC, 3.4% / 11.4% and 3.9% / 14.7% (from 4.5% / 15.9% and
+  // 8.0% / 26.2%).
+  EXPECT_LE(m.subsystems.at("shadows").lights.p95_abs_rel_error, 0.135);
+  EXPECT_LE(m.subsystems.at("shadows").meshes.median_abs_rel_error, 0.05);
+  EXPECT_LE(m.subsystems.at("shadows").meshes.p95_abs_rel_error, 0.185);
+  EXPECT_NE(m.variants.at("shadows.thakur").form.find("silhouettes"), std::string::npos);
+  EXPECT_NE(m.variants.at("shadows.shadow_map").form.find("texel edges"), std::string::npos);
+  for (const char* name : {"shadows.depth_fail", "shadows.octree_sse"}) {
+    EXPECT_NE(m.variants.at(name).form.find("side quads"), std::string::npos) << name;
+  }
 
   // The GPU physics step costs what its hashed grid scans (work_features.h
   // gpu_grid_buckets): with the table's buckets and their load in the form, holding out

@@ -73,11 +73,12 @@ TEST(MeshProperties, TableIsTheRealMeshes) {
     // The table line this mesh should have, to paste when it changes.
     char line[200];
     std::snprintf(line, sizeof line,
-                  "{\"%s\", {%lld, %lld, %lld, %lld, %s, %.2f, %.2f, %.1f, %.4f, %.0f}},", b.name,
+                  "{\"%s\", {%lld, %lld, %lld, %lld, %s, %.2f, %.2f, %.1f, %.4f, %.0f, %.3f}},",
+                  b.name,
                   static_cast<long long>(c.faces), static_cast<long long>(c.vertices),
                   static_cast<long long>(c.edges), static_cast<long long>(c.boundary_edges),
                   c.closed ? "true" : "false", c.silhouette_edges, c.volume_triangles,
-                  c.raster_triangles, c.projected_share, c.shaded_vertices);
+                  c.raster_triangles, c.projected_share, c.shaded_vertices, c.side_length);
     // Counts: exactly the renderer's (the computation's edges are render's edge records).
     EXPECT_EQ(table->faces, m.triangle_count()) << line;
     EXPECT_EQ(table->faces, b.faces) << line;
@@ -95,6 +96,7 @@ TEST(MeshProperties, TableIsTheRealMeshes) {
     EXPECT_NEAR(table->raster_triangles, c.raster_triangles, 0.06) << line;
     EXPECT_NEAR(table->projected_share, c.projected_share, 6e-5) << line;
     EXPECT_EQ(table->shaded_vertices, c.shaded_vertices) << line;
+    EXPECT_NEAR(table->side_length, c.side_length, 6e-4) << line;
     std::printf("%s\n", line);
   }
 }

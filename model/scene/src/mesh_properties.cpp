@@ -113,10 +113,10 @@ double projected_share(const std::vector<Vec>& positions,
 // the entries it expects when one is off).
 const std::array<BuiltinMeshProperties, 4>& builtin_mesh_properties() {
   static const std::array<BuiltinMeshProperties, 4> kTable = {{
-      {"tiger", {599, 337, 935, 73, false, 94.90, 1431.61, 599.0, 0.1519, 363}},
-      {"car", {1628, 816, 2442, 0, true, 94.80, 1817.59, 814.0, 0.2072, 912}},
-      {"shapes", {4136, 2070, 6204, 0, true, 175.68, 4487.37, 2068.0, 0.2086, 2464}},
-      {"battleship", {9664, 4834, 14496, 0, true, 376.64, 10417.27, 4832.0, 0.0906, 5800}},
+      {"tiger", {599, 337, 935, 73, false, 94.90, 1431.61, 599.0, 0.1519, 363, 9.065}},
+      {"car", {1628, 816, 2442, 0, true, 94.80, 1817.59, 814.0, 0.2072, 912, 5.607}},
+      {"shapes", {4136, 2070, 6204, 0, true, 175.68, 4487.37, 2068.0, 0.2086, 2464, 7.867}},
+      {"battleship", {9664, 4834, 14496, 0, true, 376.64, 10417.27, 4832.0, 0.0906, 5800, 6.497}},
   }};
   return kTable;
 }
@@ -202,13 +202,14 @@ MeshProperties mesh_properties(const std::vector<Vec>& positions,
   struct Record {
     std::size_t f0, f1;
     bool boundary, same_way;
+    std::pair<std::int64_t, std::int64_t> edge;
   };
   std::vector<Record> records;
   for (const auto& entry : uses) {
     const std::vector<Use>& list = entry.second;
     for (std::size_t i = 0; i < list.size(); i += 2) {
       if (i > 0) ++non_manifold;
-      Record r{list[i].face, list[i].face, i + 1 >= list.size(), false};
+      Record r{list[i].face, list[i].face, i + 1 >= list.size(), false, entry.first};
       if (!r.boundary) {
         r.f1 = list[i + 1].face;
         r.same_way = list[i].forward == list[i + 1].forward;
@@ -221,12 +222,27 @@ MeshProperties mesh_properties(const std::vector<Vec>& positions,
   for (const Record& r : records) p.boundary_edges += r.boundary ? 1 : 0;
   p.closed = p.boundary_edges == 0 && non_manifold == 0 && misoriented == 0 && p.edges > 0;
 
-  double silhouette = 0, side_triangles = 0;
+  // The bounding radius the renderer fits an object to: half the box's diagonal.
+  Vec lo = positions.empty() ? Vec{0, 0, 0} : positions[0], hi = lo;
+  for (const Vec& v : positions) {
+    for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], v[i]), hi[i] = std::max(hi[i], v[i]);
+  }
+  const double bounding_radius = 0.5 * std::sqrt(dot(sub(hi, lo), sub(hi, lo)));
+  const double per_radius =
+      bounding_radius > 0 && std::isfinite(bounding_radius) ? 1 / bounding_radius : 0;
+  auto edge_length = [&](const std::pair<std::int64_t, std::int64_t>& e) {
+    const Vec d = sub(positions[static_cast<std::size_t>(e.first)],
+                      positions[static_cast<std::size_t>(e.second)]);
+    return std::sqrt(dot(d, d)) * per_radius;
+  };
+  double silhouette = 0, side_triangles = 0, side_length = 0;
   for (const Record& r : records) {
+    const double length = edge_length(r.edge);
     if (r.boundary) {
       // Closed mode never has one; two-sided: multiplicity 1 whatever the light.
       silhouette += 1;
       side_triangles += 2;
+      side_length += length;
       continue;
     }
     const double differ = disagree(normals[r.f0], normals[r.f1]);
@@ -235,8 +251,10 @@ MeshProperties mesh_properties(const std::vector<Vec>& positions,
     const double probability = r.same_way ? 1.0 - differ : differ;
     silhouette += probability;
     side_triangles += (p.closed ? 2.0 : 4.0) * probability;
+    side_length += (p.closed ? 1.0 : 2.0) * probability * length;
   }
   p.silhouette_edges = silhouette;
+  p.side_length = side_length;
   if (p.closed) {
     std::int64_t lit_able = 0;  // faces with an area: lit half the time
     for (const Vec& nrm : normals) lit_able += dot(nrm, nrm) > 0 ? 1 : 0;
@@ -342,14 +360,16 @@ MeshProperties mesh_properties_of(const std::string& name_or_path) {
 }
 
 MeshProperties estimated_mesh_properties(std::int64_t faces) {
-  double ratio = 0;
+  double ratio = 0, side_length = 0;
   int closed = 0;
   for (const BuiltinMeshProperties& b : builtin_mesh_properties()) {
     if (!b.properties.closed) continue;
     ratio += b.properties.silhouette_edges / std::sqrt(static_cast<double>(b.properties.faces));
+    side_length += b.properties.side_length;
     ++closed;
   }
   ratio /= closed;
+  side_length /= closed;
   MeshProperties p;
   if (faces <= 0) return p;
   p.faces = faces;
@@ -358,6 +378,9 @@ MeshProperties estimated_mesh_properties(std::int64_t faces) {
   p.edges = 3 * p.faces / 2;
   p.closed = true;
   p.silhouette_edges = ratio * std::sqrt(f);
+  // A silhouette's length in bounding radii does not grow with the faces (a sphere's is its
+  // perimeter, however finely it is cut): the closed built-ins' mean.
+  p.side_length = side_length;
   p.volume_triangles = f + 2 * p.silhouette_edges;
   p.raster_triangles = 0.5 * f;
   for (const BuiltinMeshProperties& b : builtin_mesh_properties()) {

@@ -70,8 +70,25 @@ enum class Feature : std::uint8_t {
   // triangle touches are its area / 16 plus those its edges cross: where triangles are
   // small, the edges' blocks are most of the fragment work.
   kEdgePixels,
+  // The mesh's expected silhouette edges for one light times the objects
+  // (scene::MeshProperties::silhouette_edges): the edges a shadow volume extrudes into
+  // side quads, which cover far more of the screen than the caps. Unlike kSilhouette
+  // (sqrt of the faces), it knows that the open tiger and the closed car, 599 and 1628
+  // faces, have the same silhouette (94.9 and 94.8 edges), as their volumes cost alike.
+  kSilhouetteEdges,
+  // The side quads' screen area: the mesh's side_length (scene/mesh_properties.h) times the
+  // objects' extrusions' span in pixels (kVolumeSpan's, summed over the lights): each quad
+  // is its edge's length wide and its extrusion long.
+  kVolumeSideSpan,
+  // The texels along the edges of the triangles set up in the lights' cube maps:
+  // sqrt(kCubeTriangles x kCubeTexels), as kEdgePixels is for the camera's view (a caster a
+  // few dozen texels across in a 512-texel face has its triangles smaller than a texel).
+  kCubeEdgeTexels,
+  // The objects' side_length (scene/mesh_properties.h): their silhouettes' expected length
+  // per light, in bounding radii.
+  kSideLength,
 };
-inline constexpr int kFeatureCount = 25;
+inline constexpr int kFeatureCount = 29;
 
 const char* feature_name(Feature f);
 

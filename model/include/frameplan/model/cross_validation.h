@@ -27,6 +27,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <span>
 #include <string>
 #include <vector>
@@ -46,6 +47,8 @@ struct CvResult {
   double coverage90_raw = 0;           // inside the uncalibrated covariance interval
   std::vector<double> abs_rel_errors;  // one per held-out row, in row order of use
   std::vector<std::size_t> row_index;  // the row (into the input) of each error
+  std::vector<double> predicted_ms;    // the held-out prediction of that row's frame
+  std::vector<double> base_ms;         // of which the base frame's part (0: a whole model)
   std::vector<bool> inside90;          // whether that row fell inside its interval
   std::vector<bool> inside90_raw;      // the same for the covariance interval
   // The interval_scale at which the fold's interval would just contain the row (0 when
@@ -83,10 +86,18 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
 // scores; the raw coverage uses both covariance intervals as they are. `replaces_base`:
 // base terms whose work the variant does instead (models_file.h): the base's cost without
 // them is the offset and the base part.
+// `base_folds`, when given, holds the base fitted without each group (fit_base_folds on the
+// same base_form, base_rows and options): every form tried over one base shares them.
+using BaseFolds = std::map<std::string, FitResult>;
 CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observation> rows,
                                 const ModelForm& base_form, std::span<const Observation> base_rows,
                                 const FitOptions& options = {}, double base_interval_scale = 1,
-                                std::span<const std::string> replaces_base = {});
+                                std::span<const std::string> replaces_base = {},
+                                const BaseFolds* base_folds = nullptr);
+
+// base_form fitted to the base_rows outside each of `groups`, by group.
+BaseFolds fit_base_folds(const ModelForm& base_form, std::span<const Observation> base_rows,
+                         std::span<const std::string> groups, const FitOptions& options = {});
 
 struct FormChoice {
   int index = -1;                 // into the candidates; -1 when none could be fitted

@@ -69,6 +69,19 @@ struct HeldOut {
   double clean_p95_abs_rel_error = 0;
 };
 
+// One held-out prediction of a model's chosen form: in memory only (fit_models fills it,
+// the models file does not store it; `frameplan fit --residuals` writes them as CSV), to
+// see which configurations a form misses and in which direction.
+struct HeldOutRow {
+  std::string hold_out;  // "lights", "mesh", "objects" or "particles"
+  std::string group;     // the group held out: "lights=4", "mesh=599", ...
+  std::string config_key;
+  double measured_ms = 0;
+  double predicted_ms = 0;  // by the fit without the row's group (composed for an increment)
+  double base_ms = 0;       // of which the base frame's part (0 for a whole-frame model)
+  bool inside90 = false;    // inside its calibrated 90% interval (nested)
+};
+
 struct VariantModel {
   std::string variant;
   std::string form;  // the chosen candidate's name
@@ -97,6 +110,7 @@ struct VariantModel {
   // Each group's own held-out errors, one line per hold-out: "by mesh: tiger (599 faces)
   // 8.2% / 35.4% (19 rows), car ...": which light count or mesh the pooled p95 comes from.
   std::vector<std::string> by_group;
+  std::vector<HeldOutRow> held_out;  // every held-out row of cv_lights and cv_meshes
 };
 
 struct SubsystemAccuracy {

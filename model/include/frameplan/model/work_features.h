@@ -30,15 +30,25 @@
 // - silhouette: objects x sqrt(triangles per object). The silhouette of a smooth mesh
 //   crosses O(sqrt(F)) of its F faces; shadow volumes extrude those edges (the built-in
 //   meshes are scaled to one bounding radius, so screen coverage does not tell them apart).
-// - Per-mesh work: the mesh's expected shadow-volume triangles per light and its triangles
-//   past culling per pass (scene/mesh_properties.h), each times the objects. (Its vertex,
-//   edge and expected silhouette-edge counts were tried as features too and lowered no
-//   held-out error on the reference dataset: data/perf/84017e46351272e3/README.md.) A
-//   spec's mesh gives them (the built-in table or the OBJ file); a measured row's mesh is
-//   the built-in its spec names or whose face count it has.
+// - Per-mesh work: the mesh's expected shadow-volume triangles per light, its triangles
+//   past culling per pass, its vertices, its expected silhouette edges per light and their
+//   length (scene/mesh_properties.h), each times the objects. A spec's mesh gives them (the
+//   built-in table or the OBJ file); a measured row's mesh is the built-in its spec names
+//   or whose face count it has. The silhouette's edges were tried once on the reference
+//   Xeon's rows, with forms that also had the volume triangles, and lowered no held-out
+//   error; on the EPYC's, with 5 to 125 objects of every mesh, the forms that count the
+//   side quads by them cut the shadows' p95 held out by mesh from 26% to 15%: the open
+//   tiger's volumes cost what the closed car's do (the same 95 silhouette edges), which a
+//   fit to closed meshes, whose caps grow with their silhouettes, cannot see in their
+//   faces (data/perf/6aec72d885c7b916/README.md).
+// - The side quads on the screen: the silhouette's length times the extrusions' span
+//   (volume_side_span), beside the edges times the span (volume_span): a quad is its edge's
+//   length wide, and a rasterizer walks its sliver block by block whatever its width.
 // - Cube maps: the faces the casters reach from where each light sits times the mesh's
 //   faces, and the texels their discs cover times its projected_share (scene/layout.h,
-//   VolumeCoverage), each summed over the lights.
+//   VolumeCoverage), each summed over the lights; and the texels along the triangles'
+//   edges there, sqrt(cube_triangles x cube_texels) (cube_edge_texels), as edge_pixels is
+//   for the camera.
 // - The camera's view: the objects in view and the pixels their bounding spheres cover
 //   (scene/layout.h, ViewCoverage); the in-view share of the triangles past culling
 //   (visible_triangles), the fill their silhouettes cover (object_fill = object_pixels x

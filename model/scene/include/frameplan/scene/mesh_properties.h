@@ -28,6 +28,13 @@
 //   multiplicity (1 for closed meshes and boundary edges, 2 for a two-sided interior edge)
 //   plus the caps: closed, the lit faces twice (the light and the dark cap: a face is lit
 //   half the time, so F); two-sided, every face twice (2F).
+// - side_length: the expected length of the volume's side quads' bases for one light, in
+//   bounding radii (half the bounding box's diagonal, the radius the renderer fits an
+//   object to): each edge's length times its expected multiplicity as silhouette_edges and
+//   volume_triangles count it (two-sided interior edges twice). A side quad's screen area
+//   is its base times its extrusion, so this, not the edge count, is what the quads' fill
+//   grows with: a sphere of 2F faces has O(sqrt(F)) silhouette edges but a perimeter of
+//   2 pi radii whatever F, and a mesh with a ragged outline (the battleship) has more.
 // - raster_triangles: the expected triangles that reach the rasterizer per geometry pass:
 //   half of a closed mesh's faces face the viewer, an open mesh is drawn without culling.
 // - projected_share: the mean share of the mesh's bounding disc (radius half its bounding
@@ -60,6 +67,7 @@ struct MeshProperties {
   double raster_triangles = 0;  // expected per geometry pass
   double projected_share = 0;   // of its bounding disc its silhouette covers, on average
   double shaded_vertices = 0;   // vertex shader invocations per draw of one instance
+  double side_length = 0;       // expected per light, in bounding radii
 };
 
 struct BuiltinMeshProperties {
@@ -107,7 +115,8 @@ MeshProperties mesh_properties_of(const std::string& name_or_path);
 // For a measured row whose mesh is unknown (neither a built-in name nor face count): a
 // closed, genus-0 mesh of `faces` triangles (V = F/2 + 2, E = 3F/2), its expected
 // silhouette the closed built-ins' mean silhouette_edges / sqrt(faces) times sqrt(faces)
-// (a smooth surface's silhouette crosses O(sqrt(F)) of its faces).
+// (a smooth surface's silhouette crosses O(sqrt(F)) of its faces), its side_length their
+// mean (a silhouette's length does not grow with the faces).
 MeshProperties estimated_mesh_properties(std::int64_t faces);
 
 }  // namespace frameplan::scene
