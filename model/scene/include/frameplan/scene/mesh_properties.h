@@ -92,8 +92,8 @@ std::array<double, 2> builtin_shaded_per_face();
 // A mesh whose index order shades more than 1.5 times the built-ins' highest per face:
 // its re-shaded vertices are a cost no fitted form counts (predict and plan say so). The
 // 96 x 50 sphere in strip order shades 0.79 per face, and the EPYC's models predict it at 8
-// lights' shadow maps within 2% (32.4 ms against 32.9-33.4 measured); shuffled, 2.90, and
-// 28-30% under (45.2-46.5 ms measured; `frameplan run --frames 40`, pinned to the faster
+// lights' shadow maps within 3% (32.2 ms against 32.9-33.4 measured); shuffled, 2.90, and
+// 29-31% under (45.2-46.5 ms measured; `frameplan run --frames 40`, pinned to the faster
 // CPU, 320x180, one object, 8 dynamic lights).
 bool shades_past_builtins(const MeshProperties& mesh);
 
