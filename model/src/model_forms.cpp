@@ -223,24 +223,6 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
                            "as spanned, side quads, with the stencil fill of the pixels the "
                            "volumes cover"));
     }
-    if (variant == "shadows.mccool") {
-      forms.push_back(form("cube depth maps, texel edges, silhouettes, filled",
-                           {"1", "lights", "lights*vertices", "cube_triangles",
-                            "cube_edge_texels", "lights*silhouette_edges", "lights*pixels",
-                            "volume_pixels"},
-                           "as cube depth maps, reached faces, extrusion, filled, with the "
-                           "maps' fragments counted in the blocks along the casters' "
-                           "triangles' edges (cube_edge_texels: a caster is a few texels "
-                           "across in a 64-texel face, its triangles far smaller than a "
-                           "texel) and the rebuilt side quads per expected silhouette edge "
-                           "of the mesh (the depth edges the search finds lie along it)"));
-      forms.push_back(form("cube depth maps, texel edges, extrusion, filled",
-                           {"1", "lights", "lights*vertices", "cube_edge_texels",
-                            "lights*silhouette", "lights*pixels", "volume_pixels"},
-                           "as cube depth maps, texel edges, silhouettes, filled, with the "
-                           "triangles set up in the faces reached left to the texel edges and "
-                           "the side quads per sqrt(faces)"));
-    }
     if (variant == "shadows.chan_durand") {
       forms.push_back(form("volumes, built triangles in view, casters' fill",
                            {"1", "lights", "lights*volume_triangles",
@@ -302,6 +284,22 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
                            "as volumes+extrusion, with the rasterizer's walk along each "
                            "rebuilt side quad, as long on the screen as the extrusion from "
                            "where the light sits (scene/layout.h)"));
+      forms.push_back(form("cube depth maps, texel edges, silhouettes, filled",
+                           {"1", "lights", "lights*vertices", "cube_triangles",
+                            "cube_edge_texels", "lights*silhouette_edges", "lights*pixels",
+                            "volume_pixels"},
+                           "as cube depth maps, reached faces, extrusion, filled, with the "
+                           "maps' fragments counted in the blocks along the casters' "
+                           "triangles' edges (cube_edge_texels: a caster is a few texels "
+                           "across in a 64-texel face, its triangles far smaller than a "
+                           "texel) and the rebuilt side quads per expected silhouette edge "
+                           "of the mesh (the depth edges the search finds lie along it)"));
+      forms.push_back(form("cube depth maps, texel edges, extrusion, filled",
+                           {"1", "lights", "lights*vertices", "cube_edge_texels",
+                            "lights*silhouette", "lights*pixels", "volume_pixels"},
+                           "as cube depth maps, texel edges, silhouettes, filled, with the "
+                           "triangles set up in the faces reached left to the texel edges and "
+                           "the side quads per sqrt(faces)"));
     }
     return forms;
   }
