@@ -292,7 +292,8 @@ TEST_F(DbCli, FitWritesEveryHeldOutPrediction) {
   std::ifstream in(p("r.csv"));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "variant,hold_out,group,config_key,measured_ms,predicted_ms,base_ms,error,inside90");
+  EXPECT_EQ(line,
+            "variant,hold_out,group,config_key,measured_ms,predicted_ms,base_ms,error,inside90");
   std::map<std::string, std::vector<double>> errors;  // by variant and hold-out
   std::map<std::string, int> inside;
   while (std::getline(in, line)) {
@@ -336,7 +337,8 @@ TEST_F(DbCli, FitWritesEveryHeldOutPrediction) {
       const double pos = 0.5 * static_cast<double>(e.size() - 1);
       const auto lo = static_cast<std::size_t>(pos);
       const double median = e[lo] + (pos - lo) * (e[std::min(lo + 1, e.size() - 1)] - e[lo]);
-      EXPECT_NEAR(median, reported["median_abs_rel_error"].get<double>(), 2e-4) << variant << " " << how;
+      EXPECT_NEAR(median, reported["median_abs_rel_error"].get<double>(), 2e-4)
+          << variant << " " << how;
       const int in90 = inside[std::string(variant) + " " +
                               (std::string(how) == "lights" ? "lights" : "mesh")];
       EXPECT_NEAR(in90 / static_cast<double>(e.size()), reported["coverage90"].get<double>(),
