@@ -71,6 +71,10 @@ TEST(Cli, SceneCheckAcceptsShippedScenes) {
   const Result r = run("scene check " + kData + "/scenes/*.json");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("reference_room.json: ok"), std::string::npos) << r.out;
+  // scripts/measure_beyond_sweeps.sh's scenes and its ruler.
+  const Result beyond = run("scene check " + kData + "/scenes/beyond/*.json");
+  EXPECT_EQ(beyond.status, 0) << beyond.err;
+  EXPECT_NE(beyond.out.find("ruler.json: ok"), std::string::npos) << beyond.out;
 }
 
 TEST(Cli, SceneCheckJsonIsOneDocument) {
