@@ -240,6 +240,16 @@ std::vector<ModelForm> candidate_forms(const std::string& variant) {
                            "map's test is ambiguous at depth discontinuities, so the "
                            "stencil-masked volumes and the taps' extra work sit along the "
                            "casters' outlines and creases on the screen"));
+      forms.push_back(form("volumes, built triangles in view, casters' fill and edges, filled",
+                           {"1", "lights", "lights*volume_triangles",
+                            "lights*visible_volume_triangles", "lights*pixels",
+                            "lights*object_fill", "lights*edge_pixels", "volume_pixels"},
+                           "as volumes, built triangles in view, casters' fill and edges, with "
+                           "the volumes' fill from where each light sits (scene/layout.h): the "
+                           "stencil mask keeps their counts to the ambiguous pixels, but every "
+                           "pixel a volume covers is still rasterized and tested, so a light "
+                           "whose volumes cross little of the screen costs less (the first "
+                           "seeded light's, at 125 tigers, 37 ms against 50 on average)"));
     }
     if (variant == "shadows.thakur") {
       forms.push_back(form("tables, silhouettes",

@@ -299,8 +299,8 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   // terms (the mesh's expected silhouette edges and their length, basis.h kSilhouetteEdges,
   // kVolumeSideSpan), the cube maps' fragments counted along the casters' triangles' edges
   // (kCubeEdgeTexels) and thakur's ridge loops per silhouette edge, the shadows subsystem
-  // is 2.6% / 12.3% held out by light count and 3.2% / 17.2% by mesh (from 4.1% / 18.3%
-  // and 6.6% / 25.4%); on the EPYC, 3.4% / 11.4% and 3.9% / 14.7% (from 4.5% / 15.9% and
+  // is 2.5% / 12.2% held out by light count and 3.1% / 17.2% by mesh (from 4.1% / 18.3%
+  // and 6.6% / 25.4%); on the EPYC, 3.3% / 11.4% and 3.9% / 14.4% (from 4.5% / 15.9% and
   // 8.0% / 26.2%).
   EXPECT_LE(m.subsystems.at("shadows").lights.p95_abs_rel_error, 0.135);
   EXPECT_LE(m.subsystems.at("shadows").meshes.median_abs_rel_error, 0.05);
