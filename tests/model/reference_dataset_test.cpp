@@ -275,8 +275,8 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   EXPECT_LE(median_of(composed), 0.08);
 
   // Shadow volumes of casters out of view are mostly clipped: with its in-view volume
-  // triangles chan_durand held out by light count is 3.5% / 14.2%, without them 4.6% /
-  // 18.1% (125 tigers at one light are still over-predicted by 37-43% in-sample).
+  // triangles chan_durand held out by light count was 3.5% / 14.2%, without them 4.6% /
+  // 18.1%; with the casters' fill and edges and its volumes' fill too, 2.7% / 12.2%.
   EXPECT_NE(m.variants.at("shadows.chan_durand").form.find("in view"), std::string::npos);
   EXPECT_LE(m.variants.at("shadows.chan_durand").cv_lights.p95_abs_rel_error, 0.16);
 
