@@ -113,7 +113,7 @@ CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observati
                                 const ModelForm& base_form, std::span<const Observation> base_rows,
                                 const FitOptions& options, double base_interval_scale,
                                 std::span<const std::string> replaces_base,
-                                const BaseFolds* base_folds) {
+                                BaseFolds* base_folds) {
   CvResult out;
   std::set<std::string> groups;
   for (const Observation& r : rows) groups.insert(r.group);
@@ -132,7 +132,8 @@ CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observati
         if (r.group != g) base_train.push_back(r);
       }
       fitted_here = fit(base_form, base_train, options);
-      found = &fitted_here;
+      found = base_folds != nullptr ? &base_folds->emplace(g, std::move(fitted_here)).first->second
+                                    : &fitted_here;
     }
     const FitResult& whole_base = *found;
     if (!whole_base.usable()) continue;
@@ -160,21 +161,6 @@ CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observati
     }
   }
   finish(out);
-  return out;
-}
-
-BaseFolds fit_base_folds(const ModelForm& base_form, std::span<const Observation> base_rows,
-                         std::span<const std::string> groups, const FitOptions& options) {
-  BaseFolds out;
-  std::vector<Observation> train;
-  for (const std::string& g : groups) {
-    if (out.count(g) != 0) continue;
-    train.clear();
-    for (const Observation& r : base_rows) {
-      if (r.group != g) train.push_back(r);
-    }
-    out.emplace(g, fit(base_form, train, options));
-  }
   return out;
 }
 

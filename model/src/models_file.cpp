@@ -513,7 +513,10 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
   }
   const FitResult& base_fit = out.variants.at("frame.base").fit;
 
-  // 2. Every other variant: the increment over the base, judged by the composed frame.
+  // 2. Every other variant: the increment over the base, judged by the composed frame. The
+  // base refitted without each held-out group is shared by every form of every variant
+  // (cross_validation.h, BaseFolds).
+  BaseFolds folds_l, folds_m;
   for (const auto& [variant, list] : by_variant) {
     if (variant == "frame.base") continue;
     if (variant.rfind("physics.", 0) == 0 || variant.rfind("particles.", 0) == 0) {
@@ -572,9 +575,6 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::
       return std::any_of(f.terms.begin(), f.terms.end(),
                          [&](const BasisTerm& t) { return t.name == name; });
     };
-    // The base refitted without each group, once for every form tried (cross_validation.h).
-    const BaseFolds folds_l = fit_base_folds(base_form, base_lights, labels_of(obs), options);
-    const BaseFolds folds_m = fit_base_folds(base_form, base_meshes, labels_of(by_mesh), options);
     int best = -1, best_tried = -1;
     std::vector<std::string> replaces;
     std::vector<std::string> tried;

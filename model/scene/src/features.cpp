@@ -53,7 +53,6 @@ std::map<std::string, double> Features::facts() const {
   };
 }
 
-
 double camera_elevation_sine() {
   const auto& d = kCameraDiagonal;
   return d[1] / std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);

@@ -86,18 +86,15 @@ CvResult cross_validate(const ModelForm& form, std::span<const Observation> rows
 // scores; the raw coverage uses both covariance intervals as they are. `replaces_base`:
 // base terms whose work the variant does instead (models_file.h): the base's cost without
 // them is the offset and the base part.
-// `base_folds`, when given, holds the base fitted without each group (fit_base_folds on the
-// same base_form, base_rows and options): every form tried over one base shares them.
+// `base_folds`, when given, keeps the base fitted without each group, by group, filled as
+// folds need them: every form of every variant tried over one base (the same base_form,
+// base_rows and options) shares one.
 using BaseFolds = std::map<std::string, FitResult>;
 CvResult cross_validate_on_base(const ModelForm& form, std::span<const Observation> rows,
                                 const ModelForm& base_form, std::span<const Observation> base_rows,
                                 const FitOptions& options = {}, double base_interval_scale = 1,
                                 std::span<const std::string> replaces_base = {},
-                                const BaseFolds* base_folds = nullptr);
-
-// base_form fitted to the base_rows outside each of `groups`, by group.
-BaseFolds fit_base_folds(const ModelForm& base_form, std::span<const Observation> base_rows,
-                         std::span<const std::string> groups, const FitOptions& options = {});
+                                BaseFolds* base_folds = nullptr);
 
 struct FormChoice {
   int index = -1;                 // into the candidates; -1 when none could be fitted
