@@ -4,14 +4,14 @@
 # models do away from the rows they were fitted on (issue 8).
 #   scripts/measure_beyond_sweeps.sh [build-dir] [models]
 # (default build/release and data/models/<this machine's key>.json, else default.json;
-# about 4 minutes on the project's EPYC). Run it on a quiet machine.
+# about 2 minutes on the project's EPYC). Run it on a quiet machine.
 #
 # The host drifts: the project's EPYC has slow stretches of minutes in which geometry-heavy
 # frames take 12-24% longer (data/perf/6aec72d885c7b916/README.md). So every scene is run
 # right after a ruler (data/scenes/beyond/ruler.json, a configuration of the objects
 # sweep), on each CPU in turn, in two passes, and the fastest of the four kept, with the
 # ruler of its run beside it: compare the ruler with the dataset's own value for it (the
-# last column's header says where to find it) before reading the errors.
+# first line printed names its configuration) before reading the errors.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fp="${1:-build/release}/cli/frameplan"
