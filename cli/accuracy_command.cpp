@@ -1,16 +1,21 @@
 // frameplan accuracy --scene S [--subsystem shadows|shading|illumination|reflection|post|
 //                                physics|particles] [--variants a,b,...]
 // [--frame N]
-//                    [--frames N] [--resolution WxH] [--platform osmesa|egl] [--json]
-// Per shadow algorithm: the share of pixels whose lit/shadowed state differs from the CPU
-// ray-cast reference (render/shadows/accuracy.h), the worst light's share and the frame
-// time, so accuracy can be plotted against time (CLAIMS.md SH, C3-C6). --subsystem physics
+//                    [--frames N] [--resolution WxH] [--platform osmesa|egl]
+//                    [--diff-png DIR] [--json]
+// Per shadow algorithm and light, against the CPU ray-cast reference
+// (render/shadows/accuracy.h): the share of the true shadow found (recall), the share of
+// the drawn shadow that is real (precision), their IoU, the image-wide share of pixels
+// misclassified beside them, and the frame time, so accuracy can be plotted against time
+// (CLAIMS.md SH, C3-C6). --diff-png writes, per algorithm and light, the frame dimmed with
+// its false-lit and false-shadowed pixels painted over it. --subsystem physics
 // or particles hands over to cli/accuracy_sim.h. --subsystem shading, illumination,
 // reflection or post: per quality grouping, PSNR and SSIM against the subsystem's highest
 // grouping beside the median frame time (render/shading/grouping_accuracy.h; issue 6).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -22,6 +27,7 @@
 
 #include "accuracy_sim.h"
 #include "command.h"
+#include "frameplan/render/image.h"
 #include "frameplan/render/platform.h"
 #include "frameplan/render/shading/grouping_accuracy.h"
 #include "frameplan/render/shadows/accuracy.h"
@@ -39,6 +45,7 @@ struct AccuracyCommandOptions {
   std::string platform = "osmesa";
   int frame = 2;
   int frames = 5;
+  std::string diff_png;
   bool json = false;
 };
 
@@ -113,7 +120,26 @@ int run_grouping_accuracy(const AccuracyCommandOptions& opt, scene::Subsystem su
   return kExitOk;
 }
 
+nlohmann::json confusion_json(const render::ShadowConfusion& c) {
+  return {{"counted", c.counted()},
+          {"reference_shadowed", c.reference_shadowed()},
+          {"drawn_shadowed", c.drawn_shadowed()},
+          {"true_shadowed", c.true_shadowed},
+          {"false_lit", c.false_lit},
+          {"false_shadowed", c.false_shadowed},
+          {"recall", c.recall()},
+          {"precision", c.precision()},
+          {"iou", c.iou()}};
+}
+
 int run_accuracy(const AccuracyCommandOptions& opt) {
+  if (!opt.diff_png.empty() && opt.subsystem != "shadows") {
+    throw std::invalid_argument("--diff-png is for --subsystem shadows, not " + opt.subsystem);
+  }
+  if (!opt.diff_png.empty() && std::filesystem::exists(opt.diff_png) &&
+      !std::filesystem::is_directory(opt.diff_png)) {
+    throw std::invalid_argument("--diff-png " + opt.diff_png + ": exists and is not a folder");
+  }
   // Physics and particles are measured by their own half (cli/accuracy_sim.h).
   if (opt.subsystem == "physics" || opt.subsystem == "particles") {
     return run_sim_accuracy(opt.subsystem, opt.json);
@@ -139,23 +165,48 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
   options.frame = opt.frame;
   options.timed_frames = opt.frames;
   options.check_errors = false;
+  options.keep_images = !opt.diff_png.empty();
   std::vector<render::ShadowAccuracy> results;
   for (const std::string& v : variants)
     results.push_back(render::measure_shadow_accuracy(spec, v, options));
+  // Written once every algorithm is measured: a failed measurement leaves no images.
+  std::vector<std::string> written;
+  if (options.keep_images) {
+    std::error_code ec;
+    std::filesystem::create_directories(opt.diff_png, ec);
+    if (ec) {
+      throw std::runtime_error("--diff-png " + opt.diff_png + ": cannot make the folder (" +
+                               ec.message() + ")");
+    }
+  }
+  for (render::ShadowAccuracy& a : results) {
+    if (!options.keep_images) break;
+    for (std::size_t l = 0; l < a.lights.size(); ++l) {
+      const std::string path = (std::filesystem::path(opt.diff_png) /
+                                (a.variant + "_light" + std::to_string(l) + ".png"))
+                                   .string();
+      render::write_png(render::shadow_diff_image(a, l), path);
+      written.push_back(path);
+    }
+  }
 
   if (opt.json) {
     nlohmann::json rows = nlohmann::json::array();
     for (const render::ShadowAccuracy& a : results) {
       nlohmann::json lights = nlohmann::json::array();
       for (const render::LightAccuracy& l : a.lights) {
-        lights.push_back({{"pixels", l.pixels},
-                          {"mismatched", l.mismatched},
-                          {"false_lit", l.false_lit},
-                          {"false_shadowed", l.false_shadowed},
-                          {"reference_shadowed", l.reference_shadowed},
-                          {"mismatch_share", l.mismatch_share()}});
+        lights.push_back({{"shadow", confusion_json(l.shadow)},
+                          {"image", {{"pixels", l.pixels},
+                                     {"mismatched", l.mismatched},
+                                     {"false_lit", l.false_lit},
+                                     {"false_shadowed", l.false_shadowed},
+                                     {"reference_shadowed", l.reference_shadowed},
+                                     {"mismatch_share", l.mismatch_share()}}}});
       }
       rows.push_back({{"variant", "shadows." + a.variant},
+                      {"shadow", confusion_json(a.shadow)},
+                      {"min_light_iou", a.min_light_iou()},
+                      {"min_light_recall", a.min_light_recall()},
                       {"mismatch_share", a.mismatch_share},
                       {"max_light_share", a.max_light_share},
                       {"frame_ms", a.frame_ms},
@@ -169,21 +220,29 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
         {"resolution", {spec.width, spec.height}},
         {"frame", opt.frame},
         {"timed_frames", opt.frames},
-        {"reference", "CPU ray cast (BVH over the casters) from the depth buffer's positions"},
+        {"reference", "CPU ray cast (BVH over the casters) from each pixel's interpolated position"},
+        {"counted", "pixels facing the light whose unshadowed contribution reaches half an "
+                    "8-bit step"},
+        {"diff_png", written},
         {"algorithms", rows}};
     std::cout << out.dump(2) << "\n";
     return kExitOk;
   }
   std::cout << opt.scene << ": " << spec.width << "x" << spec.height << ", " << spec.lights()
             << " light(s), frame " << opt.frame << ", " << opt.platform
-            << "; mismatches against the CPU ray-cast reference\n";
-  std::cout << "  variant        mismatched   worst light   frame ms      FPS\n";
+            << "; each light's shadow against the CPU ray-cast reference\n"
+            << "  (recall: share of the true shadow found; precision: share of the drawn shadow "
+               "that is real;\n   IoU of the two, all lights pooled and the worst light; "
+               "image: share of all pixels misclassified)\n";
+  std::cout << "  variant        recall  precision     IoU  worst IoU     image   frame ms      FPS\n";
   for (const render::ShadowAccuracy& a : results) {
-    char line[160];
-    std::snprintf(line, sizeof line, "  %-13s %9.4f%%  %10.4f%%  %9.3f  %7.1f\n", a.variant.c_str(),
-                  100.0 * a.mismatch_share, 100.0 * a.max_light_share, a.frame_ms, a.fps);
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-13s %7.4f  %9.4f  %6.4f  %9.4f  %7.3f%%  %9.3f  %7.1f\n",
+                  a.variant.c_str(), a.shadow.recall(), a.shadow.precision(), a.shadow.iou(),
+                  a.min_light_iou(), 100.0 * a.mismatch_share, a.frame_ms, a.fps);
     std::cout << line;
   }
+  for (const std::string& path : written) std::cout << "wrote " << path << "\n";
   return kExitOk;
 }
 
@@ -193,8 +252,9 @@ void add_accuracy_command(CLI::App& app, Action& action) {
   auto opt = std::make_shared<AccuracyCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "accuracy",
-      "Measure each shadow algorithm against a CPU ray-cast reference (share of pixels "
-      "misclassified, lit vs shadowed), each quality grouping against its subsystem's highest "
+      "Measure each shadow algorithm's shadow against a CPU ray-cast reference (recall, "
+      "precision and IoU per light, the image-wide share misclassified beside them), each "
+      "quality grouping against its subsystem's highest "
       "(PSNR, SSIM), or the physics and particle levels, beside the frame time");
   cmd->add_option("--scene", opt->scene,
                   "Scene spec JSON file (shadows; physics and particles use their reference "
@@ -214,6 +274,10 @@ void add_accuracy_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(0, 100000));
   cmd->add_option("--platform", opt->platform, "GL platform: osmesa (default) or egl")
       ->check(CLI::IsMember({"osmesa", "egl"}));
+  cmd->add_option("--diff-png", opt->diff_png,
+                  "Shadows: write DIR/<variant>_light<N>.png per algorithm and light, the frame "
+                  "dimmed with false-lit pixels red and false-shadowed cyan (uncounted pixels "
+                  "darker still)");
   cmd->add_flag("--json", opt->json, "Print one JSON document on stdout");
   cmd->callback([opt, &action] { action = [opt] { return run_accuracy(*opt); }; });
 }

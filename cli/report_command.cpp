@@ -46,16 +46,14 @@ std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind p
   options.platform = platform;
   options.check_errors = false;
   options.timed_frames = 10;
-  validate::AccuracySubsystem shadows{"shadows",
-                                      "share of pixels misclassified (lit vs shadowed) against "
-                                      "the ray cast",
+  validate::AccuracySubsystem shadows{"shadows", validate::kShadowErrorMeasure,
                                       "frame time (ms)",
                                       "measured in this run (reference_room.json, 160x90, 2 "
                                       "dynamic lights)",
                                       {}};
   for (std::string_view v : render::implemented_shadow_variants()) {
     const render::ShadowAccuracy a = render::measure_shadow_accuracy(spec, v, options);
-    shadows.points.push_back({"shadows." + a.variant, a.mismatch_share, a.frame_ms});
+    shadows.points.push_back({"shadows." + a.variant, 1.0 - a.shadow.iou(), a.frame_ms});
   }
   out.push_back(shadows);
   for (const std::string subsystem : {"physics", "particles"}) {

@@ -507,6 +507,48 @@ TEST(AccuracyCli, ShadowsAgainstTheRayCastReference) {
   }
 }
 
+// The shadow itself, per light: recall, precision and IoU over the counted pixels, with
+// the image-wide share kept beside them; --diff-png writes one image per algorithm and light.
+TEST(AccuracyCli, ShadowRecallPrecisionIouAndDiffImages) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("frameplan_cli_diff_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const Result r = run("accuracy --json --frames 0 --scene " + kData +
+                       "/scenes/reference_room.json --resolution 160x90 --variants "
+                       "depth_fail,mccool --diff-png " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["algorithms"].size(), 2u) << r.out;
+  const int lights = doc["algorithms"][0]["lights"].size();
+  ASSERT_GE(lights, 1);
+  for (const auto& v : doc["algorithms"]) {
+    const auto& s = v["shadow"];
+    for (const char* key : {"recall", "precision", "iou"}) {
+      EXPECT_GE(s[key].get<double>(), 0.0) << v.dump();
+      EXPECT_LE(s[key].get<double>(), 1.0) << v.dump();
+    }
+    // The confusion adds up, and the IoU is what its counts give.
+    const double tp = s["true_shadowed"], fl = s["false_lit"], fs = s["false_shadowed"];
+    EXPECT_EQ(s["reference_shadowed"].get<double>(), tp + fl) << v.dump();
+    if (tp + fl + fs > 0) EXPECT_NEAR(s["iou"].get<double>(), tp / (tp + fl + fs), 1e-12);
+    EXPECT_TRUE(v["lights"][0].contains("image")) << v.dump();
+  }
+  // depth_fail is exact to within its shadow's edge pixels (render tests pin it).
+  EXPECT_GT(doc["algorithms"][0]["shadow"]["iou"].get<double>(), 0.9) << r.out;
+  ASSERT_EQ(doc["diff_png"].size(), 2u * lights) << r.out;
+  for (const auto& path : doc["diff_png"]) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(path.get<std::string>())) << path;
+  }
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "mccool_light0.png"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(AccuracyCli, DiffPngOnlyForShadows) {
+  const Result r = run("accuracy --subsystem physics --diff-png /tmp/x");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--diff-png is for --subsystem shadows"), std::string::npos) << r.err;
+}
+
 TEST(AccuracyCli, PhysicsLevelsTradeErrorForTime) {
   const Result r = run("accuracy --json --subsystem physics");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -126,11 +126,11 @@ TEST_F(FiguresTest, GnuplotFailureIsReported) {
 TEST(AccuracyJson, ReadsShadowAndSimulationDocuments) {
   const AccuracySubsystem s = parse_accuracy_json(
       R"({"subsystem":"shadows","algorithms":[{"variant":"shadows.mccool","mismatch_share":0.01,
-          "frame_ms":4.5,"lights":[],"extra":1}]})",
+          "shadow":{"iou":0.75,"recall":0.8},"frame_ms":4.5,"lights":[],"extra":1}]})",
       "shadows.json");
   ASSERT_EQ(s.points.size(), 1u);
   EXPECT_EQ(s.points[0].variant, "shadows.mccool");
-  EXPECT_DOUBLE_EQ(s.points[0].error, 0.01);
+  EXPECT_DOUBLE_EQ(s.points[0].error, 0.25);  // 1 - IoU, not the image-wide share
   EXPECT_DOUBLE_EQ(s.points[0].cost_ms, 4.5);
   const AccuracySubsystem p = parse_accuracy_json(
       R"json({"subsystem":"physics","levels":[{"variant":"physics.cpu.low","error":0.2,
@@ -154,7 +154,9 @@ TEST(AccuracyJson, BadDocumentsNameFileAndPath) {
   };
   EXPECT_EQ(message("[1]"), "acc.json: expected the JSON object `frameplan accuracy --json` prints");
   EXPECT_EQ(message(R"({"subsystem":"shadows","algorithms":[{"variant":"x","frame_ms":1}]})"),
-            "acc.json: $.algorithms[0].mismatch_share: expected a number");
+            "acc.json: $.algorithms[0].shadow: expected an object with the shadow's iou");
+  EXPECT_EQ(message(R"({"subsystem":"shadows","algorithms":[{"variant":"x","shadow":{},"frame_ms":1}]})"),
+            "acc.json: $.algorithms[0].shadow.iou: expected a number");
   EXPECT_EQ(message(R"({"subsystem":"sound"})"),
             "acc.json: $.subsystem: expected shadows, physics or particles, got \"sound\"");
 }

@@ -38,7 +38,7 @@ AccuracySubsystem parse_accuracy_json(const std::string& text, const std::string
   out.source = source;
   out.subsystem = string_at(doc, "subsystem", source + ": $");
   if (out.subsystem == "shadows") {
-    out.error_measure = "share of pixels misclassified (lit vs shadowed) against the ray cast";
+    out.error_measure = kShadowErrorMeasure;
     out.cost_measure = "frame time (ms)";
     const auto rows = doc.find("algorithms");
     if (rows == doc.end() || !rows->is_array()) {
@@ -47,7 +47,12 @@ AccuracySubsystem parse_accuracy_json(const std::string& text, const std::string
     for (std::size_t i = 0; i < rows->size(); ++i) {
       const std::string where = source + ": $.algorithms[" + std::to_string(i) + "]";
       const Json& r = (*rows)[i];
-      out.points.push_back({string_at(r, "variant", where), number_at(r, "mismatch_share", where),
+      const auto shadow = r.find("shadow");
+      if (shadow == r.end() || !shadow->is_object()) {
+        throw std::invalid_argument(where + ".shadow: expected an object with the shadow's iou");
+      }
+      out.points.push_back({string_at(r, "variant", where),
+                            1.0 - number_at(*shadow, "iou", where + ".shadow"),
                             number_at(r, "frame_ms", where)});
     }
   } else if (out.subsystem == "physics" || out.subsystem == "particles") {

@@ -40,12 +40,35 @@ void main() {
 }
 )glsl";
 
+// Each pixel's world position and shading normal as the lit pass interpolates them (the
+// normal turned to the viewer on back faces, as the lit pass turns it); alpha 1 where
+// something is drawn.
+constexpr const char* kSurfaceFragment = R"glsl(
+#version 450 core
+in vec3 v_world;
+in vec3 v_normal;
+flat in vec3 v_albedo;
+layout(location = 0) out vec4 o_world;
+layout(location = 1) out vec4 o_normal;
+void main() {
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  o_world = vec4(v_world, 1.0);
+  o_normal = vec4(n, 1.0);
+}
+)glsl";
+
 // Wraps the technique under test and reads back, per light, which pixels it shadows.
 class Probe final : public ShadowTechnique {
  public:
   explicit Probe(ShadowTechnique* inner) : inner_(inner) {}
   ~Probe() override {
-    if (gl_ != nullptr && cube_test_ != 0) gl_->DeleteProgram(cube_test_);
+    if (gl_ == nullptr) return;
+    if (cube_test_ != 0) gl_->DeleteProgram(cube_test_);
+    if (surface_program_ != 0) gl_->DeleteProgram(surface_program_);
+    if (surface_fbo_ != 0) gl_->DeleteFramebuffers(1, &surface_fbo_);
+    if (surface_depth_ != 0) gl_->DeleteRenderbuffers(1, &surface_depth_);
+    if (surface_textures_[0] != 0) gl_->DeleteTextures(2, surface_textures_);
   }
   std::string_view variant_id() const override {
     return inner_ != nullptr ? inner_->variant_id() : "none";
@@ -53,26 +76,46 @@ class Probe final : public ShadowTechnique {
   void setup(const ShadowSetup& setup) override {
     setup_ = setup;
     gl_ = setup.gl;
+    const gl::Functions& gl = *gl_;
     const std::size_t pixels = static_cast<std::size_t>(setup.width) * setup.height;
-    depth_.assign(pixels, 1.0f);
+    world_.assign(pixels * 4, 0.0f);
+    normal_.assign(pixels * 4, 0.0f);
     shadowed_.assign(static_cast<std::size_t>(setup.light_count), std::vector<std::uint8_t>(pixels, 0));
-    cube_test_ = shadows::build_program(*gl_, shaders::kSceneVertex, kCubeTestFragment, "cube test");
-    u_light_ = gl_->GetUniformLocation(cube_test_, "u_light_position");
-    u_bias_ = gl_->GetUniformLocation(cube_test_, "u_shadow_bias");
+    cube_test_ = shadows::build_program(gl, shaders::kSceneVertex, kCubeTestFragment, "cube test");
+    u_light_ = gl.GetUniformLocation(cube_test_, "u_light_position");
+    u_bias_ = gl.GetUniformLocation(cube_test_, "u_shadow_bias");
+    surface_program_ =
+        shadows::build_program(gl, shaders::kSceneVertex, kSurfaceFragment, "accuracy surfaces");
+    gl.GenTextures(2, surface_textures_);
+    for (GLuint t : surface_textures_) {
+      gl.BindTexture(GL_TEXTURE_2D, t);
+      gl.TexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, setup.width, setup.height);
+    }
+    gl.BindTexture(GL_TEXTURE_2D, 0);
+    gl.GenRenderbuffers(1, &surface_depth_);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, surface_depth_);
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, setup.width, setup.height);
+    gl.GenFramebuffers(1, &surface_fbo_);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, surface_fbo_);
+    gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, surface_textures_[0], 0);
+    gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, surface_textures_[1], 0);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, surface_depth_);
+    const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    gl.DrawBuffers(2, buffers);
+    const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, setup.target_framebuffer);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("accuracy: the surface framebuffer is incomplete");
+    }
     if (inner_ != nullptr) inner_->setup(setup);
   }
   void prepare_frame(const ShadowFrame& frame) override {
-    depth_read_ = false;
+    capture_surfaces();
     if (inner_ != nullptr) inner_->prepare_frame(frame);
   }
   ShadowMark mark_shadow(int light_index, const ShadowFrame& frame) override {
     const gl::Functions& gl = *gl_;
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    if (!depth_read_) {
-      gl.ReadPixels(0, 0, setup_.width, setup_.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth_.data());
-      depth_read_ = true;
-      camera_ = *frame.camera;
-    }
     ShadowMark mark;
     if (inner_ != nullptr) mark = inner_->mark_shadow(light_index, frame);
     std::vector<std::uint8_t>& out = shadowed_[static_cast<std::size_t>(light_index)];
@@ -111,25 +154,120 @@ class Probe final : public ShadowTechnique {
     return inner_ != nullptr ? inner_->counters() : ShadowCounters{};
   }
 
-  const std::vector<float>& depth() const { return depth_; }
+  // RGBA per pixel, bottom row first; alpha 1 where something is drawn.
+  const std::vector<float>& world() const { return world_; }
+  const std::vector<float>& normal() const { return normal_; }
   const std::vector<std::uint8_t>& shadowed(int light) const {
     return shadowed_[static_cast<std::size_t>(light)];
   }
-  const CameraState& camera() const { return camera_; }
 
  private:
+  // The scene drawn again, as the renderer's passes draw it, into the float targets; then
+  // the state the renderer left restored (its FBO, viewport, no depth writes).
+  void capture_surfaces() {
+    const gl::Functions& gl = *gl_;
+    gl.BindFramebuffer(GL_FRAMEBUFFER, surface_fbo_);
+    gl.Viewport(0, 0, setup_.width, setup_.height);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.DepthMask(GL_TRUE);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LESS);
+    gl.Disable(GL_BLEND);
+    gl.Disable(GL_STENCIL_TEST);
+    gl.CullFace(GL_BACK);
+    const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    gl.ClearBufferfv(GL_COLOR, 0, zero);
+    gl.ClearBufferfv(GL_COLOR, 1, zero);
+    gl.Clear(GL_DEPTH_BUFFER_BIT);
+    gl.UseProgram(surface_program_);
+    shadows::draw_scene(gl, setup_.geometry);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.ReadPixels(0, 0, setup_.width, setup_.height, GL_RGBA, GL_FLOAT, world_.data());
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
+    gl.ReadPixels(0, 0, setup_.width, setup_.height, GL_RGBA, GL_FLOAT, normal_.data());
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.DepthMask(GL_FALSE);
+    gl.Enable(GL_CULL_FACE);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, setup_.target_framebuffer);
+    gl.Viewport(0, 0, setup_.width, setup_.height);
+  }
+
   ShadowTechnique* inner_;
   const gl::Functions* gl_ = nullptr;
   ShadowSetup setup_;
   GLuint cube_test_ = 0;
   GLint u_light_ = -1, u_bias_ = -1;
-  bool depth_read_ = false;
-  CameraState camera_;
-  std::vector<float> depth_;
+  GLuint surface_program_ = 0, surface_fbo_ = 0, surface_depth_ = 0;
+  GLuint surface_textures_[2] = {0, 0};
+  std::vector<float> world_, normal_;
   std::vector<std::vector<std::uint8_t>> shadowed_;
 };
 
 }  // namespace
+
+namespace {
+double share_or_one(std::int64_t part, std::int64_t whole) {
+  return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : 1.0;
+}
+}  // namespace
+
+double ShadowConfusion::recall() const { return share_or_one(true_shadowed, reference_shadowed()); }
+double ShadowConfusion::precision() const { return share_or_one(true_shadowed, drawn_shadowed()); }
+double ShadowConfusion::iou() const {
+  return share_or_one(true_shadowed, true_shadowed + false_shadowed + false_lit);
+}
+ShadowConfusion& ShadowConfusion::operator+=(const ShadowConfusion& o) {
+  true_shadowed += o.true_shadowed;
+  false_shadowed += o.false_shadowed;
+  false_lit += o.false_lit;
+  true_lit += o.true_lit;
+  return *this;
+}
+
+double ShadowAccuracy::min_light_iou(std::int64_t min_shadow_pixels) const {
+  double worst = 1.0;
+  for (const LightAccuracy& l : lights) {
+    if (l.shadow.reference_shadowed() >= min_shadow_pixels) worst = std::min(worst, l.shadow.iou());
+  }
+  return worst;
+}
+
+double ShadowAccuracy::min_light_recall(std::int64_t min_shadow_pixels) const {
+  double worst = 1.0;
+  for (const LightAccuracy& l : lights) {
+    if (l.shadow.reference_shadowed() >= min_shadow_pixels) {
+      worst = std::min(worst, l.shadow.recall());
+    }
+  }
+  return worst;
+}
+
+Image shadow_diff_image(const ShadowAccuracy& accuracy, std::size_t light) {
+  if (light >= accuracy.lights.size()) {
+    throw std::invalid_argument("shadow_diff_image: light " + std::to_string(light) + " of " +
+                                std::to_string(accuracy.lights.size()));
+  }
+  const std::vector<PixelClass>& classes = accuracy.lights[light].classes;
+  const Image& frame = accuracy.frame;
+  if (classes.empty() || classes.size() * 4 != frame.rgba.size()) {
+    throw std::invalid_argument("shadow_diff_image: measured without keep_images");
+  }
+  Image out = frame;
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    std::uint8_t* px = &out.rgba[i * 4];
+    if (classes[i] == PixelClass::kFalseLit) {
+      px[0] = 255, px[1] = 40, px[2] = 40;
+    } else if (classes[i] == PixelClass::kFalseShadowed) {
+      px[0] = 0, px[1] = 230, px[2] = 255;
+    } else {
+      const int divisor = classes[i] == PixelClass::kNotCounted ? 6 : 3;
+      for (int c = 0; c < 3; ++c) px[c] = static_cast<std::uint8_t>(px[c] / divisor);
+    }
+    px[3] = 255;
+  }
+  return out;
+}
 
 std::string AccuracyOptions::validate() const {
   if (frame < 0) return "frame must be 0 or more";
@@ -162,45 +300,43 @@ ShadowAccuracy measure_shadow_accuracy(const scene::SceneSpec& spec, std::string
     // leaving them out keeps a wall pixel's reconstruction error (a point a hair behind
     // the wall) from shadowing it at grazing light.
     const ReferenceRaycaster reference(renderer.mesh(), renderer.script().objects());
-    const CameraState& camera = probe.camera();
-    const glm::dmat4 inverse =
-        glm::inverse(glm::dmat4(camera.projection) * glm::dmat4(camera.view));
     const int w = renderer.width(), h = renderer.height();
-    std::vector<glm::vec3> world(static_cast<std::size_t>(w) * h);
-    std::vector<std::uint8_t> valid(world.size(), 0);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * w + x;
-        const double z = probe.depth()[i];
-        if (z >= 1.0) continue;  // nothing drawn
-        const glm::dvec4 ndc((x + 0.5) / w * 2.0 - 1.0, (y + 0.5) / h * 2.0 - 1.0, z * 2.0 - 1.0,
-                             1.0);
-        const glm::dvec4 p = inverse * ndc;
-        world[i] = glm::vec3(p / p.w);
-        valid[i] = 1;
-      }
-    }
+    const std::size_t pixel_count = static_cast<std::size_t>(w) * h;
+    const std::vector<float>& world = probe.world();
+    const std::vector<float>& normal = probe.normal();
     std::int64_t all_pixels = 0, all_mismatched = 0;
     for (std::size_t l = 0; l < lights.size(); ++l) {
       LightAccuracy a;
+      const PointLight& light = lights[l];
       const std::vector<std::uint8_t>& marked = probe.shadowed(static_cast<int>(l));
-      if (options.keep_images) {
-        a.classes.width = w;
-        a.classes.height = h;
-        a.classes.rgba.assign(world.size() * 4, 255);
-      }
-      for (std::size_t i = 0; i < world.size(); ++i) {
-        if (!valid[i]) continue;
+      if (options.keep_images) a.classes.assign(pixel_count, PixelClass::kNotDrawn);
+      for (std::size_t i = 0; i < pixel_count; ++i) {
+        if (world[i * 4 + 3] < 0.5f) continue;  // nothing drawn
         ++a.pixels;
-        const bool truth = reference.occluded(world[i], lights[l].position, options.ray_offset);
+        const glm::vec3 p(world[i * 4], world[i * 4 + 1], world[i * 4 + 2]);
+        const glm::vec3 n(normal[i * 4], normal[i * 4 + 1], normal[i * 4 + 2]);
+        const glm::vec3 to_light = light.position - p;
+        const float d = glm::length(to_light);
+        const double ndl = d > 0.0f ? glm::dot(n, to_light) / d : 0.0;
+        const double q = d / light.range;
+        const bool counted = ndl > 0.0 && ndl / (1.0 + q * q) >= kVisibleContribution;
+        const bool truth = reference.occluded(p, light.position, options.ray_offset);
         const bool got = marked[i] != 0;
         if (truth) ++a.reference_shadowed;
+        if (counted) {
+          if (truth) {
+            ++(got ? a.shadow.true_shadowed : a.shadow.false_lit);
+          } else {
+            ++(got ? a.shadow.false_shadowed : a.shadow.true_lit);
+          }
+        }
         if (options.keep_images) {
           const std::size_t x = i % static_cast<std::size_t>(w), y = i / static_cast<std::size_t>(w);
-          std::uint8_t* px = &a.classes.rgba[((static_cast<std::size_t>(h) - 1 - y) * w + x) * 4];
-          const std::uint8_t rgb[4][3] = {{170, 170, 170}, {40, 40, 40}, {230, 30, 30}, {30, 60, 230}};
-          const int k = truth == got ? (truth ? 1 : 0) : (got ? 3 : 2);
-          for (int c = 0; c < 3; ++c) px[c] = rgb[k][c];
+          a.classes[(static_cast<std::size_t>(h) - 1 - y) * w + x] =
+              !counted        ? PixelClass::kNotCounted
+              : truth == got  ? (truth ? PixelClass::kBothShadowed : PixelClass::kBothLit)
+              : got           ? PixelClass::kFalseShadowed
+                              : PixelClass::kFalseLit;
         }
         if (truth != got) {
           ++a.mismatched;
@@ -214,8 +350,10 @@ ShadowAccuracy measure_shadow_accuracy(const scene::SceneSpec& spec, std::string
       all_pixels += a.pixels;
       all_mismatched += a.mismatched;
       result.max_light_share = std::max(result.max_light_share, a.mismatch_share());
+      result.shadow += a.shadow;
       result.lights.push_back(a);
     }
+    if (options.keep_images) result.frame = renderer.read_image();
     result.mismatch_share =
         all_pixels > 0 ? static_cast<double>(all_mismatched) / static_cast<double>(all_pixels) : 0.0;
     platform->make_current();

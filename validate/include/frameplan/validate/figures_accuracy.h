@@ -9,8 +9,9 @@
 // accuracy --json` prints instead (cached, or measured at another resolution), and
 // `--no-accuracy` leaves the section out (the tests do, to stay off the GL path).
 //
-// Shadows: error = share of pixels misclassified against the ray-cast reference, cost =
-// frame time (ms). Physics: error = RMS position error (m), cost = time per step (ms).
+// Shadows: error = 1 - IoU of the drawn shadow against the ray-cast shadow, every light's
+// counted pixels pooled (render/shadows/accuracy.h; a lost shadow cannot hide in it the
+// way it hides in the share of all pixels), cost = frame time (ms). Physics: error = RMS position error (m), cost = time per step (ms).
 // Particles: error = coverage error (L1 share), cost = time per step (ms).
 #pragma once
 
@@ -35,8 +36,11 @@ struct AccuracySubsystem {
   std::vector<AccuracyPoint> points;
 };
 
-// Parses one `frameplan accuracy --json` document (shadows: "algorithms" with
-// mismatch_share and frame_ms; physics and particles: "levels" with error and
+inline constexpr const char* kShadowErrorMeasure =
+    "1 - IoU of the drawn shadow against the ray-cast shadow, lights pooled";
+
+// Parses one `frameplan accuracy --json` document (shadows: "algorithms" with shadow.iou
+// and frame_ms; physics and particles: "levels" with error and
 // time_per_step_ms). Unknown keys are ignored. Throws std::invalid_argument naming the
 // file and the JSON path of what is missing or mistyped.
 AccuracySubsystem read_accuracy_json(const std::string& path);
