@@ -24,7 +24,7 @@ add_library(frameplan_render
   src/shadows/accuracy.cpp
   src/shadows/angular_table.cpp
   src/shadows/chan_durand.cpp
-  src/shadows/cube_map.cpp
+  src/shadows/distance_map.cpp
   src/shadows/depth_fail.cpp
   src/shadows/factory.cpp
   src/shadows/gl_util.cpp

@@ -8,6 +8,10 @@
 //   shadow_frame/<variant>/lights:L/mesh:M/res:R/dynamic:D   (variants: factory.h)
 //   silhouette/{scalar,sse2}/mesh:M, octree/{build,query}/mesh:M, mccool/edges/size:S,
 //   thakur/table/mesh:M/size:S (one light, one caster: clear + ridge edges + spans)
+//   shadow_fit/<variant>/fit:F/scene:S   the map-based algorithms with their maps fitted
+//     to the casters (F 1) or the whole cube (F 0), in one run so the ratio holds:
+//     S 0 the scripted reference layout (1 car, 4 dynamic lights, 640x360),
+//     S 1 125 cars around 8 lights (the casters fill every cube face: fitting can only cost)
 //     M: 0 tiger (599, open), 1 car (1628), 2 shapes (4136), 3 battleship (9664)
 //     R: 0 320x180, 1 640x360;  D: 0 all lights static, 1 all dynamic
 // The full product is long; e.g. the C1 comparison at 320x180:
@@ -82,6 +86,37 @@ void shadow_frame(benchmark::State& state, std::string variant) {
     platform->make_current();
   }
   state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+}
+
+// The map fitting's cost: the same frames with ShadowSettings::fit_maps on and off.
+void shadow_fit(benchmark::State& state, std::string variant) {
+  scene::SceneSpec spec = frame_spec(4, 1, 1, true);
+  if (state.range(1) == 1) {
+    spec.objects = 125;
+    spec.static_lights = 8;
+    spec.dynamic_lights = 0;
+    spec.caster_distance = 45;
+  }
+  ShadowSettings settings;
+  settings.fit_maps = state.range(0) != 0;
+  const Mesh mesh = load_mesh(spec.mesh);
+  std::unique_ptr<Platform> platform = create_platform(PlatformKind::kOsmesa);
+  FrameStats stats;
+  {
+    std::unique_ptr<ShadowTechnique> technique = make_shadow_technique(variant, settings);
+    RendererOptions options;
+    options.time_passes = false;
+    Renderer renderer(*platform, spec, mesh, options);
+    renderer.set_shadow_technique(technique.get());
+    std::int64_t frame = 0;
+    renderer.render_frame(frame++, stats);
+    for (auto _ : state) {
+      renderer.render_frame(frame++, stats);
+      state.SetIterationTime(stats.frame_ms / 1000.0);
+    }
+    state.counters["shadow_draw_calls"] = static_cast<double>(stats.counters.shadow_draw_calls);
+    platform->make_current();
+  }
 }
 
 struct KernelInput {
@@ -221,6 +256,14 @@ int main(int argc, char** argv) {
         ->ArgNames({"lights", "mesh", "res", "dynamic"})
         ->UseManualTime()
         ->MinTime(0.2)
+        ->Unit(benchmark::kMillisecond);
+  }
+  for (const char* v : {"shadow_map", "chan_durand", "mccool", "thakur"}) {
+    benchmark::RegisterBenchmark(("shadow_fit/" + std::string(v)).c_str(), shadow_fit, std::string(v))
+        ->ArgsProduct({{0, 1}, {0, 1}})
+        ->ArgNames({"fit", "scene"})
+        ->UseManualTime()
+        ->MinTime(0.5)
         ->Unit(benchmark::kMillisecond);
   }
   benchmark::RegisterBenchmark("silhouette/scalar", silhouette, SilhouetteKernel::kScalar)

@@ -86,6 +86,7 @@ namespace frameplan::render::gl {
   X(PFNGLGETUNIFORMBLOCKINDEXPROC, GetUniformBlockIndex)                   \
   X(PFNGLUNIFORMBLOCKBINDINGPROC, UniformBlockBinding)                     \
   X(PFNGLUNIFORM1IPROC, Uniform1i)                                         \
+  X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                       \
   X(PFNGLUNIFORM1FPROC, Uniform1f)                                         \
   X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                       \
   X(PFNGLUNIFORM4FVPROC, Uniform4fv)                                       \
@@ -105,6 +106,9 @@ namespace frameplan::render::gl {
   X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                 \
   X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                       \
   X(PFNGLTEXSTORAGE2DPROC, TexStorage2D)                                   \
+  X(PFNGLTEXSTORAGE3DPROC, TexStorage3D)                                   \
+  X(PFNGLTEXSUBIMAGE3DPROC, TexSubImage3D)                                 \
+  X(PFNGLFRAMEBUFFERTEXTURELAYERPROC, FramebufferTextureLayer)             \
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                                 \
   X(PFNGLGETTEXIMAGEPROC, GetTexImage)                                     \
   X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                       \

@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "frameplan/render/edge_adjacency.h"
+#include "distance_lookup.h"
 #include "gl_functions.h"
 #include "gl_program.h"
 #include "post/post_chain.h"
@@ -130,9 +131,10 @@ struct Renderer::Impl {
     GLuint program = 0;
     GLint light_position = -1, light_color = -1, light_range = -1, shadow_bias = -1;
     GLint light_baked = -1;  // groupings with a light map
+    DistanceLookupUniforms distance;  // lit_distance only
   };
   GLuint ambient_program = 0;
-  LitProgram lit_plain, lit_cube;
+  LitProgram lit_plain, lit_distance;
   const LitProgram* lit = &lit_plain;  // the one the current light pass uses
   GLint u_ambient = -1;
   std::vector<GLuint> queries;  // 0: ambient, 1 + i: light i
@@ -283,11 +285,11 @@ struct Renderer::Impl {
       fragment[0] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kAmbientFragment, "ambient.frag");
       fragment[1] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit.frag",
                             shaders::kLitPlainHeader);
-      fragment[2] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit_cube.frag",
-                            shaders::kLitCubeHeader);
+      fragment[2] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit_distance.frag",
+                            shaders::kLitDistanceHeader);
       ambient_program = link_program(gl, {vs, fragment[0]}, "ambient");
       lit_plain.program = link_program(gl, {vs, fragment[1]}, "lit");
-      lit_cube.program = link_program(gl, {vs, fragment[2]}, "lit_cube");
+      lit_distance.program = link_program(gl, {vs, fragment[2]}, "lit_distance");
     } catch (...) {
       gl.DeleteShader(vs);
       for (GLuint f : fragment) {
@@ -298,11 +300,12 @@ struct Renderer::Impl {
     gl.DeleteShader(vs);
     for (GLuint f : fragment) gl.DeleteShader(f);
     u_ambient = gl.GetUniformLocation(ambient_program, "u_ambient");
-    for (LitProgram* p : {&lit_plain, &lit_cube}) {
+    for (LitProgram* p : {&lit_plain, &lit_distance}) {
       p->light_position = gl.GetUniformLocation(p->program, "u_light_position");
       p->light_color = gl.GetUniformLocation(p->program, "u_light_color");
       p->light_range = gl.GetUniformLocation(p->program, "u_light_range");
       p->shadow_bias = gl.GetUniformLocation(p->program, "u_shadow_bias");
+      p->distance.locate(gl, p->program);
     }
     gl.UseProgram(ambient_program);
     gl.Uniform3fv(u_ambient, 1, glm::value_ptr(glm::vec3(kAmbient)));
@@ -320,11 +323,11 @@ struct Renderer::Impl {
     };
     ambient_program = build(false, false, "grouped base");
     lit_plain.program = build(true, false, "grouped lit");
-    lit_cube.program = build(true, true, "grouped lit_cube");
+    lit_distance.program = build(true, true, "grouped lit_distance");
     resources.programs += 3;
     const float room_half = 0.5f * script.room_size();
     const float intensity = plan.shading >= 0 ? options.shading.light_intensity : 1.0f;
-    for (GLuint program : {ambient_program, lit_plain.program, lit_cube.program}) {
+    for (GLuint program : {ambient_program, lit_plain.program, lit_distance.program}) {
       gl.UseProgram(program);
       gl.Uniform1f(gl.GetUniformLocation(program, "u_room_half"), room_half);
       gl.Uniform1f(gl.GetUniformLocation(program, "u_fog_density"), options.shading.fog_density);
@@ -339,11 +342,12 @@ struct Renderer::Impl {
     gl.Uniform3fv(u_ambient, 1, glm::value_ptr(glm::vec3(kAmbient)));
     gl.Uniform3fv(u_dir_direction, 1, glm::value_ptr(kDirectionalTowards));
     gl.Uniform3fv(u_dir_color, 1, glm::value_ptr(glm::vec3(kDirectionalColor * intensity)));
-    for (LitProgram* p : {&lit_plain, &lit_cube}) {
+    for (LitProgram* p : {&lit_plain, &lit_distance}) {
       p->light_position = gl.GetUniformLocation(p->program, "u_light_position");
       p->light_color = gl.GetUniformLocation(p->program, "u_light_color");
       p->light_range = gl.GetUniformLocation(p->program, "u_light_range");
       p->shadow_bias = gl.GetUniformLocation(p->program, "u_shadow_bias");
+      p->distance.locate(gl, p->program);
       p->light_baked = gl.GetUniformLocation(p->program, "u_light_baked");
     }
     gl.UseProgram(0);
@@ -368,7 +372,7 @@ struct Renderer::Impl {
                     static_cast<GLsizeiptr>(std::max(occluder_count, 1) * sizeof(glm::vec4)),
                     occluders.empty() ? nullptr : occluders.data(), GL_STATIC_DRAW);
       gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
-      for (GLuint program : {lit_plain.program, lit_cube.program}) {
+      for (GLuint program : {lit_plain.program, lit_distance.program}) {
         gl.UseProgram(program);
         gl.Uniform1i(gl.GetUniformLocation(program, "u_occluder_count"), occluder_count);
       }
@@ -560,12 +564,12 @@ struct Renderer::Impl {
     if (room_vao) gl.DeleteVertexArrays(1, &room_vao);
     if (ambient_program) gl.DeleteProgram(ambient_program);
     if (lit_plain.program) gl.DeleteProgram(lit_plain.program);
-    if (lit_cube.program) gl.DeleteProgram(lit_cube.program);
+    if (lit_distance.program) gl.DeleteProgram(lit_distance.program);
     if (fbo) gl.DeleteFramebuffers(1, &fbo);
     if (color_rb) gl.DeleteRenderbuffers(1, &color_rb);
     if (depth_rb) gl.DeleteRenderbuffers(1, &depth_rb);
     fbo = color_rb = depth_rb = mesh_vao = room_vao = ambient_program = 0;
-    lit_plain.program = lit_cube.program = 0;
+    lit_plain.program = lit_distance.program = 0;
     mesh_vbo = mesh_ibo = mesh_instances = room_vbo = room_ibo = room_instance = frame_ubo = 0;
   }
 
@@ -637,12 +641,10 @@ struct Renderer::Impl {
     } else {
       gl.Disable(GL_STENCIL_TEST);
     }
-    if (mark.kind == ShadowMarkKind::kCubeDistance) {
-      lit = &lit_cube;
+    if (mark.kind == ShadowMarkKind::kDistanceMap) {
+      lit = &lit_distance;
       gl.UseProgram(lit->program);
-      gl.ActiveTexture(GL_TEXTURE0 + kShadowTextureUnit);
-      gl.BindTexture(GL_TEXTURE_CUBE_MAP, mark.texture);
-      gl.ActiveTexture(GL_TEXTURE0);
+      lit->distance.set(gl, *mark.views);
       gl.Uniform1f(lit->shadow_bias, mark.bias);
     } else {
       lit = &lit_plain;

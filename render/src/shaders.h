@@ -41,11 +41,11 @@ void main() {
 
 // One point light, Lambert + Blinn-Phong, attenuation 1 / (1 + (d / range)^2). Compiled
 // twice: after kLitPlainHeader (lit everywhere; a stencil mark is fixed-function) and
-// after kLitCubeHeader (the cube distance map at unit 1, shadow_technique.h
-// kCubeDistance). Two programs rather than a uniform branch, because llvmpipe runs
+// after kLitDistanceHeader (the light's distance map at unit 1, shadow_technique.h
+// kDistanceMap). Two programs rather than a uniform branch, because llvmpipe runs
 // both sides of a branch with a lane mask, texture fetch included.
-inline constexpr const char* kLitPlainHeader = "#version 450 core\n#define SHADOW_CUBE 0\n";
-inline constexpr const char* kLitCubeHeader = "#version 450 core\n#define SHADOW_CUBE 1\n";
+inline constexpr const char* kLitPlainHeader = "#version 450 core\n#define SHADOW_DISTANCE 0\n";
+inline constexpr const char* kLitDistanceHeader = "#version 450 core\n#define SHADOW_DISTANCE 1\n";
 inline constexpr const char* kLitFragmentBody = FRAMEPLAN_GLSL_FRAME_BLOCK R"glsl(
 in vec3 v_world;
 in vec3 v_normal;
@@ -53,22 +53,27 @@ flat in vec3 v_albedo;
 uniform vec3 u_light_position;
 uniform vec3 u_light_color;
 uniform float u_light_range;
-#if SHADOW_CUBE
+#if SHADOW_DISTANCE
 uniform float u_shadow_bias;
-layout(binding = 1) uniform samplerCube u_shadow_cube;
+)glsl" FRAMEPLAN_GLSL_SHADOW_LOOKUP R"glsl(
 #endif
 out vec4 o_color;
 void main() {
+  // The triangle's own normal, turned to the viewer: a triangle facing away from the
+  // light gets none of it, whatever its interpolated normal says (the shadow terminator:
+  // a closed mesh's far side lies in its own shadow, and the shadow algorithms and the
+  // ray-cast reference shadow it).
+  vec3 g = cross(dFdx(v_world), dFdy(v_world));
+  if (dot(g, frame.eye.xyz - v_world) < 0.0) g = -g;
   vec3 to_light = u_light_position - v_world;
   float d = length(to_light);
   vec3 l = to_light / max(d, 1e-4);
-#if SHADOW_CUBE
-  float stored = texture(u_shadow_cube, -l).r;
-  if (d > stored + u_shadow_bias) discard;
+#if SHADOW_DISTANCE
+  if (shadow_map_shadows(u_light_position, v_world, u_shadow_bias)) discard;
 #endif
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
-  float ndl = max(dot(n, l), 0.0);
+  float ndl = dot(g, l) > 0.0 ? max(dot(n, l), 0.0) : 0.0;
   vec3 v = normalize(frame.eye.xyz - v_world);
   vec3 h = normalize(l + v);
   // (n.h)^32 by five squarings: llvmpipe's pow is an exp2/log2 pair per lane.

@@ -14,6 +14,7 @@ add_executable(frameplan_render_tests
   renderer_test.cpp
   run_test.cpp
   shadows_accuracy_test.cpp
+  shadows_family_test.cpp
   shadows_hard_cases_test.cpp
   shadows_kernels_test.cpp
   shadows_render_test.cpp

@@ -9,6 +9,7 @@
 #include "frameplan/render/platform.h"
 #include "frameplan/render/renderer.h"
 #include "gl_functions.h"
+#include "shadows/distance_map.h"
 #include "test_scenes.h"
 
 namespace frameplan::render {
@@ -193,35 +194,41 @@ class LeftHalfStencilShadow final : public ShadowTechnique {
   ShadowCounters counters_;
 };
 
-// A cube distance map holding one distance everywhere.
+// A distance map holding one distance everywhere: the six unfitted cube views, 1x1 each.
 class UniformCubeShadow final : public ShadowTechnique {
  public:
   explicit UniformCubeShadow(float distance) : distance_(distance) {}
   ~UniformCubeShadow() override {
-    if (texture_ != 0) gl_->DeleteTextures(1, &texture_);
+    if (views_.texture != 0) gl_->DeleteTextures(1, &views_.texture);
   }
   std::string_view variant_id() const override { return "test_uniform_cube"; }
   void setup(const ShadowSetup& setup) override {
     gl_ = setup.gl;
-    gl_->GenTextures(1, &texture_);
-    gl_->BindTexture(GL_TEXTURE_CUBE_MAP, texture_);
+    GLuint texture = 0;
+    gl_->GenTextures(1, &texture);
+    gl_->BindTexture(GL_TEXTURE_2D_ARRAY, texture);
+    gl_->TexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R32F, 1, 1, 6);
     for (int face = 0; face < 6; ++face) {
-      gl_->TexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face, 0, GL_R32F, 1, 1, 0, GL_RED, GL_FLOAT,
-                      &distance_);
+      gl_->TexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, face, 1, 1, 1, GL_RED, GL_FLOAT, &distance_);
     }
-    gl_->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl_->TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl_->BindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    gl_->TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl_->TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl_->BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    views_.texture = texture;
   }
   void prepare_frame(const ShadowFrame&) override {}
-  ShadowMark mark_shadow(int, const ShadowFrame&) override {
-    return {ShadowMarkKind::kCubeDistance, texture_, 0.05f};
+  ShadowMark mark_shadow(int light_index, const ShadowFrame& frame) override {
+    const GLuint texture = views_.texture;
+    views_ = shadows::fit_distance_views(frame.lights[static_cast<std::size_t>(light_index)].position,
+                                         {}, 1, false, 0.05f, 400.0f);
+    views_.texture = texture;
+    return {ShadowMarkKind::kDistanceMap, &views_, 0.05f};
   }
   ShadowCounters counters() const override { return {}; }
 
  private:
   const gl::Functions* gl_ = nullptr;
-  GLuint texture_ = 0;
+  DistanceViews views_;
   float distance_;
 };
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "frameplan/render/mesh.h"
@@ -11,6 +12,7 @@
 #include "frameplan/render/scene_script.h"
 #include "frameplan/render/shadows/accuracy.h"
 #include "frameplan/render/shadows/factory.h"
+#include "shadow_family.h"
 #include "shadow_scenes.h"
 
 namespace frameplan::render {
@@ -121,6 +123,54 @@ TEST(ShadowHardCases, GrazingLightAcneWithAndWithoutBias) {
   EXPECT_LT(biased.mismatch_share, 0.005);
   expect_volumes_exact(spec);  // the volumes have no bias to tune
   expect_table_within(spec, 0.005);  // measured 0.35%
+}
+
+// A light grazing the floor (a unit above it, 30 away) beside cars resting on it: much of
+// each car faces away from the light while its interpolated normals, near the terminator,
+// still face it. Those triangles lie in their own mesh's shadow: the ray cast finds it,
+// and the lit pass must not light them (it decides facing by the triangle, not only by
+// the interpolated normal). Without that, the volume algorithms, whose caps are the
+// light-facing triangles, left the terminator lit: IoU 0.93, half their disagreements on
+// triangles facing away.
+TEST(ShadowHardCases, GrazingLightLeavesTheTerminatorUnlit) {
+  scene::SceneSpec spec = shadow_scene("car", 1, 0, 320, 180);
+  spec.mesh_position = scene::Vec3{0, -50 + testing::half_height("car"), 0};
+  spec.light_positions = {{30, -49, 5}};
+  AccuracyOptions options;
+  options.timed_frames = 0;
+  options.keep_images = true;
+  const ShadowAccuracy lit = measure_shadow_accuracy(spec, "none", options);
+  scene::SceneSpec dark = spec;
+  dark.static_lights = 0;
+  dark.light_positions.clear();
+  const ShadowAccuracy ambient = measure_shadow_accuracy(dark, "none", options);
+  ASSERT_EQ(lit.frame.rgba.size(), ambient.frame.rgba.size());
+  const std::vector<PixelClass>& classes = lit.lights[0].classes;
+  std::int64_t facing_away = 0, brightened = 0;
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    if (classes[i] != PixelClass::kFacingAway) continue;
+    ++facing_away;
+    for (int c = 0; c < 3; ++c) {
+      // One 8-bit step of slack: the two frames round alike but not bit for bit.
+      if (std::abs(lit.frame.rgba[i * 4 + c] - ambient.frame.rgba[i * 4 + c]) > 1) {
+        ++brightened;
+        break;
+      }
+    }
+  }
+  std::printf("grazing: %lld pixels face away from the light, %lld of them brightened by it\n",
+              static_cast<long long>(facing_away), static_cast<long long>(brightened));
+  ASSERT_GT(facing_away, 300);  // the case really has a terminator to get right
+  EXPECT_EQ(brightened, 0);
+  for (const char* v : {"depth_fail", "octree_sse", "chan_durand"}) {
+    options.keep_images = false;
+    const ShadowAccuracy a = measure_shadow_accuracy(spec, v, options);
+    const ShadowConfusion& s = a.lights[0].shadow;
+    std::printf("  %s: %lld reference pixels, IoU %.4f, recall %.4f\n", v,
+                static_cast<long long>(s.reference_shadowed()), s.iou(), s.recall());
+    ASSERT_GT(s.reference_shadowed(), 200) << v;
+    EXPECT_GE(s.iou(), 0.95) << v;  // measured 0.96; the rest is the shadow's edge pixels
+  }
 }
 
 // The open 599-face tiger: every boundary edge is a silhouette edge (two-sided volumes).

@@ -33,7 +33,7 @@ GroupingPlan make_grouping_plan(const scene::SceneSpec& spec) {
   return plan;
 }
 
-std::string shading_header(const GroupingPlan& plan, bool lit, bool shadow_cube) {
+std::string shading_header(const GroupingPlan& plan, bool lit, bool shadow_distance) {
   const int s = plan.shading;
   std::string h = "#version 450 core\n";
   h += define("SHADING", s + 1);
@@ -45,7 +45,7 @@ std::string shading_header(const GroupingPlan& plan, bool lit, bool shadow_cube)
   h += define("PARALLAX", s >= 3 ? 1 : 0);
   h += define("HDR", plan.hdr() ? 1 : 0);
   h += define("OCCLUSION", lit && plan.illumination == 1 ? 1 : 0);
-  h += define("SHADOW_CUBE", shadow_cube ? 1 : 0);
+  h += define("SHADOW_DISTANCE", shadow_distance ? 1 : 0);
   return h;
 }
 

@@ -32,7 +32,7 @@ struct GroupingPlan {
 GroupingPlan make_grouping_plan(const scene::SceneSpec& spec);
 
 // "#version 450 core" and the #defines (shading_shaders.h) of the base or a lit program.
-std::string shading_header(const GroupingPlan& plan, bool lit, bool shadow_cube);
+std::string shading_header(const GroupingPlan& plan, bool lit, bool shadow_distance);
 // Of the composite pass (post_shaders.h).
 std::string composite_header(const GroupingPlan& plan, bool motion_blur);
 

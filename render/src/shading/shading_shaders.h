@@ -7,7 +7,7 @@
 //   SPECULAR       Blinn-Phong (medium and up)       FOG         volumetric (medium and up)
 //   DETAILED       per-texel gloss + Schlick (high)  PARALLAX    occlusion mapping (very_high)
 //   HDR            no clamping (very_high)           OCCLUSION   local-light occlusion (LI high)
-//   SHADOW_CUBE    the shadow technique's cube distance map at unit 1
+//   SHADOW_DISTANCE the shadow technique's distance map at unit 1 (kDistanceMap)
 // Texture units: 1 shadow cube, 2 albedo detail, 3 normal (rgb) + height (a), 4 light map.
 // Storage buffer binding 1: the occluder spheres (vec4 centre, radius).
 #pragma once
@@ -188,9 +188,9 @@ uniform float u_light_range;
 #if LIGHT_MAP
 uniform int u_light_baked;  // this light is in the room's light map
 #endif
-#if SHADOW_CUBE
+#if SHADOW_DISTANCE
 uniform float u_shadow_bias;
-layout(binding = 1) uniform samplerCube u_shadow_cube;
+)glsl" FRAMEPLAN_GLSL_SHADOW_LOOKUP R"glsl(
 #endif
 #if OCCLUSION
 struct Occluder { vec4 sphere; };
@@ -210,19 +210,22 @@ float local_visibility(vec3 p, vec3 l, float d) {
 }
 #endif
 void main() {
+  // The triangle's own normal, turned to the viewer: a triangle facing away from the
+  // light gets none of it (the shadow terminator; shaders.h's lit pass does the same).
+  vec3 g = cross(dFdx(v_world), dFdy(v_world));
+  if (dot(g, frame.eye.xyz - v_world) < 0.0) g = -g;
 #if LIGHT_MAP
   if (u_light_baked != 0 && v_is_object < 0.5) discard;
 #endif
   vec3 to_light = u_light_position - v_world;
   float d = length(to_light);
   vec3 l = to_light / max(d, 1e-4);
-#if SHADOW_CUBE
-  float stored = texture(u_shadow_cube, -l).r;
-  if (d > stored + u_shadow_bias) discard;
+#if SHADOW_DISTANCE
+  if (shadow_map_shadows(u_light_position, v_world, u_shadow_bias)) discard;
 #endif
   Surface s = surface();
   float ndl = max(dot(s.n, l), 0.0);
-  if (dot(s.geo_n, l) <= 0.0) ndl = 0.0;
+  if (dot(s.geo_n, l) <= 0.0 || dot(g, l) <= 0.0) ndl = 0.0;
   float q = d / u_light_range;
   float attenuation = 1.0 / (1.0 + q * q);
 #if OCCLUSION

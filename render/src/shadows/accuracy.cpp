@@ -9,6 +9,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "../distance_lookup.h"
 #include "../gl_functions.h"
 #include "../shaders.h"
 #include "frameplan/render/renderer.h"
@@ -20,29 +21,24 @@
 namespace frameplan::render {
 namespace {
 
-// The lit pass's cube test (shaders.h kLitFragmentBody, SHADOW_CUBE): kept where shadowed.
-constexpr const char* kCubeTestFragment = R"glsl(
-#version 450 core
+// The lit pass's distance-map test (shaders.h kLitFragmentBody, SHADOW_DISTANCE): kept
+// where shadowed.
+constexpr const char* kDistanceTestFragment = "#version 450 core\n" FRAMEPLAN_GLSL_SHADOW_LOOKUP R"glsl(
 in vec3 v_world;
 in vec3 v_normal;
 flat in vec3 v_albedo;
 uniform vec3 u_light_position;
 uniform float u_shadow_bias;
-layout(binding = 1) uniform samplerCube u_shadow_cube;
 out vec4 o_color;
 void main() {
-  vec3 to_light = u_light_position - v_world;
-  float d = length(to_light);
-  vec3 l = to_light / max(d, 1e-4);
-  float stored = texture(u_shadow_cube, -l).r;
-  if (!(d > stored + u_shadow_bias)) discard;
+  if (!shadow_map_shadows(u_light_position, v_world, u_shadow_bias)) discard;
   o_color = vec4(1.0);
 }
 )glsl";
 
 // Each pixel's world position and shading normal as the lit pass interpolates them (the
-// normal turned to the viewer on back faces, as the lit pass turns it); alpha 1 where
-// something is drawn.
+// normal turned to the viewer on back faces, as the lit pass turns it), and its
+// triangle's geometric normal turned to the viewer; alpha 1 where something is drawn.
 constexpr const char* kSurfaceFragment = R"glsl(
 #version 450 core
 in vec3 v_world;
@@ -50,11 +46,16 @@ in vec3 v_normal;
 flat in vec3 v_albedo;
 layout(location = 0) out vec4 o_world;
 layout(location = 1) out vec4 o_normal;
+layout(location = 2) out vec4 o_geometric;
+uniform vec3 u_eye;
 void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
+  vec3 g = normalize(cross(dFdx(v_world), dFdy(v_world)));
+  if (dot(g, u_eye - v_world) < 0.0) g = -g;
   o_world = vec4(v_world, 1.0);
   o_normal = vec4(n, 1.0);
+  o_geometric = vec4(g, 1.0);
 }
 )glsl";
 
@@ -64,11 +65,11 @@ class Probe final : public ShadowTechnique {
   explicit Probe(ShadowTechnique* inner) : inner_(inner) {}
   ~Probe() override {
     if (gl_ == nullptr) return;
-    if (cube_test_ != 0) gl_->DeleteProgram(cube_test_);
+    if (distance_test_ != 0) gl_->DeleteProgram(distance_test_);
     if (surface_program_ != 0) gl_->DeleteProgram(surface_program_);
     if (surface_fbo_ != 0) gl_->DeleteFramebuffers(1, &surface_fbo_);
     if (surface_depth_ != 0) gl_->DeleteRenderbuffers(1, &surface_depth_);
-    if (surface_textures_[0] != 0) gl_->DeleteTextures(2, surface_textures_);
+    if (surface_textures_[0] != 0) gl_->DeleteTextures(3, surface_textures_);
   }
   std::string_view variant_id() const override {
     return inner_ != nullptr ? inner_->variant_id() : "none";
@@ -80,13 +81,17 @@ class Probe final : public ShadowTechnique {
     const std::size_t pixels = static_cast<std::size_t>(setup.width) * setup.height;
     world_.assign(pixels * 4, 0.0f);
     normal_.assign(pixels * 4, 0.0f);
+    geometric_.assign(pixels * 4, 0.0f);
     shadowed_.assign(static_cast<std::size_t>(setup.light_count), std::vector<std::uint8_t>(pixels, 0));
-    cube_test_ = shadows::build_program(gl, shaders::kSceneVertex, kCubeTestFragment, "cube test");
-    u_light_ = gl.GetUniformLocation(cube_test_, "u_light_position");
-    u_bias_ = gl.GetUniformLocation(cube_test_, "u_shadow_bias");
+    distance_test_ =
+        shadows::build_program(gl, shaders::kSceneVertex, kDistanceTestFragment, "distance test");
+    u_light_ = gl.GetUniformLocation(distance_test_, "u_light_position");
+    u_bias_ = gl.GetUniformLocation(distance_test_, "u_shadow_bias");
+    lookup_.locate(gl, distance_test_);
     surface_program_ =
         shadows::build_program(gl, shaders::kSceneVertex, kSurfaceFragment, "accuracy surfaces");
-    gl.GenTextures(2, surface_textures_);
+    u_eye_ = gl.GetUniformLocation(surface_program_, "u_eye");
+    gl.GenTextures(3, surface_textures_);
     for (GLuint t : surface_textures_) {
       gl.BindTexture(GL_TEXTURE_2D, t);
       gl.TexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, setup.width, setup.height);
@@ -99,9 +104,10 @@ class Probe final : public ShadowTechnique {
     gl.BindFramebuffer(GL_FRAMEBUFFER, surface_fbo_);
     gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, surface_textures_[0], 0);
     gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, surface_textures_[1], 0);
+    gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, surface_textures_[2], 0);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, surface_depth_);
-    const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-    gl.DrawBuffers(2, buffers);
+    const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    gl.DrawBuffers(3, buffers);
     const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
     gl.BindFramebuffer(GL_FRAMEBUFFER, setup.target_framebuffer);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
@@ -110,7 +116,7 @@ class Probe final : public ShadowTechnique {
     if (inner_ != nullptr) inner_->setup(setup);
   }
   void prepare_frame(const ShadowFrame& frame) override {
-    capture_surfaces();
+    capture_surfaces(frame.camera->position);
     if (inner_ != nullptr) inner_->prepare_frame(frame);
   }
   ShadowMark mark_shadow(int light_index, const ShadowFrame& frame) override {
@@ -125,16 +131,14 @@ class Probe final : public ShadowTechnique {
     }
     gl.BindFramebuffer(GL_FRAMEBUFFER, setup_.target_framebuffer);
     gl.Viewport(0, 0, setup_.width, setup_.height);
-    if (mark.kind == ShadowMarkKind::kCubeDistance) {
+    if (mark.kind == ShadowMarkKind::kDistanceMap) {
       gl.StencilMask(0xff);
       gl.Clear(GL_STENCIL_BUFFER_BIT);
-      gl.UseProgram(cube_test_);
+      gl.UseProgram(distance_test_);
       gl.Uniform3fv(u_light_, 1,
                     glm::value_ptr(frame.lights[static_cast<std::size_t>(light_index)].position));
       gl.Uniform1f(u_bias_, mark.bias);
-      gl.ActiveTexture(GL_TEXTURE0 + kShadowTextureUnit);
-      gl.BindTexture(GL_TEXTURE_CUBE_MAP, mark.texture);
-      gl.ActiveTexture(GL_TEXTURE0);
+      lookup_.set(gl, *mark.views);
       gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
       gl.Enable(GL_DEPTH_TEST);
       gl.DepthFunc(GL_EQUAL);
@@ -157,6 +161,7 @@ class Probe final : public ShadowTechnique {
   // RGBA per pixel, bottom row first; alpha 1 where something is drawn.
   const std::vector<float>& world() const { return world_; }
   const std::vector<float>& normal() const { return normal_; }
+  const std::vector<float>& geometric() const { return geometric_; }
   const std::vector<std::uint8_t>& shadowed(int light) const {
     return shadowed_[static_cast<std::size_t>(light)];
   }
@@ -164,7 +169,7 @@ class Probe final : public ShadowTechnique {
  private:
   // The scene drawn again, as the renderer's passes draw it, into the float targets; then
   // the state the renderer left restored (its FBO, viewport, no depth writes).
-  void capture_surfaces() {
+  void capture_surfaces(glm::vec3 eye) {
     const gl::Functions& gl = *gl_;
     gl.BindFramebuffer(GL_FRAMEBUFFER, surface_fbo_);
     gl.Viewport(0, 0, setup_.width, setup_.height);
@@ -180,12 +185,15 @@ class Probe final : public ShadowTechnique {
     gl.ClearBufferfv(GL_COLOR, 1, zero);
     gl.Clear(GL_DEPTH_BUFFER_BIT);
     gl.UseProgram(surface_program_);
+    gl.Uniform3fv(u_eye_, 1, glm::value_ptr(eye));
     shadows::draw_scene(gl, setup_.geometry);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
     gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.ReadPixels(0, 0, setup_.width, setup_.height, GL_RGBA, GL_FLOAT, world_.data());
     gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
     gl.ReadPixels(0, 0, setup_.width, setup_.height, GL_RGBA, GL_FLOAT, normal_.data());
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT2);
+    gl.ReadPixels(0, 0, setup_.width, setup_.height, GL_RGBA, GL_FLOAT, geometric_.data());
     gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.DepthMask(GL_FALSE);
     gl.Enable(GL_CULL_FACE);
@@ -196,11 +204,13 @@ class Probe final : public ShadowTechnique {
   ShadowTechnique* inner_;
   const gl::Functions* gl_ = nullptr;
   ShadowSetup setup_;
-  GLuint cube_test_ = 0;
+  GLuint distance_test_ = 0;
+  DistanceLookupUniforms lookup_;
   GLint u_light_ = -1, u_bias_ = -1;
   GLuint surface_program_ = 0, surface_fbo_ = 0, surface_depth_ = 0;
-  GLuint surface_textures_[2] = {0, 0};
-  std::vector<float> world_, normal_;
+  GLuint surface_textures_[3] = {0, 0, 0};
+  GLint u_eye_ = -1;
+  std::vector<float> world_, normal_, geometric_;
   std::vector<std::vector<std::uint8_t>> shadowed_;
 };
 
@@ -261,7 +271,9 @@ Image shadow_diff_image(const ShadowAccuracy& accuracy, std::size_t light) {
     } else if (classes[i] == PixelClass::kFalseShadowed) {
       px[0] = 0, px[1] = 230, px[2] = 255;
     } else {
-      const int divisor = classes[i] == PixelClass::kNotCounted ? 6 : 3;
+      const bool counted =
+          classes[i] != PixelClass::kNotCounted && classes[i] != PixelClass::kFacingAway;
+      const int divisor = counted ? 3 : 6;
       for (int c = 0; c < 3; ++c) px[c] = static_cast<std::uint8_t>(px[c] / divisor);
     }
     px[3] = 255;
@@ -304,6 +316,7 @@ ShadowAccuracy measure_shadow_accuracy(const scene::SceneSpec& spec, std::string
     const std::size_t pixel_count = static_cast<std::size_t>(w) * h;
     const std::vector<float>& world = probe.world();
     const std::vector<float>& normal = probe.normal();
+    const std::vector<float>& geometric = probe.geometric();
     std::int64_t all_pixels = 0, all_mismatched = 0;
     for (std::size_t l = 0; l < lights.size(); ++l) {
       LightAccuracy a;
@@ -319,7 +332,10 @@ ShadowAccuracy measure_shadow_accuracy(const scene::SceneSpec& spec, std::string
         const float d = glm::length(to_light);
         const double ndl = d > 0.0f ? glm::dot(n, to_light) / d : 0.0;
         const double q = d / light.range;
-        const bool counted = ndl > 0.0 && ndl / (1.0 + q * q) >= kVisibleContribution;
+        const glm::vec3 g(geometric[i * 4], geometric[i * 4 + 1], geometric[i * 4 + 2]);
+        const bool geo_facing = glm::dot(g, to_light) > 0.0f;
+        const bool counted =
+            geo_facing && ndl > 0.0 && ndl / (1.0 + q * q) >= kVisibleContribution;
         const bool truth = reference.occluded(p, light.position, options.ray_offset);
         const bool got = marked[i] != 0;
         if (truth) ++a.reference_shadowed;
@@ -333,7 +349,8 @@ ShadowAccuracy measure_shadow_accuracy(const scene::SceneSpec& spec, std::string
         if (options.keep_images) {
           const std::size_t x = i % static_cast<std::size_t>(w), y = i / static_cast<std::size_t>(w);
           a.classes[(static_cast<std::size_t>(h) - 1 - y) * w + x] =
-              !counted        ? PixelClass::kNotCounted
+              !geo_facing     ? PixelClass::kFacingAway
+              : !counted      ? PixelClass::kNotCounted
               : truth == got  ? (truth ? PixelClass::kBothShadowed : PixelClass::kBothLit)
               : got           ? PixelClass::kFalseShadowed
                               : PixelClass::kFalseLit;

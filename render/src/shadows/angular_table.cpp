@@ -29,12 +29,17 @@ AngularTable::AngularTable(const Mesh& mesh, const EdgeAdjacency& adjacency, int
   }
   const std::size_t cells = static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_);
   for (auto& face : table_) face.assign(cells, kEmpty);
+  for (auto& c : crop_) c = {-1.0f, 1.0f, -1.0f, 1.0f};
   planes_ = make_face_planes(mesh.positions, mesh.triangles);
   edges_ = make_silhouette_edges(mesh, adjacency);
   two_sided_ = !adjacency.closed_and_oriented();
   world_.resize(mesh.positions.size());
   silhouette_.reserve(adjacency.edges.size());
   lit_.reserve(planes_.nx.size());
+}
+
+void AngularTable::set_face_crop(int face, float x0, float x1, float y0, float y1) {
+  crop_[static_cast<std::size_t>(face)] = {x0, x1, y0, y1};
 }
 
 void AngularTable::clear() {
@@ -70,14 +75,22 @@ float AngularTable::lookup(glm::vec3 d) const {
                                               : (d.z >= 0 ? 4 : 5);
   float ma = 0, sc = 0, tc = 0;
   cube_face_coords(face, d, ma, sc, tc);
+  const std::array<float, 4>& crop = crop_[static_cast<std::size_t>(face)];
+  const float u = (sc / ma - crop[0]) / (crop[1] - crop[0]);
+  const float v = (tc / ma - crop[2]) / (crop[3] - crop[2]);
+  if (!(crop[0] < crop[1] && crop[2] < crop[3]) || u < 0.0f || u > 1.0f || v < 0.0f || v > 1.0f) {
+    return kEmpty;
+  }
   const float n = static_cast<float>(size_);
-  const int x = std::clamp(static_cast<int>((sc / ma * 0.5f + 0.5f) * n), 0, size_ - 1);
-  const int y = std::clamp(static_cast<int>((tc / ma * 0.5f + 0.5f) * n), 0, size_ - 1);
+  const int x = std::clamp(static_cast<int>(u * n), 0, size_ - 1);
+  const int y = std::clamp(static_cast<int>(v * n), 0, size_ - 1);
   return table_[static_cast<std::size_t>(face)][static_cast<std::size_t>(y) * static_cast<std::size_t>(size_) +
                                                 static_cast<std::size_t>(x)];
 }
 
 void AngularTable::rasterise(int face, glm::vec3 a, glm::vec3 b, glm::vec3 c, float far) {
+  const std::array<float, 4>& crop = crop_[static_cast<std::size_t>(face)];
+  if (!(crop[0] < crop[1] && crop[2] < crop[3])) return;
   float px[3], py[3];
   const glm::vec3 p[3] = {a, b, c};
   const float n = static_cast<float>(size_);
@@ -85,8 +98,8 @@ void AngularTable::rasterise(int face, glm::vec3 a, glm::vec3 b, glm::vec3 c, fl
     float ma = 0, sc = 0, tc = 0;
     cube_face_coords(face, p[k], ma, sc, tc);
     if (!(ma > 1.0e-4f)) return;
-    px[k] = (sc / ma * 0.5f + 0.5f) * n;
-    py[k] = (tc / ma * 0.5f + 0.5f) * n;
+    px[k] = (sc / ma - crop[0]) / (crop[1] - crop[0]) * n;
+    py[k] = (tc / ma - crop[2]) / (crop[3] - crop[2]) * n;
   }
   const float area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
   if (area == 0.0f) return;

@@ -1,5 +1,5 @@
-// chan_durand: the hybrid of Chan & Durand 2004 (CLAIMS.md SH, C3, C6, T4.2). A cube
-// shadow map is rendered per light; a screen pass marks the pixels where its test is
+// chan_durand: the hybrid of Chan & Durand 2004 (CLAIMS.md SH, C3, C6, T4.2). A shadow
+// map is rendered per light (fitted to the casters as shadow_map's is, distance_map.h); a screen pass marks the pixels where its test is
 // ambiguous (the test differs between taps around the pixel's direction -- a depth
 // discontinuity, the shadow's silhouette -- or the pixel lies within a small distance of
 // the stored surface) in stencil bit 0x40, and the pixels it decides are shadowed in bit
@@ -7,6 +7,11 @@
 // bits only where bit 0x40 is set (stencil masking), and a full-screen pass clears 0x40:
 // a pixel is lit (stencil 0) when the map decided lit, or it was ambiguous and the
 // volumes count it outside.
+//
+// Its limit: the map only decides where it is sure; every pixel within a tap of a map
+// edge or near a stored surface goes to the volumes, so it is as exact as depth_fail and
+// its cost is the map's plus the volumes' over the ambiguous band, which is wider (in
+// pixels) the coarser the map's texels fall on the receivers.
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,8 +19,9 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "../shaders.h"
-#include "cube_map.h"
-#include "cube_test_shader.h"
+#include "../distance_lookup.h"
+#include "distance_map.h"
+#include "distance_test_shader.h"
 #include "shadow_volume.h"
 #include "techniques.h"
 
@@ -42,12 +48,12 @@ class ChanDurand final : public ShadowTechnique {
     setup_ = setup;
     gl_ = setup.gl;
     const gl::Functions& gl = *gl_;
-    map_.setup(setup, settings_.shadow_map_size, settings_.slope_bias);
+    map_.setup(setup, settings_.shadow_map_size, settings_.slope_bias, settings_.fit_maps);
     builder_.setup(setup.geometry);
     vertices_.reserve(builder_.max_vertices());
     rasterizer_.setup(gl, builder_.max_vertices());
-    const std::string ambiguous = std::string("#version 450 core\n#define MODE 1\n") + kCubeTestBody;
-    const std::string shadowed = std::string("#version 450 core\n#define MODE 2\n") + kCubeTestBody;
+    const std::string ambiguous = std::string("#version 450 core\n#define MODE 1\n") + kDistanceTestBody;
+    const std::string shadowed = std::string("#version 450 core\n#define MODE 2\n") + kDistanceTestBody;
     ambiguous_program_ = build_program(gl, shaders::kSceneVertex, ambiguous.c_str(), "chan_durand ambiguous");
     shadowed_program_ = build_program(gl, shaders::kSceneVertex, shadowed.c_str(), "chan_durand shadowed");
     clear_program_ = build_program(gl, kFullscreenVertex, kEmptyFragment, "chan_durand clear");
@@ -61,6 +67,8 @@ class ChanDurand final : public ShadowTechnique {
     gl.UseProgram(0);
     u_light_ambiguous_ = gl.GetUniformLocation(ambiguous_program_, "u_light_position");
     u_light_shadowed_ = gl.GetUniformLocation(shadowed_program_, "u_light_position");
+    lookup_ambiguous_.locate(gl, ambiguous_program_);
+    lookup_shadowed_.locate(gl, shadowed_program_);
     gl.GenVertexArrays(1, &empty_vao_);
   }
 
@@ -71,16 +79,13 @@ class ChanDurand final : public ShadowTechnique {
     const glm::vec3 light = frame.lights[static_cast<std::size_t>(light_index)].position;
     gl.StencilMask(0xff);
     gl.Clear(GL_STENCIL_BUFFER_BIT);
-    if (builder_.instance_count() == 0) return {ShadowMarkKind::kStencil, 0, 0};
+    if (builder_.instance_count() == 0) return {ShadowMarkKind::kStencil, nullptr, 0};
     const int map_draws = map_.render(light);
     counters_.draw_calls += map_draws;
     counters_.triangles += map_draws * setup_.geometry.mesh->triangle_count() *
                            static_cast<std::int64_t>(setup_.geometry.objects.size());
 
     // Classification: which pixels the map cannot decide, and which it shadows.
-    gl.ActiveTexture(GL_TEXTURE0 + kShadowTextureUnit);
-    gl.BindTexture(GL_TEXTURE_CUBE_MAP, map_.texture());
-    gl.ActiveTexture(GL_TEXTURE0);
     gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     gl.Enable(GL_DEPTH_TEST);
     gl.DepthFunc(GL_EQUAL);
@@ -89,10 +94,12 @@ class ChanDurand final : public ShadowTechnique {
     gl.StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     gl.UseProgram(ambiguous_program_);
     gl.Uniform3fv(u_light_ambiguous_, 1, glm::value_ptr(light));
+    lookup_ambiguous_.set(gl, map_.views());
     gl.StencilFunc(GL_ALWAYS, kAmbiguousBit, 0xff);
     draw_scene(gl, setup_.geometry);
     gl.UseProgram(shadowed_program_);
     gl.Uniform3fv(u_light_shadowed_, 1, glm::value_ptr(light));
+    lookup_shadowed_.set(gl, map_.views());
     gl.StencilFunc(GL_ALWAYS, kShadowedBit, 0xff);
     draw_scene(gl, setup_.geometry);
     counters_.draw_calls += 4;
@@ -125,7 +132,7 @@ class ChanDurand final : public ShadowTechnique {
     gl.StencilMask(0xff);
     gl.BindVertexArray(0);
     counters_.draw_calls += 1;
-    return {ShadowMarkKind::kStencil, 0, 0};
+    return {ShadowMarkKind::kStencil, nullptr, 0};
   }
 
   ShadowCounters counters() const override { return counters_; }
@@ -134,7 +141,8 @@ class ChanDurand final : public ShadowTechnique {
   ShadowSettings settings_;
   ShadowSetup setup_;
   const gl::Functions* gl_ = nullptr;
-  CubeDistanceMap map_;
+  DistanceMap map_;
+  DistanceLookupUniforms lookup_ambiguous_, lookup_shadowed_;
   VolumeBuilder builder_;
   VolumeRasterizer rasterizer_;
   std::vector<glm::vec4> vertices_;

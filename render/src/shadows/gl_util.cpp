@@ -48,18 +48,4 @@ void draw_casters(const gl::Functions& gl, const ShadowGeometry& g) {
                            static_cast<GLsizei>(g.objects.size()));
 }
 
-GLuint make_distance_cube_texture(const gl::Functions& gl, int size) {
-  GLuint texture = 0;
-  gl.GenTextures(1, &texture);
-  gl.BindTexture(GL_TEXTURE_CUBE_MAP, texture);
-  gl.TexStorage2D(GL_TEXTURE_CUBE_MAP, 1, GL_R32F, size, size);
-  gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-  gl.BindTexture(GL_TEXTURE_CUBE_MAP, 0);
-  return texture;
-}
-
 }  // namespace frameplan::render::shadows

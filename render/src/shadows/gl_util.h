@@ -14,10 +14,6 @@ namespace frameplan::render::shadows {
 GLuint build_program(const gl::Functions& gl, const char* vertex, const char* fragment,
                      const char* name);
 
-// An R32F cube map of `size`^2 texels per face, nearest filtering, clamped: the
-// kCubeDistance mark's texture (shadow_technique.h).
-GLuint make_distance_cube_texture(const gl::Functions& gl, int size);
-
 // Draws the renderer's scene as its passes do (objects instanced, open meshes unculled,
 // then the room), with whatever program is bound.
 void draw_scene(const gl::Functions& gl, const ShadowGeometry& geometry);

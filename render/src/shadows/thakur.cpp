@@ -3,9 +3,11 @@
 // discretisation and its error) is built on the CPU per light and uploaded as the
 // kCubeDistance mark, so the lit pass is a lookup only: no ray or shadow-polygon test per
 // pixel.
+#include <array>
 #include <memory>
 #include <vector>
 
+#include "distance_map.h"
 #include "frameplan/render/shadows/angular_table.h"
 #include "gl_util.h"
 #include "techniques.h"
@@ -25,9 +27,17 @@ class Thakur final : public ShadowTechnique {
     setup_ = setup;
     gl_ = setup.gl;
     const gl::Functions& gl = *gl_;
-    texture_ = make_distance_cube_texture(gl, size_);
+    gl.GenTextures(1, &texture_);
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, texture_);
+    gl.TexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R32F, size_, size_, 6);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
     if (setup.geometry.mesh != nullptr && setup.geometry.adjacency != nullptr) {
       table_ = std::make_unique<AngularTable>(*setup.geometry.mesh, *setup.geometry.adjacency, size_);
+      spheres_ = caster_spheres(setup.geometry);
     } else {
       empty_.assign(static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_), AngularTable::kEmpty);
     }
@@ -37,7 +47,15 @@ class Thakur final : public ShadowTechnique {
 
   ShadowMark mark_shadow(int light_index, const ShadowFrame& frame) override {
     const glm::vec3 light = frame.lights[static_cast<std::size_t>(light_index)].position;
+    // The table fitted to the casters: each cube face cropped to the part they fall in,
+    // the lookup's views cropped alike.
+    const std::array<FaceRect, 6> rects =
+        fit_face_rects(light, spheres_, size_, settings_.fit_maps);
     if (table_) {
+      for (int face = 0; face < 6; ++face) {
+        const FaceRect& r = rects[static_cast<std::size_t>(face)];
+        table_->set_face_crop(face, r.x0, r.x1, r.y0, r.y1);
+      }
       table_->clear();
       for (const ObjectInstance& object : setup_.geometry.objects) {
         counters_.silhouette_edges += table_->add_caster(object.world_from_object, light);
@@ -46,16 +64,27 @@ class Thakur final : public ShadowTechnique {
     }
     const gl::Functions& gl = *gl_;
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    gl.BindTexture(GL_TEXTURE_CUBE_MAP, texture_);
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, texture_);
     for (int face = 0; face < 6; ++face) {
       const float* cells = table_ ? table_->face(face).data() : empty_.data();
-      gl.TexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + static_cast<GLenum>(face), 0, 0, 0, size_,
-                       size_, GL_RED, GL_FLOAT, cells);
+      gl.TexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, face, size_, size_, 1, GL_RED, GL_FLOAT, cells);
     }
-    gl.BindTexture(GL_TEXTURE_CUBE_MAP, 0);
+    gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
     gl.BindFramebuffer(GL_FRAMEBUFFER, setup_.target_framebuffer);
     gl.Viewport(0, 0, setup_.width, setup_.height);
-    return {ShadowMarkKind::kCubeDistance, texture_, settings_.bias};
+    // The table's faces in GL cube-map orientation are the unfitted views' layers.
+    views_ = fit_distance_views(light, spheres_, size_, settings_.fit_maps, 0.05f,
+                                4.0f * setup_.room_size, /*allow_single=*/false);
+    views_.texture = texture_;
+    // Every face uploads to its own layer, in cube-face order.
+    const DistanceViews packed = views_;
+    for (int face = 0; face < 6; ++face) {
+      if (packed.face_layer[face] < 0) continue;
+      views_.view_proj[face] = packed.view_proj[packed.face_layer[face]];
+      views_.face_layer[face] = face;
+    }
+    views_.layers = 6;
+    return {ShadowMarkKind::kDistanceMap, &views_, settings_.bias};
   }
 
   ShadowCounters counters() const override { return counters_; }
@@ -66,6 +95,8 @@ class Thakur final : public ShadowTechnique {
   ShadowSetup setup_;
   const gl::Functions* gl_ = nullptr;
   GLuint texture_ = 0;
+  DistanceViews views_;
+  std::vector<glm::vec4> spheres_;
   std::unique_ptr<AngularTable> table_;
   std::vector<float> empty_;  // no caster geometry: every cell empty
   ShadowCounters counters_;

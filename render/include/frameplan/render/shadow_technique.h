@@ -26,9 +26,10 @@
 // - kStencil: the lit pass draws where stencil == 0 (shadowed pixels hold non-zero).
 //   The technique clears the stencil itself when it needs to (the renderer clears it
 //   once per frame, to 0, with colour and depth).
-// - kCubeDistance: `texture` is a GL_TEXTURE_CUBE_MAP (R32F) holding, per direction from
-//   the light, the distance in world units to the nearest caster; the lit pass binds it
-//   to kShadowTextureUnit and treats a fragment farther than stored + `bias` as shadowed.
+// - kDistanceMap: `views` is the light's distance map (DistanceViews below): per direction
+//   from the light, the distance in world units to the nearest caster; the lit pass binds
+//   its texture to kShadowTextureUnit and treats a fragment farther than stored + `bias`
+//   as shadowed (and one whose direction no view covers as lit).
 // - counters() returns the work done since the last prepare_frame (reset there).
 // - The technique's GL objects belong to the platform's context: destroy the technique
 //   before the Platform, with the context current (Platform::make_current).
@@ -87,12 +88,28 @@ struct ShadowFrame {
   std::span<const PointLight> lights;  // at this frame
 };
 
-enum class ShadowMarkKind { kNone, kStencil, kCubeDistance };
+enum class ShadowMarkKind { kNone, kStencil, kDistanceMap };
+
+// A light's distance map as up to six square perspective views from the light, each a
+// layer of one R32F GL_TEXTURE_2D_ARRAY holding the distance (world units) to the nearest
+// caster, 1e30 or more where none is. Either one view holds every caster (`single`: any
+// direction is looked up in layer 0), or the views are cube faces: a direction belongs to
+// the face of its major axis (+X, -X, +Y, -Y, +Z, -Z), whose layer is face_layer[face]
+// (-1: no caster that way). A face's view may cover only part of the face (the part its
+// casters fall in); a direction outside its view holds no caster.
+struct DistanceViews {
+  std::uint32_t texture = 0;
+  int size = 0;                   // texels per layer edge
+  int layers = 0;                 // views in use
+  bool single = false;
+  int face_layer[6] = {-1, -1, -1, -1, -1, -1};
+  glm::mat4 view_proj[6]{};       // clip from world, per layer
+};
 
 struct ShadowMark {
   ShadowMarkKind kind = ShadowMarkKind::kNone;  // kNone: the light reaches everything
-  std::uint32_t texture = 0;                    // kCubeDistance only
-  float bias = 0.05f;                           // kCubeDistance only, world units
+  const DistanceViews* views = nullptr;         // kDistanceMap only; valid until the next mark
+  float bias = 0.05f;                           // kDistanceMap only, world units
 };
 
 struct ShadowCounters {

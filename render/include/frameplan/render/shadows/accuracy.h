@@ -10,10 +10,14 @@
 // the lights, never stand in between).
 //
 // The question "is this pixel in this light's shadow" only means something where the
-// answer changes the image: where the surface faces the light (the lit pass's n.l > 0)
-// and the light's unshadowed contribution there, attenuation x n.l, reaches half an
-// 8-bit display step. Elsewhere (the far side of a caster, the terminator, beyond the
-// light's reach) lit and shadowed look alike, and the pixel is not counted.
+// answer changes the image: where the surface faces the light as the lit pass decides it
+// (its triangle faces the light, and its interpolated normal too: n.l > 0) and the
+// light's unshadowed contribution there, attenuation x n.l, reaches half an 8-bit display
+// step. Elsewhere (the far side of a caster, the terminator, beyond the light's reach)
+// lit and shadowed look alike, and the pixel is not counted. A triangle facing away from
+// the light whose interpolated normal still faces it (the terminator of a smooth mesh) is
+// unlit in the lit pass: it lies in its own mesh's shadow, which the ray cast finds and
+// the volume algorithms, whose caps are the light-facing triangles, do not mark.
 //
 // Over the counted pixels each light gets the confusion of shadowed/lit against the
 // reference: the share of the true shadow found (recall), the share of the drawn shadow
@@ -75,7 +79,8 @@ struct ShadowConfusion {
 // Where a pixel stands for one light (keep_images).
 enum class PixelClass : std::uint8_t {
   kNotDrawn,      // background: nothing drawn
-  kNotCounted,    // faces away from the light, or its contribution is below visibility
+  kFacingAway,    // its triangle faces away from the light: unlit by the lit pass
+  kNotCounted,    // its normal faces away, or the light's contribution is below visibility
   kBothLit,
   kBothShadowed,
   kFalseLit,      // lit by the algorithm, shadowed in the reference

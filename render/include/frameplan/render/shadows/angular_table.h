@@ -12,7 +12,8 @@
 //
 // Discretisation and its error: a cell is covered when its centre lies inside a
 // projected span, so shadow edges are placed to within half a cell (up to about
-// 0.35 x 90/size degrees, seen from the light). A covered cell stores, per span, the
+// 0.35 x 90/size degrees, seen from the light, on a whole face; less on a face cropped to
+// its casters). A covered cell stores, per span, the
 // largest distance of the span's three corners (the span's far end), so the caster's own
 // lit side is never self-shadowed; a receiver closer to the caster than that (contact
 // shadows within one face's depth extent) is lit. A span is drawn on a cube face only when
@@ -46,6 +47,11 @@ class AngularTable {
   AngularTable(const Mesh& mesh, const EdgeAdjacency& adjacency, int size);
 
   void clear();
+  // Crops face `face` to the part [x0, x1] x [y0, y1] of its (sc / ma, tc / ma) square, so
+  // its cells cover only that part at the same count (thakur fits the table to the
+  // casters, as the shadow maps are fitted); an empty part (x0 >= x1 or y0 >= y1) leaves
+  // the face out. Every face is whole until cropped; clear() keeps the crops.
+  void set_face_crop(int face, float x0, float x1, float y0, float y1);
   // Adds one instance of the mesh as a caster for a light at `light` (world space).
   // Returns the silhouette (ridge) edges found; spans() counts the faces rasterised.
   std::int64_t add_caster(const glm::mat4& world_from_object, glm::vec3 light);
@@ -54,7 +60,8 @@ class AngularTable {
   std::int64_t spans() const { return spans_; }
   // size x size distances, row-major (rows by increasing tc).
   const std::vector<float>& face(int i) const { return table_[static_cast<std::size_t>(i)]; }
-  // The value a lookup in direction `d` from the light reads (nearest cell).
+  // The value a lookup in direction `d` from the light reads (nearest cell; kEmpty outside
+  // the face's crop).
   float lookup(glm::vec3 d) const;
 
  private:
@@ -63,6 +70,7 @@ class AngularTable {
   const Mesh* mesh_;
   int size_;
   std::array<std::vector<float>, 6> table_;
+  std::array<std::array<float, 4>, 6> crop_;  // x0, x1, y0, y1 per face
   FacePlanes planes_;
   SilhouetteEdges edges_;
   bool two_sided_;

@@ -7,9 +7,14 @@
 namespace frameplan::render {
 
 struct ShadowSettings {
-  // Cube shadow map edge in texels (shadow_map, chan_durand, mccool): 512 by default, a
+  // Shadow map edge in texels per view (shadow_map, chan_durand): 512 by default, a
   // power of two from 16 to 4096. The thesis (C4) notes a higher resolution costs frame rate.
   int shadow_map_size = 512;
+  // Fit each light's maps (shadow_map, chan_durand, mccool) to the casters it shades: one
+  // view when they subtend less than a cube face, else only the cube faces they reach,
+  // each cropped to them (render/src/shadows/distance_map.h). false: the whole cube, six
+  // full faces, as the thesis's algorithms render it.
+  bool fit_maps = true;
   // Constant depth bias in world units, added to the stored distance before the test.
   float bias = 0.05f;
   // Slope-scaled bias: the stored distance also gets slope_bias x the largest screen
@@ -23,7 +28,7 @@ struct ShadowSettings {
   // within `ambiguity_distance` world units of the stored one.
   float ambiguity_texels = 1.5f;
   float ambiguity_distance = 0.6f;
-  // mccool: the depth map's edge (texels, a power of two from 16 to 256; 64 by default)
+  // mccool: the depth map's edge per view (texels, a power of two from 16 to 256)
   // and the edge detector's slope tolerance (a 2x2 cell is continuous surface when its
   // distances differ by less than mccool_edge_slope texel footprints).
   int mccool_map_size = 128;
