@@ -2,7 +2,7 @@
 //                                physics|particles] [--variants a,b,...]
 // [--frame N]
 //                    [--frames N] [--resolution WxH] [--platform osmesa|egl]
-//                    [--diff-png DIR] [--json]
+//                    [--diff-png DIR] [--map-sizes a,b,...] [--no-map-fitting] [--json]
 // Per shadow algorithm and light, against the CPU ray-cast reference
 // (render/shadows/accuracy.h): the share of the true shadow found (recall), the share of
 // the drawn shadow that is real (precision), their IoU, the image-wide share of pixels
@@ -46,6 +46,8 @@ struct AccuracyCommandOptions {
   int frame = 2;
   int frames = 5;
   std::string diff_png;
+  std::vector<int> map_sizes;
+  bool no_fit = false;
   bool json = false;
 };
 
@@ -133,8 +135,15 @@ nlohmann::json confusion_json(const render::ShadowConfusion& c) {
 }
 
 int run_accuracy(const AccuracyCommandOptions& opt) {
-  if (!opt.diff_png.empty() && opt.subsystem != "shadows") {
-    throw std::invalid_argument("--diff-png is for --subsystem shadows, not " + opt.subsystem);
+  if (opt.subsystem != "shadows") {
+    for (const auto& [flag, given] : {std::pair<const char*, bool>{"--diff-png", !opt.diff_png.empty()},
+                                      {"--map-sizes", !opt.map_sizes.empty()},
+                                      {"--no-map-fitting", opt.no_fit}}) {
+      if (given) {
+        throw std::invalid_argument(std::string(flag) + " is for --subsystem shadows, not " +
+                                    opt.subsystem);
+      }
+    }
   }
   if (!opt.diff_png.empty() && std::filesystem::exists(opt.diff_png) &&
       !std::filesystem::is_directory(opt.diff_png)) {
@@ -166,9 +175,31 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
   options.timed_frames = opt.frames;
   options.check_errors = false;
   options.keep_images = !opt.diff_png.empty();
+  options.settings.fit_maps = !opt.no_fit;
+  // Each map-based variant once per --map-sizes size (a size outside its range is named
+  // and skipped), every other variant once at its defaults.
   std::vector<render::ShadowAccuracy> results;
-  for (const std::string& v : variants)
-    results.push_back(render::measure_shadow_accuracy(spec, v, options));
+  std::vector<int> sizes;  // per result: the map size measured at, 0 for the default
+  std::vector<std::string> skipped;
+  for (const std::string& v : variants) {
+    render::ShadowSettings probe = options.settings;
+    if (opt.map_sizes.empty() || !render::set_map_size(v, 512, probe)) {
+      results.push_back(render::measure_shadow_accuracy(spec, v, options));
+      sizes.push_back(0);
+      continue;
+    }
+    for (int size : opt.map_sizes) {
+      render::AccuracyOptions sized = options;
+      render::set_map_size(v, size, sized.settings);
+      if (const std::string why = sized.settings.validate(); why != "ok") {
+        skipped.push_back(v + " at " + std::to_string(size) + ": " + why);
+        continue;
+      }
+      results.push_back(render::measure_shadow_accuracy(spec, v, sized));
+      sizes.push_back(size);
+    }
+  }
+  for (const std::string& s : skipped) std::cerr << "frameplan: accuracy: skipped " << s << "\n";
   // Written once every algorithm is measured: a failed measurement leaves no images.
   std::vector<std::string> written;
   if (options.keep_images) {
@@ -179,12 +210,13 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
                                ec.message() + ")");
     }
   }
-  for (render::ShadowAccuracy& a : results) {
-    if (!options.keep_images) break;
+  for (std::size_t r = 0; r < results.size() && options.keep_images; ++r) {
+    const render::ShadowAccuracy& a = results[r];
+    const std::string stem = a.variant + (sizes[r] > 0 ? "_map" + std::to_string(sizes[r]) : "");
     for (std::size_t l = 0; l < a.lights.size(); ++l) {
-      const std::string path = (std::filesystem::path(opt.diff_png) /
-                                (a.variant + "_light" + std::to_string(l) + ".png"))
-                                   .string();
+      const std::string path =
+          (std::filesystem::path(opt.diff_png) / (stem + "_light" + std::to_string(l) + ".png"))
+              .string();
       render::write_png(render::shadow_diff_image(a, l), path);
       written.push_back(path);
     }
@@ -192,7 +224,8 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
 
   if (opt.json) {
     nlohmann::json rows = nlohmann::json::array();
-    for (const render::ShadowAccuracy& a : results) {
+    for (std::size_t r = 0; r < results.size(); ++r) {
+      const render::ShadowAccuracy& a = results[r];
       nlohmann::json lights = nlohmann::json::array();
       for (const render::LightAccuracy& l : a.lights) {
         lights.push_back({{"shadow", confusion_json(l.shadow)},
@@ -204,6 +237,7 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
                                      {"mismatch_share", l.mismatch_share()}}}});
       }
       rows.push_back({{"variant", "shadows." + a.variant},
+                      {"map_size", sizes[r]},
                       {"shadow", confusion_json(a.shadow)},
                       {"min_light_iou", a.min_light_iou()},
                       {"min_light_recall", a.min_light_recall()},
@@ -224,6 +258,8 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
         {"counted", "pixels facing the light whose unshadowed contribution reaches half an "
                     "8-bit step"},
         {"diff_png", written},
+        {"fit_maps", !opt.no_fit},
+        {"skipped", skipped},
         {"algorithms", rows}};
     std::cout << out.dump(2) << "\n";
     return kExitOk;
@@ -234,12 +270,14 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
             << "  (recall: share of the true shadow found; precision: share of the drawn shadow "
                "that is real;\n   IoU of the two, all lights pooled and the worst light; "
                "image: share of all pixels misclassified)\n";
-  std::cout << "  variant        recall  precision     IoU  worst IoU     image   frame ms      FPS\n";
-  for (const render::ShadowAccuracy& a : results) {
-    char line[200];
-    std::snprintf(line, sizeof line, "  %-13s %7.4f  %9.4f  %6.4f  %9.4f  %7.3f%%  %9.3f  %7.1f\n",
-                  a.variant.c_str(), a.shadow.recall(), a.shadow.precision(), a.shadow.iou(),
-                  a.min_light_iou(), 100.0 * a.mismatch_share, a.frame_ms, a.fps);
+  std::cout << "  variant        map  recall  precision     IoU  worst IoU     image   frame ms      FPS\n";
+  for (std::size_t r = 0; r < results.size(); ++r) {
+    const render::ShadowAccuracy& a = results[r];
+    char line[220];
+    const std::string map = sizes[r] > 0 ? std::to_string(sizes[r]) : "-";
+    std::snprintf(line, sizeof line, "  %-12s %5s %7.4f  %9.4f  %6.4f  %9.4f  %7.3f%%  %9.3f  %7.1f\n",
+                  a.variant.c_str(), map.c_str(), a.shadow.recall(), a.shadow.precision(),
+                  a.shadow.iou(), a.min_light_iou(), 100.0 * a.mismatch_share, a.frame_ms, a.fps);
     std::cout << line;
   }
   for (const std::string& path : written) std::cout << "wrote " << path << "\n";
@@ -278,6 +316,16 @@ void add_accuracy_command(CLI::App& app, Action& action) {
                   "Shadows: write DIR/<variant>_light<N>.png per algorithm and light, the frame "
                   "dimmed with false-lit pixels red and false-shadowed cyan (uncounted pixels "
                   "darker still)");
+  cmd->add_option("--map-sizes", opt->map_sizes,
+                  "Shadows: measure each map-based algorithm at these map (or table) edges in "
+                  "texels, comma separated: shadow_map and chan_durand 16-4096, mccool's depth "
+                  "maps 16-256, thakur's table 16-1024 (powers of two; others are skipped and "
+                  "named)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 65536));
+  cmd->add_flag("--no-map-fitting", opt->no_fit,
+                "Shadows: render the maps as whole cubes, not fitted to the casters (what the "
+                "fitting buys: render/shadows/settings.h fit_maps)");
   cmd->add_flag("--json", opt->json, "Print one JSON document on stdout");
   cmd->callback([opt, &action] { action = [opt] { return run_accuracy(*opt); }; });
 }

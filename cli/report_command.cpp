@@ -6,6 +6,7 @@
 // tables and figures come from the measurements: the database, the CSV, or by default this
 // machine's reference CSV beside the models (data/perf/<machine>/reference.csv).
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -34,7 +35,8 @@ void parse_resolution(const std::string& text, int& w, int& h) {
   }
 }
 
-// Measured in this run, small: shadows at 160x90 with 2 dynamic lights, physics and particles
+// Measured in this run, small: shadows at 160x90 with 2 dynamic lights (the map-based
+// algorithms also at three map sizes each), physics and particles
 // with their default reference runs (sim/accuracy.h).
 std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind platform) {
   std::vector<validate::AccuracySubsystem> out;
@@ -54,6 +56,20 @@ std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind p
   for (std::string_view v : render::implemented_shadow_variants()) {
     const render::ShadowAccuracy a = render::measure_shadow_accuracy(spec, v, options);
     shadows.points.push_back({"shadows." + a.variant, 1.0 - a.shadow.iou(), a.frame_ms});
+  }
+  // What accuracy costs in time per parameter: the map-based algorithms at three map (or
+  // table) sizes each, within each one's range (C4's map-size half reads shadow_map's).
+  const std::pair<const char*, std::array<int, 3>> series[] = {
+      {"shadow_map", {128, 512, 2048}}, {"chan_durand", {128, 512, 2048}},
+      {"mccool", {32, 128, 256}}, {"thakur", {64, 256, 1024}}};
+  for (const auto& [variant, sizes] : series) {
+    for (int size : sizes) {
+      render::AccuracyOptions sized = options;
+      render::set_map_size(variant, size, sized.settings);
+      const render::ShadowAccuracy a = render::measure_shadow_accuracy(spec, variant, sized);
+      shadows.points.push_back(
+          {"shadows." + a.variant, 1.0 - a.shadow.iou(), a.frame_ms, size});
+    }
   }
   out.push_back(shadows);
   for (const std::string subsystem : {"physics", "particles"}) {

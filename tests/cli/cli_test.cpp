@@ -543,10 +543,32 @@ TEST(AccuracyCli, ShadowRecallPrecisionIouAndDiffImages) {
   std::filesystem::remove_all(dir);
 }
 
+// What accuracy costs in time per parameter: a map-based algorithm once per map size in
+// its range (the rest named on stderr), the others once.
+TEST(AccuracyCli, MapSizesMeasureEachMapBasedAlgorithmPerSize) {
+  const Result r = run("accuracy --json --frames 1 --scene " + kData +
+                       "/scenes/reference_room.json --resolution 96x54 --variants "
+                       "depth_fail,shadow_map,mccool --map-sizes 64,1024");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  std::vector<std::string> got;
+  for (const auto& v : doc["algorithms"]) {
+    got.push_back(v["variant"].get<std::string>() + "@" + std::to_string(v["map_size"].get<int>()));
+  }
+  EXPECT_EQ(got, (std::vector<std::string>{"shadows.depth_fail@0", "shadows.shadow_map@64",
+                                           "shadows.shadow_map@1024", "shadows.mccool@64"}))
+      << r.out;
+  ASSERT_EQ(doc["skipped"].size(), 1u) << r.out;
+  EXPECT_NE(r.err.find("mccool at 1024"), std::string::npos) << r.err;
+}
+
 TEST(AccuracyCli, DiffPngOnlyForShadows) {
   const Result r = run("accuracy --subsystem physics --diff-png /tmp/x");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--diff-png is for --subsystem shadows"), std::string::npos) << r.err;
+  const Result sizes = run("accuracy --subsystem particles --map-sizes 64");
+  EXPECT_EQ(sizes.status, 2);
+  EXPECT_NE(sizes.err.find("--map-sizes is for --subsystem shadows"), std::string::npos) << sizes.err;
 }
 
 TEST(AccuracyCli, PhysicsLevelsTradeErrorForTime) {

@@ -76,6 +76,31 @@ TEST(ClaimVerdicts, C4ShadowMappingSlightlyWorseThanChanDurand) {
             Verdict::kNotMeasurable);
 }
 
+// C4's second half from the accuracy series: frame time against shadow_map's map size.
+TEST(ClaimVerdicts, C4HigherMapResolutionCostsFrameRate) {
+  const Measurements m = measurements_of({{"shadows.shadow_map", 1, 0, ms_for_fps(90)},
+                                          {"shadows.chan_durand", 1, 0, ms_for_fps(100)}});
+  const auto with = [&](std::vector<std::pair<int, double>> size_ms) {
+    AccuracySubsystem shadows;
+    shadows.subsystem = "shadows";
+    for (auto [size, ms] : size_ms) shadows.points.push_back({"shadows.shadow_map", 0.05, ms, size});
+    shadows.points.push_back({"shadows.depth_fail", 0.01, 3.0, 0});  // not a series point
+    return claim(evaluate_claims(m, {shadows}), "C4");
+  };
+  EXPECT_EQ(with({{128, 2.0}, {512, 2.4}, {2048, 6.0}}).verdict, Verdict::kHolds);
+  // Flat within 5%: a higher resolution does not cost frame rate here.
+  EXPECT_EQ(with({{128, 2.0}, {512, 2.02}, {2048, 2.05}}).verdict, Verdict::kDoesNotHold);
+  // Cheaper at a larger size by more than the noise: does not hold.
+  EXPECT_EQ(with({{128, 3.0}, {512, 2.0}, {2048, 3.5}}).verdict, Verdict::kDoesNotHold);
+  const ClaimVerdict c = with({{2048, 6.0}, {128, 2.0}});  // any order
+  EXPECT_EQ(c.verdict, Verdict::kHolds);
+  EXPECT_NE(c.measured.find("128^2 2"), std::string::npos) << c.measured;
+  // One size only: judged on the first half, and the text says the second was not measured.
+  const ClaimVerdict one = with({{512, 2.0}});
+  EXPECT_EQ(one.verdict, Verdict::kHolds);
+  EXPECT_NE(one.measured.find("not measured"), std::string::npos) << one.measured;
+}
+
 TEST(ClaimVerdicts, C3ChanDurandBeatsTheVolumeAlgorithmsUpToEightLights) {
   std::vector<Row> rows;
   for (int l : {1, 2, 4, 8}) {

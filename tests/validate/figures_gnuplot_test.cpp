@@ -143,6 +143,32 @@ TEST(AccuracyJson, ReadsShadowAndSimulationDocuments) {
   EXPECT_EQ(figures.figures[1].file, "accuracy_physics");
 }
 
+// A shadow algorithm measured at several map sizes: its points leave the scatter and make
+// a second chart, a line per algorithm through its sizes in order of cost.
+TEST(AccuracyJson, MapSizeSeriesMakeTheirOwnChart) {
+  const AccuracySubsystem s = parse_accuracy_json(
+      R"({"subsystem":"shadows","algorithms":[
+          {"variant":"shadows.depth_fail","shadow":{"iou":0.99},"frame_ms":3},
+          {"variant":"shadows.shadow_map","map_size":2048,"shadow":{"iou":0.98},"frame_ms":9},
+          {"variant":"shadows.shadow_map","map_size":128,"shadow":{"iou":0.80},"frame_ms":2}]})",
+      "series.json");
+  ASSERT_EQ(s.points.size(), 3u);
+  EXPECT_EQ(s.points[1].map_size, 2048);
+  const FigureSet figures = accuracy_figures({s});
+  ASSERT_EQ(figures.figures.size(), 2u);
+  EXPECT_EQ(figures.figures[0].series.size(), 1u);  // depth_fail only
+  const FigureSpec& series = figures.figures[1];
+  EXPECT_EQ(series.file, "accuracy_shadows_map_size");
+  ASSERT_EQ(series.series.size(), 1u);
+  ASSERT_EQ(series.series[0].points.size(), 2u);
+  EXPECT_DOUBLE_EQ(series.series[0].points[0].first, 2.0);  // x ascending
+  EXPECT_NEAR(series.series[0].points[0].second, 0.20, 1e-12);
+  EXPECT_NE(series.caption.find("128, 2048"), std::string::npos) << series.caption;
+  EXPECT_THROW(parse_accuracy_json(R"({"subsystem":"shadows","algorithms":[{"variant":"x",
+                   "map_size":1.5,"shadow":{"iou":1},"frame_ms":1}]})", "bad.json"),
+               std::invalid_argument);
+}
+
 TEST(AccuracyJson, BadDocumentsNameFileAndPath) {
   const auto message = [](const std::string& text) {
     try {

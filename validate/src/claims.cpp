@@ -186,20 +186,56 @@ ClaimVerdict c3(const Measurements& m) {
   return c;
 }
 
-ClaimVerdict c4(const Measurements& m) {
+// The map-size half reads shadow_map's frame time at several map sizes from the accuracy
+// series (`frameplan accuracy --map-sizes`, or the report's own run): it holds when the
+// largest size costs at least 5% more frame time than the smallest and no size is 5%
+// cheaper than a smaller one (5%: the spread of repeated frame medians on a shared
+// machine).
+ClaimVerdict c4(const Measurements& m, const std::vector<AccuracySubsystem>& accuracy) {
   ClaimVerdict c = start(
       "C4", "Shadow mapping is only slightly worse than Chan & Durand at 1 light "
       "(low-resolution maps); a higher map resolution costs frame rate.",
       "Fig 4.5",
-      "at 1 light FPS(shadow_map) <= FPS(chan_durand) and >= 80% of it; the map-resolution half "
-      "needs rows at several map resolutions, which the dataset does not have");
+      "at 1 light FPS(shadow_map) <= FPS(chan_durand) and >= 80% of it; and shadow_map's frame "
+      "time grows with its map size (the largest measured at least 5% above the smallest, no "
+      "size 5% below a smaller one; the accuracy-against-time series)");
+  std::vector<AccuracyPoint> series;
+  for (const AccuracySubsystem& a : accuracy) {
+    if (a.subsystem != "shadows") continue;
+    for (const AccuracyPoint& p : a.points) {
+      if (p.variant == "shadows.shadow_map" && p.map_size > 0) series.push_back(p);
+    }
+  }
+  std::sort(series.begin(), series.end(),
+            [](const AccuracyPoint& a, const AccuracyPoint& b) { return a.map_size < b.map_size; });
+  std::string sizes;
+  bool costs = series.size() >= 2;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    sizes += std::string(i == 0 ? "" : ", ") + std::to_string(series[i].map_size) + "^2 " +
+             num(series[i].cost_ms) + " ms (IoU " + num(1.0 - series[i].error) + ")";
+    for (std::size_t j = 0; j < i; ++j) {
+      if (series[i].cost_ms < 0.95 * series[j].cost_ms) costs = false;
+    }
+  }
+  if (costs) costs = series.back().cost_ms >= 1.05 * series.front().cost_ms;
+  const std::string size_text =
+      series.size() >= 2 ? "; shadow_map by map size: " + sizes
+                         : "; the map-size half not measured (no shadow_map frame times at two "
+                           "or more map sizes)";
   const auto sm = fps_at(m, "shadows.shadow_map", 1);
   const auto cd = fps_at(m, "shadows.chan_durand", 1);
-  if (!sm || !cd) return missing(c, "shadow_map and chan_durand with 1 dynamic light");
+  if (!sm || !cd) {
+    ClaimVerdict out = missing(c, "shadow_map and chan_durand with 1 dynamic light");
+    out.measured += size_text;
+    return out;
+  }
   const double r = *sm / *cd;
-  judge(c, r <= 1.0 && r >= 1.0 - kSlightly);
+  const bool slightly_worse = r <= 1.0 && r >= 1.0 - kSlightly;
+  // Without the series the verdict is the first half's, and says so.
+  judge(c, slightly_worse && (series.size() < 2 || costs));
   c.measured = "shadow_map " + num(*sm) + " FPS, chan_durand " + num(*cd) + " FPS at 1 light (" +
-               percent(r - 1) + ")";
+               percent(r - 1) + (slightly_worse ? ", slightly worse" : ", not slightly worse") +
+               ")" + size_text + (series.size() >= 2 ? (costs ? ": costs frame rate" : ": does not cost frame rate") : "");
   return c;
 }
 
@@ -452,8 +488,9 @@ ClaimVerdict c13() {
 
 }  // namespace
 
-std::vector<ClaimVerdict> evaluate_claims(const Measurements& m) {
-  std::vector<ClaimVerdict> out = {c1(m), c2(m), c3(m), c4(m), c5(m), c6(m)};
+std::vector<ClaimVerdict> evaluate_claims(const Measurements& m,
+                                          const std::vector<AccuracySubsystem>& accuracy) {
+  std::vector<ClaimVerdict> out = {c1(m), c2(m), c3(m), c4(m, accuracy), c5(m), c6(m)};
   out.push_back(group_claim(
       m,
       start("C7", "Shader groups: Low fastest; Medium only slightly slower; High fine for 1-8 "

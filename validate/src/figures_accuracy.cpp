@@ -1,6 +1,11 @@
 #include "frameplan/validate/figures_accuracy.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <map>
+#include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -51,9 +56,17 @@ AccuracySubsystem parse_accuracy_json(const std::string& text, const std::string
       if (shadow == r.end() || !shadow->is_object()) {
         throw std::invalid_argument(where + ".shadow: expected an object with the shadow's iou");
       }
-      out.points.push_back({string_at(r, "variant", where),
-                            1.0 - number_at(*shadow, "iou", where + ".shadow"),
-                            number_at(r, "frame_ms", where)});
+      AccuracyPoint point{string_at(r, "variant", where),
+                          1.0 - number_at(*shadow, "iou", where + ".shadow"),
+                          number_at(r, "frame_ms", where)};
+      if (r.contains("map_size")) {
+        const double size = number_at(r, "map_size", where);
+        if (!(size >= 0 && size <= 65536 && size == std::floor(size))) {
+          throw std::invalid_argument(where + ".map_size: expected a whole number of texels");
+        }
+        point.map_size = static_cast<int>(size);
+      }
+      out.points.push_back(point);
     }
   } else if (out.subsystem == "physics" || out.subsystem == "particles") {
     out.cost_measure = "time per step (ms)";
@@ -99,19 +112,50 @@ FigureSet accuracy_figures(const std::vector<AccuracySubsystem>& subsystems) {
     f.xlabel = a.cost_measure;
     f.ylabel = "error";
     f.scatter = true;
+    std::map<std::string, FigureSeries> by_size;  // the map-size series, per variant
     for (const AccuracyPoint& p : a.points) {
       const auto dot = p.variant.find('.');
+      if (p.map_size > 0) {
+        FigureSeries& s = by_size[p.variant];
+        s.title = dot == std::string::npos ? p.variant : p.variant.substr(dot + 1);
+        s.points.emplace_back(p.cost_ms, p.error);
+        continue;
+      }
       FigureSeries s;
       s.title = dot == std::string::npos ? p.variant : p.variant.substr(dot + 1);
       s.points.emplace_back(p.cost_ms, p.error);
       s.labels = true;
       f.series.push_back(std::move(s));
     }
+    std::optional<FigureSpec> series_figure;
+    if (!by_size.empty()) {
+      FigureSpec g;
+      g.file = "accuracy_" + a.subsystem + "_map_size";
+      g.thesis = "C4";
+      g.title = a.subsystem + ": error against cost by map size";
+      std::set<int> measured;
+      for (const AccuracyPoint& p : a.points) {
+        if (p.map_size > 0) measured.insert(p.map_size);
+      }
+      std::string sizes;
+      for (int size : measured) sizes += (sizes.empty() ? " " : ", ") + std::to_string(size);
+      g.caption = "Each map-based algorithm at map (or table) sizes of" + sizes +
+                  " texels: its error (" + a.error_measure + ") against its " + a.cost_measure +
+                  ", from " + a.source + "; a line per algorithm, larger maps to the right.";
+      g.xlabel = a.cost_measure;
+      g.ylabel = "error";
+      for (auto& [variant, s] : by_size) {
+        std::sort(s.points.begin(), s.points.end());
+        g.series.push_back(std::move(s));
+      }
+      series_figure = std::move(g);
+    }
     if (f.series.empty()) {
       out.missing.push_back({f.thesis, f.title, "no rows in " + a.source});
-      continue;
+    } else {
+      out.figures.push_back(std::move(f));
     }
-    out.figures.push_back(std::move(f));
+    if (series_figure) out.figures.push_back(std::move(*series_figure));
   }
   return out;
 }

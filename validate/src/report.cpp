@@ -457,7 +457,7 @@ ReportParts write_report_folder(const ReportInputs& in, const std::string& dir_i
     std::map<std::string, std::string> screenshots;
     if (in.screenshots.enabled) screenshots = render_screenshots(in.screenshots, tmp.string());
     if (in.measurements != nullptr) {
-      parts.claims = evaluate_claims(*in.measurements);
+      parts.claims = evaluate_claims(*in.measurements, in.accuracy);
       TableOptions t;
       t.models = in.models;
       t.screenshots = screenshots;

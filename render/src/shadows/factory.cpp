@@ -35,6 +35,19 @@ constexpr std::array<std::string_view, 6> kImplemented = {"depth_fail", "shadow_
                                                           "chan_durand", "octree_sse", "thakur"};
 }
 
+bool set_map_size(std::string_view variant_id, int texels, ShadowSettings& settings) {
+  if (variant_id == "shadow_map" || variant_id == "chan_durand") {
+    settings.shadow_map_size = texels;
+  } else if (variant_id == "mccool") {
+    settings.mccool_map_size = texels;
+  } else if (variant_id == "thakur") {
+    settings.thakur_table_size = texels;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 std::span<const std::string_view> implemented_shadow_variants() { return kImplemented; }
 
 std::unique_ptr<ShadowTechnique> make_shadow_technique(std::string_view variant_id,

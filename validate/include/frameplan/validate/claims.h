@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "frameplan/validate/figures_accuracy.h"
 #include "frameplan/validate/tables_data.h"
 
 namespace frameplan::validate {
@@ -60,7 +61,9 @@ inline constexpr double kSomewhat = 0.40;
 inline constexpr double kComparable = 0.25;
 inline constexpr double kRapid = 0.30;
 
-// C1-C13 in order.
-std::vector<ClaimVerdict> evaluate_claims(const Measurements& m);
+// C1-C13 in order; `accuracy` (accuracy against time, figures_accuracy.h) gives C4 its
+// map-size half.
+std::vector<ClaimVerdict> evaluate_claims(const Measurements& m,
+                                          const std::vector<AccuracySubsystem>& accuracy = {});
 
 }  // namespace frameplan::validate

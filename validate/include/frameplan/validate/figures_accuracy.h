@@ -26,6 +26,10 @@ struct AccuracyPoint {
   std::string variant;  // qualified: "shadows.mccool", "physics.cpu.high"
   double error = 0;
   double cost_ms = 0;
+  // Shadows: the map (or table) edge in texels the point was measured at, 0 for the
+  // variant's default (render/shadows/settings.h); a variant measured at several makes a
+  // series, what its accuracy costs in time per parameter.
+  int map_size = 0;
 };
 
 struct AccuracySubsystem {
@@ -39,14 +43,16 @@ struct AccuracySubsystem {
 inline constexpr const char* kShadowErrorMeasure =
     "1 - IoU of the drawn shadow against the ray-cast shadow, lights pooled";
 
-// Parses one `frameplan accuracy --json` document (shadows: "algorithms" with shadow.iou
-// and frame_ms; physics and particles: "levels" with error and
+// Parses one `frameplan accuracy --json` document (shadows: "algorithms" with shadow.iou,
+// frame_ms and optionally map_size; physics and particles: "levels" with error and
 // time_per_step_ms). Unknown keys are ignored. Throws std::invalid_argument naming the
 // file and the JSON path of what is missing or mistyped.
 AccuracySubsystem read_accuracy_json(const std::string& path);
 AccuracySubsystem parse_accuracy_json(const std::string& text, const std::string& source);
 
-// One scatter chart per subsystem: error (y) against cost (x), each point labelled.
+// One scatter chart per subsystem: error (y) against cost (x), each point labelled; for
+// shadows measured at several map sizes, one more chart with a line per variant through
+// its sizes.
 FigureSet accuracy_figures(const std::vector<AccuracySubsystem>& subsystems);
 
 }  // namespace frameplan::validate

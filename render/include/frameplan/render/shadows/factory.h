@@ -1,7 +1,7 @@
 // The shadow algorithms of the thesis (CLAIMS.md SH row), one ShadowTechnique per catalog
 // variant id, each in render/src/shadows/<id>.cpp:
 //   depth_fail   stencil shadow volumes, depth-fail counting ("Heidmann" baseline)
-//   shadow_map   cube shadow maps (Williams) for point lights
+//   shadow_map   shadow maps (Williams) for point lights, fitted to the casters
 //   mccool       McCool 2000: volumes reconstructed from a depth map's detected edges
 //   chan_durand  Chan & Durand 2004 hybrid: map decides, volumes only where ambiguous
 //   octree_sse   Rautenbach et al 2008: precomputed volumes per static light in an
@@ -26,5 +26,11 @@ std::unique_ptr<ShadowTechnique> make_shadow_technique(std::string_view variant_
 
 // The variant ids make_shadow_technique builds (without "none").
 std::span<const std::string_view> implemented_shadow_variants();
+
+// Sets `variant`'s map (or table) edge to `texels` in `settings`: shadow_map_size for
+// shadow_map and chan_durand, mccool_map_size for mccool, thakur_table_size for thakur.
+// False, settings untouched, for a variant without one. The result may not validate
+// (each has its own range: ShadowSettings).
+bool set_map_size(std::string_view variant_id, int texels, ShadowSettings& settings);
 
 }  // namespace frameplan::render
