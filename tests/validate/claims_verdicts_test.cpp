@@ -94,7 +94,7 @@ TEST(ClaimVerdicts, C4HigherMapResolutionCostsFrameRate) {
   EXPECT_EQ(with({{128, 3.0}, {512, 2.0}, {2048, 3.5}}).verdict, Verdict::kDoesNotHold);
   const ClaimVerdict c = with({{2048, 6.0}, {128, 2.0}});  // any order
   EXPECT_EQ(c.verdict, Verdict::kHolds);
-  EXPECT_NE(c.measured.find("128^2 2"), std::string::npos) << c.measured;
+  EXPECT_NE(c.measured.find("128^2 2.00 ms (IoU 0.950)"), std::string::npos) << c.measured;
   // One size only: judged on the first half, and the text says the second was not measured.
   const ClaimVerdict one = with({{512, 2.0}});
   EXPECT_EQ(one.verdict, Verdict::kHolds);

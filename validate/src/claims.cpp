@@ -211,8 +211,10 @@ ClaimVerdict c4(const Measurements& m, const std::vector<AccuracySubsystem>& acc
   std::string sizes;
   bool costs = series.size() >= 2;
   for (std::size_t i = 0; i < series.size(); ++i) {
+    char iou[16];
+    std::snprintf(iou, sizeof iou, "%.3f", 1.0 - series[i].error);
     sizes += std::string(i == 0 ? "" : ", ") + std::to_string(series[i].map_size) + "^2 " +
-             num(series[i].cost_ms) + " ms (IoU " + num(1.0 - series[i].error) + ")";
+             num(series[i].cost_ms, "%.2f") + " ms (IoU " + iou + ")";
     for (std::size_t j = 0; j < i; ++j) {
       if (series[i].cost_ms < 0.95 * series[j].cost_ms) costs = false;
     }
