@@ -1,13 +1,11 @@
 // Accuracy of every shadow algorithm against the CPU ray-cast reference
-// (shadows/accuracy.h) on the reference scenes: the share of pixels whose lit/shadowed
-// state differs, per light. depth_fail, octree_sse and chan_durand must stay within 0.5%
-// (the brief); shadow_map's bound is pinned at what it reaches. Measured at 160x90
-// (OSMesa, llvmpipe): depth_fail, octree_sse and chan_durand 0.04-0.26% per light,
-// shadow_map 0.07-0.22% (its misses are at the shadow's edge, a texel's width), mccool
-// 0.4-1.6% (128^2 depth map; the reconstructed volume runs through texel centres, so its
-// shadows come out up to half a texel small: its misses are all false lit), thakur
-// 0.14-0.29% per light (256^2 angular table; pinned at 0.5%, the volumes' bound: its misses
-// are within half a table cell of the shadow's edge, false lit and false shadowed alike).
+// (shadows/accuracy.h) on the reference scenes, as the share of all pixels whose
+// lit/shadowed state differs, per light: depth_fail, octree_sse and chan_durand within
+// 0.5%; shadow_map and thakur pinned at the volumes' 0.5% (their misses lie within a map
+// texel or half a table cell of the shadow's edge, false lit and false shadowed alike);
+// mccool at 2% (its rebuilt volume is its depth map's test, at a quarter of shadow_map's
+// texels per edge). The shadow itself (recall, IoU) is judged on the generated family in
+// shadows_family_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cstdio>

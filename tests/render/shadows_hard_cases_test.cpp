@@ -129,9 +129,8 @@ TEST(ShadowHardCases, GrazingLightAcneWithAndWithoutBias) {
 // each car faces away from the light while its interpolated normals, near the terminator,
 // still face it. Those triangles lie in their own mesh's shadow: the ray cast finds it,
 // and the lit pass must not light them (it decides facing by the triangle, not only by
-// the interpolated normal). Without that, the volume algorithms, whose caps are the
-// light-facing triangles, left the terminator lit: IoU 0.93, half their disagreements on
-// triangles facing away.
+// the interpolated normal). The volume algorithms, whose caps are the light-facing
+// triangles, do not mark those triangles, so their shadow there is the lit pass's to keep.
 TEST(ShadowHardCases, GrazingLightLeavesTheTerminatorUnlit) {
   scene::SceneSpec spec = shadow_scene("car", 1, 0, 320, 180);
   spec.mesh_position = scene::Vec3{0, -50 + testing::half_height("car"), 0};
@@ -169,7 +168,7 @@ TEST(ShadowHardCases, GrazingLightLeavesTheTerminatorUnlit) {
     std::printf("  %s: %lld reference pixels, IoU %.4f, recall %.4f\n", v,
                 static_cast<long long>(s.reference_shadowed()), s.iou(), s.recall());
     ASSERT_GT(s.reference_shadowed(), 200) << v;
-    EXPECT_GE(s.iou(), 0.95) << v;  // measured 0.96; the rest is the shadow's edge pixels
+    EXPECT_GE(s.iou(), 0.95) << v;  // the exact algorithms' bound: only edge pixels differ
   }
 }
 

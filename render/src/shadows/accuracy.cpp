@@ -271,10 +271,14 @@ Image shadow_diff_image(const ShadowAccuracy& accuracy, std::size_t light) {
     } else if (classes[i] == PixelClass::kFalseShadowed) {
       px[0] = 0, px[1] = 230, px[2] = 255;
     } else {
-      const bool counted =
-          classes[i] != PixelClass::kNotCounted && classes[i] != PixelClass::kFacingAway;
-      const int divisor = counted ? 3 : 6;
-      for (int c = 0; c < 3; ++c) px[c] = static_cast<std::uint8_t>(px[c] / divisor);
+      // Grey: the frame dimmed over a level per class, so the shadow shows where the
+      // light is too far or too faint to show it in the frame itself: lit by both light,
+      // shadowed by both darker, the pixels not counted darkest.
+      const double luma = 0.299 * px[0] + 0.587 * px[1] + 0.114 * px[2];
+      const double grey = classes[i] == PixelClass::kBothLit        ? 110.0 + 0.4 * luma
+                          : classes[i] == PixelClass::kBothShadowed ? 55.0 + 0.4 * luma
+                                                                    : 20.0 + 0.25 * luma;
+      for (int c = 0; c < 3; ++c) px[c] = static_cast<std::uint8_t>(grey);
     }
     px[3] = 255;
   }

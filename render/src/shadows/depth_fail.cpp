@@ -3,6 +3,12 @@
 // silhouette is found on the CPU from the edge adjacency (scalar kernel), the closed
 // volume (light cap, sides, dark cap at infinity, w = 0) is uploaded and drawn once with
 // two-sided stencil; depth clamp keeps the far plane from cutting it.
+//
+// Its limit: the volume is the casters' own silhouette, so it is exact up to the
+// rasteriser's coverage at the shadow's edge; the light cap is the light-facing
+// triangles, so a smooth mesh's terminator (triangles facing away whose interpolated
+// normals face the light) is left to the lit pass, which does not light it. Its cost is
+// the volumes' fill, which grows with the screen area they cover.
 #include <vector>
 
 #include "shadow_volume.h"

@@ -231,14 +231,7 @@ void DistanceMap::setup(const ShadowSetup& setup, int size, float slope_bias, bo
   u_face_view_proj_ = gl.GetUniformLocation(program_, "u_face_view_proj");
   u_light_ = gl.GetUniformLocation(program_, "u_light");
   u_slope_ = gl.GetUniformLocation(program_, "u_slope");
-  gl.GenTextures(1, &texture_);
-  gl.BindTexture(GL_TEXTURE_2D_ARRAY, texture_);
-  gl.TexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R32F, size, size, 6);
-  gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+  texture_ = make_distance_array_texture(gl, size);
   gl.GenRenderbuffers(1, &depth_rb_);
   gl.BindRenderbuffer(GL_RENDERBUFFER, depth_rb_);
   gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, size, size);

@@ -14,6 +14,10 @@ namespace frameplan::render::shadows {
 GLuint build_program(const gl::Functions& gl, const char* vertex, const char* fragment,
                      const char* name);
 
+// Six R32F layers of `size`^2 texels, nearest filtering, clamped: the texture of a
+// kDistanceMap mark (shadow_technique.h DistanceViews).
+GLuint make_distance_array_texture(const gl::Functions& gl, int size);
+
 // Draws the renderer's scene as its passes do (objects instanced, open meshes unculled,
 // then the room), with whatever program is bound.
 void draw_scene(const gl::Functions& gl, const ShadowGeometry& geometry);

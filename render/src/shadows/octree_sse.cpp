@@ -6,6 +6,10 @@
 // construction cost C2 names), and again only if a static light moves. A dynamic light's
 // volume and octree are rebuilt every frame (the cost C2 says makes it comparable to plain
 // stencil volumes).
+//
+// Its limit: as depth_fail's (exact up to edge coverage), with the finite extrusion past
+// the room: a receiver beyond the room's extent would fall outside the volume, and there
+// is none in this renderer's scenes.
 #include <memory>
 #include <utility>
 #include <vector>

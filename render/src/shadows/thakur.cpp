@@ -1,8 +1,13 @@
 // thakur: Thakur, Cheng & Miura 2003. The light-centred angular table (ridge-edge loops
 // rasterised into angular spans; shadows/angular_table.h, which documents the
-// discretisation and its error) is built on the CPU per light and uploaded as the
-// kCubeDistance mark, so the lit pass is a lookup only: no ray or shadow-polygon test per
-// pixel.
+// discretisation and its error) is built on the CPU per light, each cube face cropped to
+// the casters in it as the shadow maps are (distance_map.h fit_face_rects), and uploaded
+// as the kDistanceMap mark, so the lit pass is a lookup only: no ray or shadow-polygon
+// test per pixel.
+//
+// Its limit: shadow edges are placed to within half a table cell, and a cell keeps the
+// far end of the spans covering it, so a receiver nearer the light than that far end
+// (a caster's own contact shadow, a caster close behind another within one cell) is lit.
 #include <array>
 #include <memory>
 #include <vector>
@@ -27,14 +32,7 @@ class Thakur final : public ShadowTechnique {
     setup_ = setup;
     gl_ = setup.gl;
     const gl::Functions& gl = *gl_;
-    gl.GenTextures(1, &texture_);
-    gl.BindTexture(GL_TEXTURE_2D_ARRAY, texture_);
-    gl.TexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_R32F, size_, size_, 6);
-    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl.TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    texture_ = make_distance_array_texture(gl, size_);
     if (setup.geometry.mesh != nullptr && setup.geometry.adjacency != nullptr) {
       table_ = std::make_unique<AngularTable>(*setup.geometry.mesh, *setup.geometry.adjacency, size_);
       spheres_ = caster_spheres(setup.geometry);

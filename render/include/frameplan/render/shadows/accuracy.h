@@ -119,8 +119,9 @@ struct ShadowAccuracy {
   double fps = 0;
 };
 
-// The frame dimmed to a third, counted pixels the algorithm gets wrong painted over it:
-// false lit in red, false shadowed in cyan; uncounted pixels darker still. Needs an
+// The frame dimmed to grey over a level per class (lit by both light, shadowed by both
+// darker, uncounted darkest), the counted pixels the algorithm gets wrong painted over
+// it: false lit in red, false shadowed in cyan. Needs an
 // accuracy measured with keep_images.
 Image shadow_diff_image(const ShadowAccuracy& accuracy, std::size_t light);
 
