@@ -530,7 +530,9 @@ TEST(AccuracyCli, ShadowRecallPrecisionIouAndDiffImages) {
     // The confusion adds up, and the IoU is what its counts give.
     const double tp = s["true_shadowed"], fl = s["false_lit"], fs = s["false_shadowed"];
     EXPECT_EQ(s["reference_shadowed"].get<double>(), tp + fl) << v.dump();
-    if (tp + fl + fs > 0) EXPECT_NEAR(s["iou"].get<double>(), tp / (tp + fl + fs), 1e-12);
+    if (tp + fl + fs > 0) {
+      EXPECT_NEAR(s["iou"].get<double>(), tp / (tp + fl + fs), 1e-12);
+    }
     EXPECT_TRUE(v["lights"][0].contains("image")) << v.dump();
   }
   // depth_fail is exact to within its shadow's edge pixels (render tests pin it).

@@ -183,7 +183,7 @@ DistanceViews fit_distance_views(glm::vec3 light, std::span<const glm::vec4> sph
   v.size = size;
   const float face_half = 0.25f * kPi;
   if (fit && allow_single) {
-    glm::vec3 axis;
+    glm::vec3 axis(0.0f, 0.0f, 1.0f);
     float half = 0;
     if (bounding_cone(light, spheres, axis, half) && half <= kSingleViewMaxHalfAngle) {
       const glm::vec3 up = std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
