@@ -1,6 +1,7 @@
 # frameplan_render_tests: real GL contexts (OSMesa and EGL on llvmpipe), no mocks.
 add_executable(frameplan_render_tests
   cpu_cube_renderer_test.cpp
+  distance_map_test.cpp
   image_metrics_test.cpp
   golden_test.cpp
   groupings_accuracy_test.cpp
