@@ -44,7 +44,6 @@ void main() {
 }
 )glsl";
 
-
 constexpr float kPi = 3.14159265358979f;
 // One view holds every caster when their cone's half-angle is at most this (a cube face's
 // is 45 degrees; past 40 the cube's fitted faces spend fewer texels per degree).
@@ -115,8 +114,9 @@ glm::mat4 rect_view_proj(const glm::mat4& view, float half, Rect rect, float nea
   return crop * glm::perspective(2.0f * half, 1.0f, near_plane, far_plane) * view;
 }
 
-// The smallest cone (axis, half-angle) from the light found by merging each sphere's
-// cone in turn; false when a sphere holds the light or the cone reaches 90 degrees.
+// A cone (axis, half-angle) from the light holding every sphere: each sphere's cone merged
+// in turn into the smallest cone holding both; false when a sphere holds the light or the
+// cone reaches 90 degrees.
 bool bounding_cone(glm::vec3 light, std::span<const glm::vec4> spheres, glm::vec3& axis,
                    float& half) {
   bool first = true;
