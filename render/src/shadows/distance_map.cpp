@@ -177,12 +177,25 @@ std::array<FaceRect, 6> fit_face_rects(glm::vec3 light, std::span<const glm::vec
   return out;
 }
 
-DistanceViews fit_distance_views(glm::vec3 light, std::span<const glm::vec4> spheres, int size,
-                                 bool fit, float near_plane, float far_plane, bool allow_single) {
+DistanceViews cube_face_views(glm::vec3 light, const std::array<FaceRect, 6>& rects,
+                              float near_plane, float far_plane, bool layer_per_face) {
   DistanceViews v;
-  v.size = size;
+  for (int face = 0; face < 6; ++face) {
+    const Rect& rect = rects[static_cast<std::size_t>(face)];
+    if (rect.empty()) continue;
+    const int layer = layer_per_face ? face : v.layers;
+    const glm::mat4 view = glm::lookAt(light, light + kFaceDir[face], kFaceUp[face]);
+    v.face_layer[face] = layer;
+    v.view_proj[layer] = rect_view_proj(view, 0.25f * kPi, rect, near_plane, far_plane);
+    v.layers = layer + 1;
+  }
+  return v;
+}
+
+DistanceViews fit_distance_views(glm::vec3 light, std::span<const glm::vec4> spheres, int size,
+                                 bool fit, float near_plane, float far_plane) {
   const float face_half = 0.25f * kPi;
-  if (fit && allow_single) {
+  if (fit) {
     glm::vec3 axis(0.0f, 0.0f, 1.0f);
     float half = 0;
     if (bounding_cone(light, spheres, axis, half) && half <= kSingleViewMaxHalfAngle) {
@@ -191,6 +204,8 @@ DistanceViews fit_distance_views(glm::vec3 light, std::span<const glm::vec4> sph
       const float view_half = std::min(half * 1.02f + 0.002f, face_half);
       const Rect rect = fit_rect(view, view_half, spheres);
       if (!rect.empty()) {
+        DistanceViews v;
+        v.size = size;
         v.single = true;
         v.layers = 1;
         v.view_proj[0] = rect_view_proj(view, view_half, grow_rect(rect, size), near_plane, far_plane);
@@ -198,15 +213,9 @@ DistanceViews fit_distance_views(glm::vec3 light, std::span<const glm::vec4> sph
       }
     }
   }
-  const std::array<FaceRect, 6> rects = fit_face_rects(light, spheres, size, fit);
-  for (int face = 0; face < 6; ++face) {
-    const Rect& rect = rects[static_cast<std::size_t>(face)];
-    if (rect.empty()) continue;
-    const glm::mat4 view = glm::lookAt(light, light + kFaceDir[face], kFaceUp[face]);
-    v.face_layer[face] = v.layers;
-    v.view_proj[v.layers] = rect_view_proj(view, face_half, rect, near_plane, far_plane);
-    ++v.layers;
-  }
+  DistanceViews v =
+      cube_face_views(light, fit_face_rects(light, spheres, size, fit), near_plane, far_plane);
+  v.size = size;
   return v;
 }
 
@@ -225,7 +234,7 @@ void DistanceMap::setup(const ShadowSetup& setup, int size, float slope_bias, bo
   size_ = size;
   slope_bias_ = slope_bias;
   fit_ = fit;
-  far_ = 4.0f * setup.room_size;
+  far_ = distance_far_plane(setup.room_size);
   spheres_ = caster_spheres(setup.geometry);
   program_ = build_program(gl, kDistanceVertex, kDistanceFragment, "distance map");
   u_face_view_proj_ = gl.GetUniformLocation(program_, "u_face_view_proj");
@@ -254,7 +263,7 @@ void DistanceMap::setup(const ShadowSetup& setup, int size, float slope_bias, bo
 int DistanceMap::render(glm::vec3 light) {
   const gl::Functions& gl = *gl_;
   const GLuint texture = views_.texture;
-  views_ = fit_distance_views(light, spheres_, size_, fit_, near_, far_);
+  views_ = fit_distance_views(light, spheres_, size_, fit_, kDistanceNearPlane, far_);
   views_.texture = texture;
   gl.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
   gl.Viewport(0, 0, size_, size_);

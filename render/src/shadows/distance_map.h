@@ -36,13 +36,22 @@ struct FaceRect {
 std::array<FaceRect, 6> fit_face_rects(glm::vec3 light, std::span<const glm::vec4> spheres,
                                        int size, bool fit);
 
-// The views for `light` over casters bounded by `spheres`: fitted (one view when
-// `allow_single` and the casters subtend less than a cube face, else the faces of
-// fit_face_rects), or the six full cube faces when `fit` is false. `size` texels per view
-// edge.
+// The views of the cube faces whose rect is not empty, each cropped to its rect: packed
+// into layers 0, 1, ... in face order, or (`layer_per_face`) each face in the layer of its
+// own index, as a table uploaded face by face is (thakur).
+DistanceViews cube_face_views(glm::vec3 light, const std::array<FaceRect, 6>& rects,
+                              float near_plane, float far_plane, bool layer_per_face = false);
+
+// The views for `light` over casters bounded by `spheres`: fitted (one view when the
+// casters subtend less than a cube face, else the faces of fit_face_rects), or the six
+// full cube faces when `fit` is false. `size` texels per view edge.
 DistanceViews fit_distance_views(glm::vec3 light, std::span<const glm::vec4> spheres, int size,
-                                 bool fit, float near_plane, float far_plane,
-                                 bool allow_single = true);
+                                 bool fit, float near_plane, float far_plane);
+
+// The views' depth range from the light: the near plane, and the far plane for a room of
+// edge `room_size` (past its farthest corner).
+inline constexpr float kDistanceNearPlane = 0.05f;
+inline float distance_far_plane(float room_size) { return 4.0f * room_size; }
 
 class DistanceMap {
  public:
@@ -63,7 +72,7 @@ class DistanceMap {
   int size_ = 0;
   float slope_bias_ = 0;
   bool fit_ = true;
-  float near_ = 0.05f, far_ = 400.0f;
+  float far_ = 400.0f;
   std::vector<glm::vec4> spheres_;
   DistanceViews views_;
   GLuint texture_ = 0, fbo_ = 0, depth_rb_ = 0, program_ = 0;

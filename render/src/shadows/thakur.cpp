@@ -63,25 +63,19 @@ class Thakur final : public ShadowTechnique {
     const gl::Functions& gl = *gl_;
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
     gl.BindTexture(GL_TEXTURE_2D_ARRAY, texture_);
+    // Each face to the layer of its index; a face no caster reaches is never looked up.
     for (int face = 0; face < 6; ++face) {
+      if (rects[static_cast<std::size_t>(face)].empty()) continue;
       const float* cells = table_ ? table_->face(face).data() : empty_.data();
       gl.TexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, face, size_, size_, 1, GL_RED, GL_FLOAT, cells);
     }
     gl.BindTexture(GL_TEXTURE_2D_ARRAY, 0);
     gl.BindFramebuffer(GL_FRAMEBUFFER, setup_.target_framebuffer);
     gl.Viewport(0, 0, setup_.width, setup_.height);
-    // The table's faces in GL cube-map orientation are the unfitted views' layers.
-    views_ = fit_distance_views(light, spheres_, size_, settings_.fit_maps, 0.05f,
-                                4.0f * setup_.room_size, /*allow_single=*/false);
+    views_ = cube_face_views(light, rects, kDistanceNearPlane, distance_far_plane(setup_.room_size),
+                             /*layer_per_face=*/true);
     views_.texture = texture_;
-    // Every face uploads to its own layer, in cube-face order.
-    const DistanceViews packed = views_;
-    for (int face = 0; face < 6; ++face) {
-      if (packed.face_layer[face] < 0) continue;
-      views_.view_proj[face] = packed.view_proj[packed.face_layer[face]];
-      views_.face_layer[face] = face;
-    }
-    views_.layers = 6;
+    views_.size = size_;
     return {ShadowMarkKind::kDistanceMap, &views_, settings_.bias};
   }
 
