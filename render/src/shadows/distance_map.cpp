@@ -205,7 +205,6 @@ DistanceViews fit_distance_views(glm::vec3 light, std::span<const glm::vec4> sph
       const Rect rect = fit_rect(view, view_half, spheres);
       if (!rect.empty()) {
         DistanceViews v;
-        v.size = size;
         v.single = true;
         v.layers = 1;
         v.view_proj[0] = rect_view_proj(view, view_half, grow_rect(rect, size), near_plane, far_plane);
@@ -213,10 +212,7 @@ DistanceViews fit_distance_views(glm::vec3 light, std::span<const glm::vec4> sph
       }
     }
   }
-  DistanceViews v =
-      cube_face_views(light, fit_face_rects(light, spheres, size, fit), near_plane, far_plane);
-  v.size = size;
-  return v;
+  return cube_face_views(light, fit_face_rects(light, spheres, size, fit), near_plane, far_plane);
 }
 
 DistanceMap::~DistanceMap() {
@@ -257,7 +253,6 @@ void DistanceMap::setup(const ShadowSetup& setup, int size, float slope_bias, bo
                              "^2 R32F distance map framebuffer is incomplete");
   }
   views_.texture = texture_;
-  views_.size = size;
 }
 
 int DistanceMap::render(glm::vec3 light) {

@@ -62,7 +62,6 @@ class DistanceMap {
   // the renderer's framebuffer and viewport. Returns the draw calls made.
   int render(glm::vec3 light);
   const DistanceViews& views() const { return views_; }
-  int size() const { return size_; }
   // Layer `layer` of the last render, size^2 distances, bottom row first.
   void read_layer(int layer, float* out);
 

@@ -75,7 +75,6 @@ class Thakur final : public ShadowTechnique {
     views_ = cube_face_views(light, rects, kDistanceNearPlane, distance_far_plane(setup_.room_size),
                              /*layer_per_face=*/true);
     views_.texture = texture_;
-    views_.size = size_;
     return {ShadowMarkKind::kDistanceMap, &views_, settings_.bias};
   }
 

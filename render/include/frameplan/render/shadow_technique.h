@@ -99,7 +99,6 @@ enum class ShadowMarkKind { kNone, kStencil, kDistanceMap };
 // casters fall in); a direction outside its view holds no caster.
 struct DistanceViews {
   std::uint32_t texture = 0;
-  int size = 0;                   // texels per layer edge
   int layers = 0;                 // views in use
   bool single = false;
   int face_layer[6] = {-1, -1, -1, -1, -1, -1};
