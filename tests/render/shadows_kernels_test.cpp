@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <set>
 
 #include <glm/ext/matrix_clip_space.hpp>
@@ -246,6 +248,108 @@ TEST(ShadowKernels, ThakurAngularTableCoversExactlyTheCastersSpans) {
     EXPECT_EQ(std::any_of(cells.begin(), cells.end(), [](float c) { return c < AngularTable::kEmpty; }), f == 1);
   }
   EXPECT_THROW(AngularTable(cube, adjacency, 8), std::invalid_argument);
+}
+
+// The table's rasteriser finds each row's covered run from the edges' crossings; the
+// cells it covers must be exactly those whose centre passes the three edge tests, the
+// definition angular_table.h states. Checked cell by cell against that definition on a
+// soup of random triangles (an open mesh, so every triangle is a span), with thin and
+// large ones, cropped faces and a clear() between two rounds.
+TEST(ShadowKernels, ThakurAngularTableCoversTheCellsWhoseCentreIsInside) {
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  const int size = 64;
+  auto soup = [&](int count) {
+    Mesh m;
+    for (int t = 0; t < count; ++t) {
+      const glm::vec3 centre(unit(rng) * 8.0f, unit(rng) * 8.0f, unit(rng) * 8.0f);
+      const float extent = t % 4 == 0 ? 6.0f : 1.5f;  // a quarter of them large
+      const auto base = static_cast<std::uint32_t>(m.positions.size());
+      for (int k = 0; k < 3; ++k) {
+        glm::vec3 p = centre + glm::vec3(unit(rng), unit(rng), unit(rng)) * extent;
+        if (t % 7 == 0 && k == 2) p = m.positions[base] + 0.01f * (m.positions[base + 1] - m.positions[base]);
+        m.positions.push_back(p);
+        m.normals.emplace_back(0.0f, 0.0f, 1.0f);
+      }
+      m.triangles.push_back({base, base + 1, base + 2});
+    }
+    return m;
+  };
+  // The definition, cell by cell: every face and crop, every triangle, every cell centre.
+  auto expected = [&](const Mesh& m, glm::vec3 light, const std::array<std::array<float, 4>, 6>& crops) {
+    std::array<std::vector<float>, 6> faces;
+    for (int f = 0; f < 6; ++f) {
+      faces[static_cast<std::size_t>(f)].assign(static_cast<std::size_t>(size * size), AngularTable::kEmpty);
+      const auto& c = crops[static_cast<std::size_t>(f)];
+      if (!(c[0] < c[1] && c[2] < c[3])) continue;
+      for (const auto& t : m.triangles) {
+        float px[3], py[3], far = 0.0f;
+        bool front = true;
+        for (int k = 0; k < 3; ++k) {
+          const glm::vec3 d = m.positions[t[static_cast<std::size_t>(k)]] - light;
+          far = std::max(far, glm::length(d));
+          float ma = 0, sc = 0, tc = 0;
+          cube_face_coords(f, d, ma, sc, tc);
+          if (!(ma > 1.0e-4f)) front = false;
+          px[k] = (sc / ma - c[0]) / (c[1] - c[0]) * static_cast<float>(size);
+          py[k] = (tc / ma - c[2]) / (c[3] - c[2]) * static_cast<float>(size);
+        }
+        const float area = (px[1] - px[0]) * (py[2] - py[0]) - (py[1] - py[0]) * (px[2] - px[0]);
+        if (!front || area == 0.0f) continue;
+        const float sign = area > 0.0f ? 1.0f : -1.0f;
+        for (int y = 0; y < size; ++y) {
+          for (int x = 0; x < size; ++x) {
+            const float cx = static_cast<float>(x) + 0.5f, cy = static_cast<float>(y) + 0.5f;
+            bool in = true;
+            for (int k = 0; k < 3 && in; ++k) {
+              const int j = (k + 1) % 3;
+              in = sign * ((px[j] - px[k]) * (cy - py[k]) - (py[j] - py[k]) * (cx - px[k])) >= 0.0f;
+            }
+            float& cell = faces[static_cast<std::size_t>(f)][static_cast<std::size_t>(y * size + x)];
+            if (in) cell = std::min(cell, far);
+          }
+        }
+      }
+    }
+    return faces;
+  };
+  for (int round = 0; round < 2; ++round) {
+    const Mesh m = soup(round == 0 ? 120 : 40);
+    const EdgeAdjacency adjacency = build_edge_adjacency(m);
+    ASSERT_FALSE(adjacency.closed_and_oriented());
+    AngularTable table(m, adjacency, size);
+    const glm::vec3 light(unit(rng), unit(rng), unit(rng));
+    std::array<std::array<float, 4>, 6> crops;
+    for (int f = 0; f < 6; ++f) {
+      // Whole, cropped, or left out.
+      auto& c = crops[static_cast<std::size_t>(f)];
+      c = f % 3 == 0 ? std::array<float, 4>{-1.0f, 1.0f, -1.0f, 1.0f}
+          : f % 3 == 1 ? std::array<float, 4>{-0.3f, 0.45f, -0.6f, 0.1f}
+                       : std::array<float, 4>{0.2f, 0.2f, -1.0f, 1.0f};
+      if (round == 1) std::swap(c, crops[static_cast<std::size_t>((f + 1) % 6)]);
+    }
+    for (int f = 0; f < 6; ++f) {
+      const auto& c = crops[static_cast<std::size_t>(f)];
+      table.set_face_crop(f, c[0], c[1], c[2], c[3]);
+    }
+    // Twice over one table: the second pass after clear() must not see the first's cells.
+    for (int pass = 0; pass < 2; ++pass) {
+      const glm::vec3 at = pass == 0 ? light : light + glm::vec3(0.5f, -0.25f, 0.75f);
+      table.clear();
+      table.add_caster(glm::mat4(1.0f), at);
+      const auto want = expected(m, at, crops);
+      for (int f = 0; f < 6; ++f) {
+        const auto& got = table.face(f);
+        int differ = 0, covered = 0;
+        for (std::size_t i = 0; i < got.size(); ++i) {
+          differ += got[i] != want[static_cast<std::size_t>(f)][i];
+          covered += want[static_cast<std::size_t>(f)][i] < AngularTable::kEmpty;
+        }
+        EXPECT_EQ(differ, 0) << "round " << round << " pass " << pass << " face " << f << " (" << covered
+                             << " cells covered)";
+      }
+    }
+  }
 }
 
 TEST(ShadowFactory, NoneIsNullAndUnknownIsNamed) {

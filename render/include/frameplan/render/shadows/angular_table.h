@@ -71,6 +71,9 @@ class AngularTable {
   int size_;
   std::array<std::vector<float>, 6> table_;
   std::array<std::array<float, 4>, 6> crop_;  // x0, x1, y0, y1 per face
+  // The cells written since the last clear, per face: x0, x1, y0, y1 (x0 > x1: none).
+  static constexpr std::array<int, 4> kClean = {1 << 30, -1, 1 << 30, -1};
+  std::array<std::array<int, 4>, 6> dirty_;
   FacePlanes planes_;
   SilhouetteEdges edges_;
   bool two_sided_;
