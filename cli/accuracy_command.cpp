@@ -165,6 +165,10 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
   if (opt.scene.empty()) throw std::invalid_argument("--subsystem shadows needs --scene");
   scene::SceneSpec spec = scene::load_scene_file(opt.scene);
   apply_resolution(opt, spec);
+  // The spec's shadow_map_size is one --map-sizes size; the flag, given, replaces it.
+  std::vector<int> map_sizes = opt.map_sizes;
+  if (map_sizes.empty() && spec.shadow_map_size) map_sizes = {*spec.shadow_map_size};
+  spec.shadow_map_size.reset();
   std::vector<std::string> variants = opt.variants;
   if (variants.empty()) {
     for (std::string_view v : render::implemented_shadow_variants()) variants.emplace_back(v);
@@ -183,12 +187,12 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
   std::vector<std::string> skipped;
   for (const std::string& v : variants) {
     render::ShadowSettings probe = options.settings;
-    if (opt.map_sizes.empty() || !render::set_map_size(v, 512, probe)) {
+    if (map_sizes.empty() || !render::set_map_size(v, 512, probe)) {
       results.push_back(render::measure_shadow_accuracy(spec, v, options));
       sizes.push_back(0);
       continue;
     }
-    for (int size : opt.map_sizes) {
+    for (int size : map_sizes) {
       render::AccuracyOptions sized = options;
       render::set_map_size(v, size, sized.settings);
       if (const std::string why = sized.settings.validate(); why != "ok") {

@@ -83,6 +83,7 @@ int run_bench_command(const BenchCliOptions& o) {
                                 "frame; with rasterizer threads the frame runs on every CPU)");
   }
   const measure::Sweep sweep = measure::load_sweep(o.sweep, o.quick);
+  measure::check_sweep(sweep);
   measure::BenchOptions b;
   b.db_path = o.db;
   b.resume = o.resume;

@@ -6,6 +6,7 @@
 // tables and figures come from the measurements: the database, the CSV, or by default this
 // machine's reference CSV beside the models (data/perf/<machine>/reference.csv).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -38,7 +39,8 @@ void parse_resolution(const std::string& text, int& w, int& h) {
 // Measured in this run, small: shadows at 160x90 with 2 dynamic lights (the map-based
 // algorithms also at three map sizes each), physics and particles
 // with their default reference runs (sim/accuracy.h).
-std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind platform) {
+std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind platform,
+                                                          bool map_size_series) {
   std::vector<validate::AccuracySubsystem> out;
   scene::SceneSpec spec = scene::load_scene_file(kReferenceScene);
   spec.width = 160;
@@ -52,17 +54,19 @@ std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind p
                                       "frame time (ms)",
                                       "measured in this run (reference_room.json, 160x90, 2 "
                                       "dynamic lights)",
-                                      {}};
+                                      {}, ""};
   for (std::string_view v : render::implemented_shadow_variants()) {
     const render::ShadowAccuracy a = render::measure_shadow_accuracy(spec, v, options);
     shadows.points.push_back({"shadows." + a.variant, 1.0 - a.shadow.iou(), a.frame_ms});
   }
   // What accuracy costs in time per parameter: the map-based algorithms at three map (or
-  // table) sizes each, within each one's range (C4's map-size half reads shadow_map's).
+  // table) sizes each, within each one's range (C4's map-size half reads shadow_map's),
+  // unless the measurements hold a map-size sweep.
   const std::pair<const char*, std::array<int, 3>> series[] = {
       {"shadow_map", {128, 512, 2048}}, {"chan_durand", {128, 512, 2048}},
       {"mccool", {32, 128, 256}}, {"thakur", {64, 256, 1024}}};
   for (const auto& [variant, sizes] : series) {
+    if (!map_size_series) break;
     for (int size : sizes) {
       render::AccuracyOptions sized = options;
       render::set_map_size(variant, size, sized.settings);
@@ -78,7 +82,7 @@ std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind p
                                : sim::particles_accuracy(sim::ParticleAccuracyOptions{});
     validate::AccuracySubsystem s{subsystem, rows.empty() ? "" : rows.front().error_measure,
                                   "time per step (ms)", "measured in this run (sim/accuracy.h "
-                                  "defaults)", {}};
+                                  "defaults)", {}, ""};
     for (const sim::AccuracyRow& r : rows) {
       s.points.push_back({subsystem + ".cpu." + r.level, r.error, 1e3 * r.time_per_step_s});
     }
@@ -174,10 +178,27 @@ ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile*
   if (o.no_accuracy && !o.accuracy.empty()) {
     throw std::invalid_argument("--no-accuracy and --accuracy: give one or the other");
   }
+  // A map-size sweep in the measurements (bench with "accuracy": true) is the shadows'
+  // series of what accuracy costs in time per parameter, in place of any other.
+  std::string series_scene;
+  const std::vector<validate::AccuracyPoint> series =
+      d.have_measurements ? validate::map_size_series(d.measurements, series_scene)
+                          : std::vector<validate::AccuracyPoint>{};
   if (!o.accuracy.empty()) {
     for (const std::string& f : o.accuracy) d.accuracy.push_back(validate::read_accuracy_json(f));
   } else if (!o.no_accuracy) {
-    d.accuracy = measure_accuracy(platform);
+    d.accuracy = measure_accuracy(platform, series.empty());
+  }
+  if (!series.empty()) {
+    auto shadows = std::find_if(d.accuracy.begin(), d.accuracy.end(),
+                                [](const validate::AccuracySubsystem& a) { return a.subsystem == "shadows"; });
+    if (shadows == d.accuracy.end()) {
+      d.accuracy.push_back({"shadows", validate::kShadowErrorMeasure, "frame time (ms)", d.measurements.source, {}, ""});
+      shadows = d.accuracy.end() - 1;
+    }
+    std::erase_if(shadows->points, [](const validate::AccuracyPoint& p) { return p.map_size > 0; });
+    shadows->points.insert(shadows->points.end(), series.begin(), series.end());
+    shadows->series_source = d.measurements.source + " (" + series_scene + ")";
   }
   d.accuracy_note =
       "No accuracy data in this report. Measure it with `frameplan accuracy --scene "

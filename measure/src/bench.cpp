@@ -9,6 +9,9 @@
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/measure/sim_harness.h"
 #include "frameplan/render/platform.h"
+#include "frameplan/render/scene_script.h"
+#include "frameplan/render/shadows/accuracy.h"
+#include "frameplan/render/shadows/factory.h"
 #include "frameplan/scene/features.h"
 #include "frameplan/scene/scene_json.h"
 
@@ -133,9 +136,67 @@ void simulation_row(const SweepConfig& c, const SimMeasurement& m, Configuration
                {"host_probe_ms", m.host_probe_ms, false}};
 }
 
+// A shadow configuration's accuracy against the ray cast (render/shadows/accuracy.h), at
+// three frames a third of the camera's swing apart: per frame the IoU of every light's
+// counted pixels pooled, the recall, and the worst light's IoU among lights whose
+// reference shadow has at least kMinShadowPixels counted pixels. Summaries over the three
+// frames, so each has a spread like the times beside it.
+constexpr std::int64_t kMinShadowPixels = 200;
+
+void shadow_accuracy_rows(const SweepConfig& c, const HarnessOptions& harness, ConfigurationRow& row,
+                          std::vector<SummaryRow>& summaries, double& iou_median) {
+  const auto shadows = c.spec.effects.find(scene::Subsystem::kShadows);
+  if (shadows == c.spec.effects.end() || shadows->second.automatic) return;
+  render::AccuracyOptions options;
+  options.platform = harness.platform;
+  options.timed_frames = 0;
+  options.check_errors = false;
+  std::vector<double> iou, recall, worst;
+  Json frames = Json::array();
+  for (int k = 0; k < 3; ++k) {
+    options.frame = 2 + k * render::kCameraSwingPeriodFrames / 3;
+    const render::ShadowAccuracy a = render::measure_shadow_accuracy(c.spec, shadows->second.variant, options);
+    iou.push_back(a.shadow.iou());
+    recall.push_back(a.shadow.recall());
+    worst.push_back(a.min_light_iou(kMinShadowPixels));
+    frames.push_back({{"frame", options.frame},
+                      {"iou", a.shadow.iou()},
+                      {"recall", a.shadow.recall()},
+                      {"precision", a.shadow.precision()},
+                      {"reference_shadowed", a.shadow.reference_shadowed()}});
+  }
+  Json features = Json::parse(row.features_json);
+  features["accuracy"] = {{"reference", "ray cast"},
+                          {"min_shadow_pixels", kMinShadowPixels},
+                          {"frames", frames}};
+  row.features_json = features.dump();
+  summaries.push_back(summary_of("shadow_iou", iou, false));
+  summaries.push_back(summary_of("shadow_recall", recall, false));
+  summaries.push_back(summary_of("shadow_iou_min", worst, false));
+  iou_median = summaries[summaries.size() - 3].stats.median;
+}
+
 }  // namespace
 
+void check_sweep(const Sweep& sweep) {
+  for (const SweepConfig& c : sweep.configurations) {
+    if (c.map_size_path.empty()) continue;
+    const auto shadows = c.spec.effects.find(scene::Subsystem::kShadows);
+    const std::string exclude = "; exclude {\"variant\": \"" + c.variant + "\", \"shadow_map_size\": " +
+                                std::to_string(*c.spec.shadow_map_size) + "} or sweep it in a sweep of its own";
+    if (shadows == c.spec.effects.end()) {
+      throw scene::SpecError(sweep.file, c.map_size_path, c.variant + " draws no shadow and has no map" + exclude);
+    }
+    try {
+      render::shadow_settings_for(shadows->second.variant, c.spec);
+    } catch (const std::invalid_argument& e) {
+      throw scene::SpecError(sweep.file, c.map_size_path, e.what() + exclude);
+    }
+  }
+}
+
 BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostream& progress) {
+  check_sweep(sweep);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<SweepConfig> mine = shard_of(sweep.configurations, options.shard);
   BenchReport report;
@@ -198,6 +259,7 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
     std::vector<SummaryRow> summaries;
     Summary timed;
     bool noisy = false;
+    double iou = -1;  // the shadow IoU's median where the sweep measures accuracy
     try {
       if (is_simulation_subsystem(c.subsystem)) {
         const SimMeasurement m = measure_simulation(c.spec, c.variant, sweep.repetition, harness.platform);
@@ -209,6 +271,7 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
         frame_row(c, m, harness, row, samples, summaries);
         timed = m.frame_ms;
         noisy = m.noisy;
+        if (sweep.accuracy) shadow_accuracy_rows(c, harness, row, summaries, iou);
       }
     } catch (const std::invalid_argument& e) {
       ++report.failed;
@@ -224,9 +287,12 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
     const double rate = report.measured / std::max(measuring_seconds, 1e-9);
     const int left = report.total - done;
     char line[256];
-    std::snprintf(line, sizeof line, "%.3f ms +-%.1f%% (%zu %s%s)", timed.median,
+    char accuracy[32] = "";
+    if (iou >= 0) std::snprintf(accuracy, sizeof accuracy, ", shadow IoU %.3f", iou);
+    std::snprintf(line, sizeof line, "%.3f ms +-%.1f%% (%zu %s%s)%s", timed.median,
                   100 * timed.relative_half_width(), samples.size(),
-                  is_simulation_subsystem(c.subsystem) ? "steps" : "frames", noisy ? ", noisy" : "");
+                  is_simulation_subsystem(c.subsystem) ? "steps" : "frames", noisy ? ", noisy" : "",
+                  accuracy);
     progress << "[" << done << "/" << report.total << "] " << c.key << ": " << line << "  " << rate
              << " configs/s, ETA " << duration(left / std::max(rate, 1e-9)) << "\n";
     progress.flush();

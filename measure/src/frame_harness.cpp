@@ -39,7 +39,9 @@ std::unique_ptr<render::ShadowTechnique> shadow_technique_for(const scene::Scene
     }
     switch (s) {
       case scene::Subsystem::kShadows:
-        technique = render::make_shadow_technique(choice.variant);  // throws for unknown ids
+        // Throws for unknown ids and for a map size the variant has no use for.
+        technique = render::make_shadow_technique(choice.variant,
+                                                  render::shadow_settings_for(choice.variant, spec));
         break;
       case scene::Subsystem::kShading:
       case scene::Subsystem::kIllumination:

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -165,6 +166,17 @@ SummaryRow read_summary(sql::Statement& s, int first_col) {
 }
 
 }  // namespace
+
+std::optional<int> swept_map_size(const ConfigurationRow& configuration) {
+  // Most rows have none: look for the key before parsing.
+  if (configuration.features_json.find("\"shadow_map_size\"") == std::string::npos) return std::nullopt;
+  const nlohmann::json f = nlohmann::json::parse(configuration.features_json, nullptr, false);
+  if (!f.is_object() || !f.contains("spec") || !f["spec"].is_object()) return std::nullopt;
+  const nlohmann::json& spec = f["spec"];
+  const auto it = spec.find("shadow_map_size");
+  if (it == spec.end() || !it->is_number_integer()) return std::nullopt;
+  return it->get<int>();
+}
 
 std::string MachineInfo::key() const {
   const std::string joined = cpu_model + '\x1f' + std::to_string(cores) + '\x1f' +

@@ -37,6 +37,7 @@ struct Axes {
   std::vector<std::array<int, 2>> resolution;
   std::vector<int> objects;
   std::vector<int> particles;
+  std::vector<int> shadow_map_size = {0};  // 0: each algorithm's own
 };
 
 void read_axes(const Json& axes, const std::string& file, const std::string& prefix, Axes& out) {
@@ -105,10 +106,15 @@ void read_axes(const Json& axes, const std::string& file, const std::string& pre
       each([&](const Json& v, const std::string& p) {
         out.particles.push_back(whole(v, file, p, 0, scene::kMaxParticles));
       });
+    } else if (key == "shadow_map_size") {
+      out.shadow_map_size.clear();
+      each([&](const Json& v, const std::string& p) {
+        out.shadow_map_size.push_back(whole(v, file, p, scene::kMinShadowMapSize, scene::kMaxShadowMapSize));
+      });
     } else {
       fail(file, path,
-           "unknown axis; expected variant, lights, light_kind, mesh, resolution, objects or "
-           "particles");
+           "unknown axis; expected variant, lights, light_kind, mesh, resolution, objects, "
+           "particles or shadow_map_size");
     }
   }
 }
@@ -155,10 +161,11 @@ Sweep load_sweep(const std::string& path, bool quick) {
   }
   if (!doc.is_object()) fail(path, "", "expected an object");
   for (const auto& [key, value] : doc.items()) {
-    static const std::set<std::string> kKeys = {"name",    "base",       "axes",
-                                                "exclude", "repetition", "quick"};
+    static const std::set<std::string> kKeys = {"name",       "base",  "axes",    "exclude",
+                                                "repetition", "quick", "accuracy"};
     if (kKeys.count(key) == 0) {
-      fail(path, key, "unknown key; expected name, base, axes, exclude, repetition or quick");
+      fail(path, key,
+           "unknown key; expected name, base, axes, exclude, repetition, quick or accuracy");
     }
   }
   Sweep sweep;
@@ -167,6 +174,10 @@ Sweep load_sweep(const std::string& path, bool quick) {
     fail(path, "name", "expected a non-empty string naming the sweep");
   }
   sweep.name = doc["name"].get<std::string>();
+  if (doc.contains("accuracy")) {
+    if (!doc["accuracy"].is_boolean()) fail(path, "accuracy", "expected true or false");
+    sweep.accuracy = doc["accuracy"].get<bool>();
+  }
 
   scene::SceneSpec base;
   base.effects.clear();
@@ -175,6 +186,9 @@ Sweep load_sweep(const std::string& path, bool quick) {
       base = scene::parse_scene(doc["base"].dump(), path);
     } catch (const SpecError& e) {
       fail(path, "base" + (e.json_path().empty() ? "" : "." + e.json_path()), e.expected());
+    }
+    if (base.shadow_map_size) {
+      fail(path, "base.shadow_map_size", "the map size is swept as an axis (axes.shadow_map_size)");
     }
   }
   Axes axes;
@@ -249,38 +263,51 @@ Sweep load_sweep(const std::string& path, bool quick) {
           for (int particles : axes.particles) {
             for (const std::string& kind : axes.light_kind) {
               for (int lights : axes.lights) {
-                const std::map<std::string, Json> values = {{"variant", variant},
-                                                            {"mesh", mesh},
-                                                            {"resolution", {res[0], res[1]}},
-                                                            {"objects", objects},
-                                                            {"particles", particles},
-                                                            {"light_kind", kind},
-                                                            {"lights", lights}};
-                if (excluded(exclude, values)) continue;
-                SweepConfig c;
-                c.index = index++;
-                c.variant = variant;
-                c.spec = base;
-                c.spec.mesh = mesh;
-                c.spec.width = res[0];
-                c.spec.height = res[1];
-                c.spec.objects = objects;
-                c.spec.particles = particles;
-                c.spec.static_lights = kind == "static" ? lights : 0;
-                c.spec.dynamic_lights = kind == "dynamic" ? lights : 0;
-                c.spec.light_positions.clear();
-                if (variant != "frame.base") {
-                  const std::size_t dot = variant.find('.');
-                  c.subsystem = variant.substr(0, dot);
-                  c.spec.effects[*scene::parse_subsystem(c.subsystem)] =
-                      scene::EffectChoice{false, variant.substr(dot + 1)};
+                for (std::size_t m = 0; m < axes.shadow_map_size.size(); ++m) {
+                  const int map_size = axes.shadow_map_size[m];
+                  std::map<std::string, Json> values = {{"variant", variant},
+                                                        {"mesh", mesh},
+                                                        {"resolution", {res[0], res[1]}},
+                                                        {"objects", objects},
+                                                        {"particles", particles},
+                                                        {"light_kind", kind},
+                                                        {"lights", lights}};
+                  if (map_size > 0) values["shadow_map_size"] = map_size;
+                  if (excluded(exclude, values)) continue;
+                  SweepConfig c;
+                  c.index = index++;
+                  c.variant = variant;
+                  c.spec = base;
+                  c.spec.mesh = mesh;
+                  c.spec.width = res[0];
+                  c.spec.height = res[1];
+                  c.spec.objects = objects;
+                  c.spec.particles = particles;
+                  c.spec.static_lights = kind == "static" ? lights : 0;
+                  c.spec.dynamic_lights = kind == "dynamic" ? lights : 0;
+                  c.spec.light_positions.clear();
+                  if (variant != "frame.base") {
+                    const std::size_t dot = variant.find('.');
+                    c.subsystem = variant.substr(0, dot);
+                    c.spec.effects[*scene::parse_subsystem(c.subsystem)] =
+                        scene::EffectChoice{false, variant.substr(dot + 1)};
+                  }
+                  if (map_size > 0) {
+                    // Only an algorithm with a map takes a size, each within its own range:
+                    // checked by the harness, which knows the algorithms (bench.h
+                    // check_sweep), against the value's place in the file.
+                    c.spec.shadow_map_size = map_size;
+                    c.map_size_path = "axes.shadow_map_size[" + std::to_string(m) + "]";
+                  }
+                  std::ostringstream key;
+                  key << "sweep=" << sweep.name << ";variant=" << variant << ";lights=" << lights
+                      << ";light_kind=" << kind << ";mesh=" << mesh << ";resolution=" << res[0]
+                      << "x" << res[1] << ";objects=" << objects << ";particles=" << particles;
+                  // Keys of sweeps without the axis stay as they were (--resume finds them).
+                  if (map_size > 0) key << ";shadow_map_size=" << map_size;
+                  c.key = key.str();
+                  sweep.configurations.push_back(std::move(c));
                 }
-                std::ostringstream key;
-                key << "sweep=" << sweep.name << ";variant=" << variant << ";lights=" << lights
-                    << ";light_kind=" << kind << ";mesh=" << mesh << ";resolution=" << res[0] << "x"
-                    << res[1] << ";objects=" << objects << ";particles=" << particles;
-                c.key = key.str();
-                sweep.configurations.push_back(std::move(c));
               }
             }
           }

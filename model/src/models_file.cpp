@@ -276,8 +276,15 @@ void append(std::vector<double>& to, const std::vector<double>& v) {
 
 }  // namespace
 
-ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::string& source,
+ModelsFile fit_models(const std::vector<measure::FlatSummary>& all_rows, const std::string& source,
                       const std::string& machine_key, const FitOptions& options) {
+  // A row measured at a map size other than its algorithm's own belongs to the
+  // accuracy-against-time series (measure::swept_map_size); no form has a map-size term.
+  std::vector<measure::FlatSummary> rows;
+  rows.reserve(all_rows.size());
+  for (const measure::FlatSummary& r : all_rows) {
+    if (!measure::swept_map_size(r.configuration)) rows.push_back(r);
+  }
   ModelsFile out;
   out.source = source;
   std::set<std::string> machines;

@@ -53,7 +53,8 @@ RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
           "the spec asks for shadows: auto; run does not select (frameplan select does), so "
           "this run renders without shadows";
     } else {
-      technique = make_shadow_technique(shadows->second.variant);
+      technique = make_shadow_technique(shadows->second.variant,
+                                        shadow_settings_for(shadows->second.variant, spec));
       if (technique != nullptr) summary.shadow_technique = std::string(technique->variant_id());
     }
   }

@@ -126,6 +126,45 @@ TEST_F(SweepTest, BadFilesNameThePath) {
                "whole number");
   expect_error(p, R"({"name": "x", "axes": {"lights": []}})", "axes.lights", "non-empty");
   expect_error(p, R"({"name": "x", "extra": 1})", "extra", "unknown key");
+  expect_error(p, R"({"name": "x", "axes": {"shadow_map_size": [512, 8]}})", "axes.shadow_map_size[1]",
+               "[16, 4096]");
+  expect_error(p, R"({"name": "x", "base": {"shadow_map_size": 512}})", "base.shadow_map_size",
+               "axes.shadow_map_size");
+  expect_error(p, R"({"name": "x", "accuracy": "yes"})", "accuracy", "true or false");
+}
+
+TEST_F(SweepTest, MapSizeAxisSizesEachConfigurationAndJoinsOnlyItsKeys) {
+  const Sweep s = load_sweep(write(R"({
+    "name": "m",
+    "axes": {"variant": ["shadows.shadow_map", "shadows.thakur"], "lights": [1, 2],
+             "shadow_map_size": [64, 2048]},
+    "exclude": [{"variant": "shadows.thakur", "shadow_map_size": 2048}],
+    "accuracy": true
+  })"));
+  EXPECT_TRUE(s.accuracy);
+  // 2 variants x 2 lights x 2 sizes, less thakur at 2048 (2).
+  ASSERT_EQ(s.configurations.size(), 6u);
+  std::set<std::string> keys;
+  for (const SweepConfig& c : s.configurations) {
+    EXPECT_TRUE(keys.insert(c.key).second) << c.key;
+    ASSERT_TRUE(c.spec.shadow_map_size.has_value()) << c.key;
+    EXPECT_NE(c.key.find(";shadow_map_size=" + std::to_string(*c.spec.shadow_map_size)), std::string::npos)
+        << c.key;
+    EXPECT_EQ(c.map_size_path, *c.spec.shadow_map_size == 64 ? "axes.shadow_map_size[0]"
+                                                             : "axes.shadow_map_size[1]");
+    EXPECT_FALSE(c.variant == "shadows.thakur" && *c.spec.shadow_map_size == 2048);
+  }
+  // Without the axis nothing is sized and the keys are those sweeps always had.
+  const Sweep plain = load_sweep(write(kSweep));
+  EXPECT_FALSE(plain.accuracy);
+  for (const SweepConfig& c : plain.configurations) {
+    EXPECT_FALSE(c.spec.shadow_map_size.has_value());
+    EXPECT_TRUE(c.map_size_path.empty());
+    EXPECT_EQ(c.key.find("shadow_map_size"), std::string::npos);
+  }
+  EXPECT_EQ(plain.configurations[0].key,
+            "sweep=t;variant=frame.base;lights=1;light_kind=dynamic;mesh=car;resolution=320x180;"
+            "objects=1;particles=0");
 }
 
 TEST_F(SweepTest, ShippedSweepsLoad) {

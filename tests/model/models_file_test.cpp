@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "frameplan/model/composition.h"
 #include "frameplan/model/work_features.h"
@@ -83,6 +84,40 @@ TEST(Models, FitsBaseAndIncrementsAndPredictsHeldOutConfigurations) {
 // Every candidate form is listed with its held-out errors, the chosen one once, first in
 // its line and carrying the errors the variant reports (an increment's forms also over the
 // base without its light passes, where that applies).
+// Rows measured at a map size of their own (a map-size sweep) are a series of what
+// accuracy costs in time, not evidence for the forms, which have no map-size term: the
+// fit with them is the fit without them.
+TEST(Models, LeaveOutRowsMeasuredAtAMapSizeOfTheirOwn) {
+  std::vector<measure::FlatSummary> rows = dataset();
+  const ModelsFile without = fit_models(rows, "synthetic");
+  for (int size : {32, 4096}) {
+    measure::FlatSummary r = rows[1];  // a shadow_map row
+    ASSERT_EQ(r.configuration.variant, "shadows.shadow_map");
+    r.configuration.config_key = "sized" + std::to_string(size);
+    r.configuration.features_json = "{\"spec\":{\"shadow_map_size\":" + std::to_string(size) + "}}";
+    r.summary.stats.median *= size == 32 ? 0.2 : 20.0;  // far from what the forms predict
+    ASSERT_EQ(measure::swept_map_size(r.configuration), size);
+    rows.push_back(r);
+  }
+  ModelsFile with = fit_models(rows, "synthetic");
+  EXPECT_EQ(with.source_rows, without.source_rows);
+  with.created_at = without.created_at;
+  const auto text = [](const ModelsFile& m, const std::string& name) {
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("frameplan_sized_" + std::to_string(::getpid()) + name)).string();
+    write_models_file(m, path);
+    std::ifstream in(path);
+    std::stringstream all;
+    all << in.rdbuf();
+    std::filesystem::remove(path);
+    return all.str();
+  };
+  EXPECT_EQ(text(with, "a.json"), text(without, "b.json"));
+  measure::ConfigurationRow plain;
+  plain.features_json = "{\"spec\":{\"mesh\":\"car\"}}";
+  EXPECT_FALSE(measure::swept_map_size(plain).has_value());
+}
+
 TEST(Models, SayWhichFormsWereTriedAndWhichWasChosen) {
   const ModelsFile m = fit_models(dataset(), "synthetic");
   for (const auto& [name, v] : m.variants) {

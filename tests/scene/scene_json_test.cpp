@@ -72,6 +72,7 @@ TEST(SceneJson, RoundTripKeepsEveryField) {
   spec.camera = CameraSpec{{1, 2, 3}, {0, 0, 0}, 75};
   spec.mesh_position = Vec3{-4.5, 0, 10};
   spec.light_positions = {{1, 1, 1}, {-2, 3, 40}};
+  spec.shadow_map_size = 2048;
   const SceneSpec back = parse_scene(to_json_text(spec), "written.json");
   EXPECT_EQ(back, spec);
   EXPECT_EQ(to_json_text(back), to_json_text(spec));
@@ -188,6 +189,16 @@ TEST(SceneJsonRejects, MoreLightPositionsThanLights) {
 TEST(SceneJsonRejects, LightPositionNotAVector) {
   expect_rejected(R"({"lights": {"dynamic": 1, "positions": [[0, 0]]}})", "lights.positions[0]",
                   "3 numbers");
+}
+TEST(SceneJsonRejects, ShadowMapSizeOutsideEveryAlgorithmsRange) {
+  expect_rejected(R"({"shadow_map_size": 8})", "shadow_map_size", "[16, 4096]");
+  expect_rejected(R"({"shadow_map_size": 8192})", "shadow_map_size", "[16, 4096]");
+  expect_rejected(R"({"shadow_map_size": 512.5})", "shadow_map_size", "whole number");
+}
+TEST(SceneJson, ShadowMapSizeIsUnsetUnlessGiven) {
+  EXPECT_FALSE(parse_scene("{}", "s.json").shadow_map_size.has_value());
+  EXPECT_EQ(to_json_text(SceneSpec{}).find("shadow_map_size"), std::string::npos);
+  EXPECT_EQ(parse_scene(R"({"shadow_map_size": 16})", "s.json").shadow_map_size, 16);
 }
 TEST(SceneJsonRejects, RoomSizeZero) {
   expect_rejected(R"({"room_size": 0})", "room_size", "[1, 1000000]");

@@ -11,6 +11,7 @@ namespace {
 using testing::measurements_of;
 using testing::ms_for_fps;
 using testing::Row;
+using testing::summary_of;
 
 const ClaimVerdict& claim(const std::vector<ClaimVerdict>& all, const std::string& id) {
   for (const ClaimVerdict& c : all) {
@@ -99,6 +100,60 @@ TEST(ClaimVerdicts, C4HigherMapResolutionCostsFrameRate) {
   const ClaimVerdict one = with({{512, 2.0}});
   EXPECT_EQ(one.verdict, Verdict::kHolds);
   EXPECT_NE(one.measured.find("not measured"), std::string::npos) << one.measured;
+}
+
+// The map-size sweep in the database (bench with "accuracy": true): its rows stay out of
+// the points the tables compare, join their IoU, and make C4's series in the scene most of
+// them share.
+TEST(ClaimVerdicts, C4ReadsTheMapSizeSweepFromTheDatabase) {
+  std::vector<measure::FlatSummary> flat;
+  const auto sized = [&](const std::string& variant, int size, double ms, double iou, const std::string& mesh,
+                         bool with_iou = true) {
+    measure::FlatSummary f = summary_of({variant, 1, 0, ms, mesh});
+    f.run.run_key = "run1";
+    f.configuration.config_key = variant + ";" + mesh + ";" + std::to_string(size);
+    f.configuration.features_json.insert(f.configuration.features_json.find("\"budget_fps\""),
+                                         "\"shadow_map_size\":" + std::to_string(size) + ",");
+    flat.push_back(f);
+    if (!with_iou) return;
+    f.summary.metric = "shadow_iou";
+    f.summary.stats.median = iou;
+    flat.push_back(f);
+  };
+  flat.push_back(summary_of({"shadows.shadow_map", 1, 0, ms_for_fps(90)}));
+  flat.push_back(summary_of({"shadows.chan_durand", 1, 0, ms_for_fps(100)}));
+  sized("shadows.shadow_map", 128, 2.0, 0.90, "car");
+  sized("shadows.shadow_map", 512, 2.6, 0.97, "car");
+  sized("shadows.shadow_map", 2048, 6.0, 0.99, "car");
+  sized("shadows.thakur", 256, 3.0, 0.95, "car");
+  sized("shadows.shadow_map", 4096, 1.0, 0.99, "tiger");  // another scene: left out
+  sized("shadows.mccool", 64, 9.0, 0.0, "car", false);   // no IoU: not a series point
+  Measurements m = Measurements::from_summaries(flat);
+  m.source = "sweep.db";
+  // The tables' points are the two at defaults; the map-size rows are apart.
+  EXPECT_EQ(m.points().size(), 2u);
+  ASSERT_EQ(m.map_size_points().size(), 6u);
+  EXPECT_FALSE(m.map_size_points().back().iou.has_value());
+  EXPECT_DOUBLE_EQ(*m.map_size_points().front().iou, 0.90);
+  const auto sm = m.frame_ms("shadows.shadow_map", 1, LightKind::kDynamic);
+  ASSERT_TRUE(sm.has_value());
+  EXPECT_NEAR(*sm, ms_for_fps(90), 1e-9);  // not a map-size row's time
+  std::string scene;
+  const std::vector<AccuracyPoint> series = map_size_series(m, scene);
+  ASSERT_EQ(series.size(), 4u);
+  EXPECT_EQ(scene, "car, 320x180, 1 dynamic light");
+  for (const AccuracyPoint& p : series) EXPECT_NE(p.map_size, 4096);
+  EXPECT_NEAR(series[1].error, 0.03, 1e-12);
+  EXPECT_EQ(series[1].map_size, 512);
+  AccuracySubsystem shadows;
+  shadows.subsystem = "shadows";
+  shadows.points = series;
+  const ClaimVerdict c = claim(evaluate_claims(m, {shadows}), "C4");
+  EXPECT_EQ(c.verdict, Verdict::kHolds) << c.measured;
+  EXPECT_NE(c.measured.find("2048^2 6.00 ms (IoU 0.990)"), std::string::npos) << c.measured;
+  // Nothing with an IoU: no series.
+  Measurements none = Measurements::from_summaries({flat.front()});
+  EXPECT_TRUE(map_size_series(none, scene).empty());
 }
 
 TEST(ClaimVerdicts, C3ChanDurandBeatsTheVolumeAlgorithmsUpToEightLights) {

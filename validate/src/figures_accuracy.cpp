@@ -9,6 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+
+#include "frameplan/validate/tables_data.h"
 
 namespace frameplan::validate {
 namespace {
@@ -141,7 +144,8 @@ FigureSet accuracy_figures(const std::vector<AccuracySubsystem>& subsystems) {
       for (int size : measured) sizes += (sizes.empty() ? " " : ", ") + std::to_string(size);
       g.caption = "Each map-based algorithm at map (or table) sizes of" + sizes +
                   " texels: its error (" + a.error_measure + ") against its " + a.cost_measure +
-                  ", from " + a.source + "; a line per algorithm, larger maps to the right.";
+                  ", from " + (a.series_source.empty() ? a.source : a.series_source) +
+                  "; a line per algorithm, larger maps to the right.";
       g.xlabel = a.cost_measure;
       g.ylabel = "error";
       for (auto& [variant, s] : by_size) {
@@ -156,6 +160,31 @@ FigureSet accuracy_figures(const std::vector<AccuracySubsystem>& subsystems) {
       out.figures.push_back(std::move(f));
     }
     if (series_figure) out.figures.push_back(std::move(*series_figure));
+  }
+  return out;
+}
+
+std::vector<AccuracyPoint> map_size_series(const Measurements& m, std::string& scene) {
+  using Scene = std::tuple<std::string, int, int, int, int>;  // mesh, w, h, static, dynamic
+  std::map<Scene, std::vector<const MapSizePoint*>> by_scene;
+  for (const MapSizePoint& s : m.map_size_points()) {
+    if (!s.iou) continue;
+    const MeasuredPoint& p = s.point;
+    by_scene[{p.mesh, p.width, p.height, p.static_lights, p.dynamic_lights}].push_back(&s);
+  }
+  const auto best = std::max_element(by_scene.begin(), by_scene.end(), [](const auto& a, const auto& b) {
+    return a.second.size() < b.second.size();
+  });
+  std::vector<AccuracyPoint> out;
+  if (best == by_scene.end()) return out;
+  const auto& [mesh, width, height, static_lights, dynamic_lights] = best->first;
+  scene = (mesh.empty() ? std::string("unnamed mesh") : mesh) + ", " + std::to_string(width) + "x" +
+          std::to_string(height) + ", " +
+          (dynamic_lights > 0 ? std::to_string(dynamic_lights) + " dynamic"
+                              : std::to_string(static_lights) + " static") +
+          (static_lights + dynamic_lights == 1 ? " light" : " lights");
+  for (const MapSizePoint* s : best->second) {
+    out.push_back({s->point.variant, 1.0 - *s->iou, s->point.frame_ms, s->map_size});
   }
   return out;
 }

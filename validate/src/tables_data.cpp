@@ -53,6 +53,13 @@ std::string ReferenceScene::describe() const {
 Measurements Measurements::from_summaries(const std::vector<measure::FlatSummary>& rows) {
   Measurements m;
   std::set<std::string> machines;
+  // The shadow IoU of each map-size configuration, by run and configuration key.
+  std::map<std::pair<std::string, std::string>, double> ious;
+  for (const measure::FlatSummary& r : rows) {
+    if (r.summary.metric == "shadow_iou" && measure::swept_map_size(r.configuration)) {
+      ious[{r.run.run_key, r.configuration.config_key}] = r.summary.stats.median;
+    }
+  }
   for (const measure::FlatSummary& r : rows) {
     if (r.summary.metric != "frame_ms") continue;
     MeasuredPoint p;
@@ -67,7 +74,13 @@ Measurements Measurements::from_summaries(const std::vector<measure::FlatSummary
     p.frame_ms = r.summary.stats.median;
     p.noisy = r.summary.noisy;
     if (!(p.frame_ms > 0)) continue;
-    m.points_.push_back(std::move(p));
+    if (const std::optional<int> size = measure::swept_map_size(c)) {
+      MapSizePoint s{std::move(p), *size, std::nullopt};
+      if (auto it = ious.find({r.run.run_key, c.config_key}); it != ious.end()) s.iou = it->second;
+      m.map_size_points_.push_back(std::move(s));
+    } else {
+      m.points_.push_back(std::move(p));
+    }
     machines.insert(r.machine_key);
     if (m.machine.empty()) {
       m.machine = r.machine.cpu_model + ", " + std::to_string(r.machine.cores) + " cores";

@@ -222,7 +222,8 @@ SceneSpec parse_scene(const std::string& text, const std::string& source,
   Reader r(source);
   r.expect_object(doc, "",
                   {"resolution", "seed", "mesh", "objects", "lights", "caster_distance",
-                   "particles", "budget_fps", "effects", "room_size", "camera", "mesh_position"});
+                   "particles", "budget_fps", "effects", "room_size", "camera", "mesh_position",
+                   "shadow_map_size"});
   SceneSpec spec;
 
   if (doc.contains("room_size")) {
@@ -356,6 +357,10 @@ SceneSpec parse_scene(const std::string& text, const std::string& source,
     spec.mesh_position = r.vec3(doc["mesh_position"], "mesh_position");
     check_inside_room(r, *spec.mesh_position, spec.room_size, "mesh_position");
   }
+  if (doc.contains("shadow_map_size")) {
+    spec.shadow_map_size = static_cast<int>(
+        r.whole(doc["shadow_map_size"], "shadow_map_size", kMinShadowMapSize, kMaxShadowMapSize));
+  }
   return spec;
 }
 
@@ -395,6 +400,7 @@ std::string to_json_text(const SceneSpec& spec) {
                      {"fov_deg", spec.camera->fov_deg}};
   }
   if (spec.mesh_position) doc["mesh_position"] = *spec.mesh_position;
+  if (spec.shadow_map_size) doc["shadow_map_size"] = *spec.shadow_map_size;
   return doc.dump(2) + "\n";
 }
 

@@ -300,8 +300,13 @@ ShadowAccuracy measure_shadow_accuracy(const scene::SceneSpec& spec, std::string
   std::unique_ptr<Platform> platform = create_platform(options.platform);
   ShadowAccuracy result;
   result.variant = std::string(variant);
+  // The spec's map size sizes a variant that has a map; the others are measured as they are.
+  ShadowSettings probe_settings = options.settings;
+  const ShadowSettings settings = set_map_size(variant, 512, probe_settings)
+                                      ? shadow_settings_for(variant, spec, options.settings)
+                                      : options.settings;
   {
-    std::unique_ptr<ShadowTechnique> technique = make_shadow_technique(variant, options.settings);
+    std::unique_ptr<ShadowTechnique> technique = make_shadow_technique(variant, settings);
     Probe probe(technique.get());
     RendererOptions checked;
     checked.check_errors = options.check_errors;
@@ -380,7 +385,7 @@ ShadowAccuracy measure_shadow_accuracy(const scene::SceneSpec& spec, std::string
     platform->make_current();
   }
   if (options.timed_frames > 0) {
-    std::unique_ptr<ShadowTechnique> technique = make_shadow_technique(variant, options.settings);
+    std::unique_ptr<ShadowTechnique> technique = make_shadow_technique(variant, settings);
     RendererOptions ro;
     ro.time_passes = false;
     Renderer renderer(*platform, spec, mesh, ro);

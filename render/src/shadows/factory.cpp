@@ -48,6 +48,22 @@ bool set_map_size(std::string_view variant_id, int texels, ShadowSettings& setti
   return true;
 }
 
+ShadowSettings shadow_settings_for(std::string_view variant_id, const scene::SceneSpec& spec,
+                                   ShadowSettings base) {
+  if (!spec.shadow_map_size || variant_id == "none") return base;
+  const std::string name(variant_id);
+  if (!set_map_size(variant_id, *spec.shadow_map_size, base)) {
+    throw std::invalid_argument("shadow_map_size: " + name +
+                                " has no map or table to size (shadow_map, chan_durand, mccool and "
+                                "thakur have)");
+  }
+  if (const std::string why = base.validate(); why != "ok") {
+    throw std::invalid_argument("shadow_map_size " + std::to_string(*spec.shadow_map_size) + " for " +
+                                name + ": " + why);
+  }
+  return base;
+}
+
 std::span<const std::string_view> implemented_shadow_variants() { return kImplemented; }
 
 std::unique_ptr<ShadowTechnique> make_shadow_technique(std::string_view variant_id,

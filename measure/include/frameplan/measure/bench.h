@@ -6,6 +6,13 @@
 // finished in the database (by their sweep keys), so rerunning completes the sweep with
 // nothing lost and nothing twice. Progress goes to the given stream: done/total, the
 // configuration, its median and interval, the rate and the time left.
+//
+// A sweep with "accuracy": true (sweep.h) also measures each shadow configuration's
+// accuracy against the ray cast (render/shadows/accuracy.h) at three frames and stores it
+// beside the frame time: summaries shadow_iou (every light's counted pixels pooled),
+// shadow_recall and shadow_iou_min (the worst light with a reference shadow of 200
+// counted pixels or more), each over the three frames, and per frame in the features'
+// "accuracy".
 #pragma once
 
 #include <iosfwd>
@@ -33,6 +40,11 @@ struct BenchReport {
   int noisy = 0;    // measured but wider than the noisy threshold
   double wall_seconds = 0;
 };
+
+// Checks what only the renderer knows: each map size against its algorithm (one with a
+// map, within its range). Throws scene::SpecError naming the sweep file, the value's JSON
+// path and what was expected; run_bench calls it before measuring anything.
+void check_sweep(const Sweep& sweep);
 
 BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostream& progress);
 

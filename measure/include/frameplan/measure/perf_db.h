@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -78,6 +79,13 @@ struct ConfigurationRow {
   std::int64_t pixels = 0;
   std::string features_json = "{}";  // everything else about it
 };
+
+// The map (or table) size a configuration's spec set for its shadow algorithm
+// (scene_spec.h shadow_map_size), nullopt when it ran at the algorithm's own. Such a row is
+// a point of an accuracy-against-time series: the cost models, which have no map-size
+// term, and the reference tables, which compare algorithms at their defaults, leave it
+// out.
+std::optional<int> swept_map_size(const ConfigurationRow& configuration);
 
 struct SampleRow {
   int seq = 0;

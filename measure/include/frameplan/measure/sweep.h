@@ -16,8 +16,15 @@
 //     "exclude": [ { "variant": "shadows.octree_sse", "light_kind": "dynamic" } ],
 //     "repetition": { "warmup_frames": 5, "min_frames": 20, "max_frames": 200,
 //                     "target_relative_ci": 0.03, "instances": 1 },
-//     "quick": { "axes": { "lights": [1, 4], "mesh": ["car"] } }   // --quick overrides
+//     "quick": { "axes": { "lights": [1, 4], "mesh": ["car"] } },  // --quick overrides
+//     "accuracy": false
 //   }
+//
+// Two more for what accuracy costs in time per parameter (data/sweeps/shadow_map_size.json):
+// the axis "shadow_map_size" (map or table edges in texels; only for the shadow
+// algorithms that have a map, each size within the algorithm's range, or excluded), and
+// "accuracy": true, which has `bench` measure each shadow configuration's accuracy
+// against the ray cast beside its frame time (bench.h).
 //
 // Every axis is optional (a missing one takes the base spec's value). Expansion is in a
 // fixed order, so configuration i is the same on every machine, and --shard i/n takes
@@ -61,12 +68,15 @@ struct SweepConfig {
   std::string subsystem;  // "shadows"
   std::string variant;    // "shadows.shadow_map"
   scene::SceneSpec spec;  // what to render
+  // Where the spec's shadow_map_size came from in the sweep file, "" when it has none.
+  std::string map_size_path;
 };
 
 struct Sweep {
   std::string name;
   std::string file;
   RepetitionPolicy repetition;
+  bool accuracy = false;  // measure each shadow configuration's accuracy too
   std::vector<SweepConfig> configurations;  // the full expansion (or the quick one)
 };
 

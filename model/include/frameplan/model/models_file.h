@@ -151,7 +151,8 @@ struct ModelsFile {
   std::string composition_evidence;
 };
 
-// Uses summaries with metric "frame_ms". Throws std::invalid_argument when the rows hold
+// Uses summaries with metric "frame_ms", leaving out the rows measured at a map size of
+// their own (measure::swept_map_size). Throws std::invalid_argument when the rows hold
 // no frame.base measurement or come from more than one machine without `machine_key`
 // choosing one.
 ModelsFile fit_models(const std::vector<measure::FlatSummary>& rows, const std::string& source,

@@ -38,7 +38,18 @@ struct AccuracySubsystem {
   std::string cost_measure;   // "frame time" or "time per step"
   std::string source;         // the file it came from, or "measured in this run"
   std::vector<AccuracyPoint> points;
+  // Where the map-size points come from when not from `source` (the performance
+  // database's map-size sweep: map_size_series below).
+  std::string series_source;
 };
+
+class Measurements;
+// The map-size points of `m` that have an IoU (a sweep `bench` ran with "accuracy": true,
+// e.g. data/sweeps/shadow_map_size.json) as the shadows' series of what accuracy costs in
+// time per parameter: those of the scene (mesh, resolution, lights) most of them share,
+// error 1 - IoU, cost the median frame time. `scene` is set to that scene, described.
+// Empty when no point has an IoU.
+std::vector<AccuracyPoint> map_size_series(const Measurements& m, std::string& scene);
 
 inline constexpr const char* kShadowErrorMeasure =
     "1 - IoU of the drawn shadow against the ray-cast shadow, lights pooled";

@@ -39,6 +39,17 @@ struct MeasuredPoint {
   double fps() const { return frame_ms > 0 ? 1000.0 / frame_ms : 0.0; }
 };
 
+// A configuration measured at a map (or table) size of its own (measure::swept_map_size):
+// a point of what accuracy costs in time per parameter, kept apart from the points the
+// tables compare at each algorithm's defaults.
+struct MapSizePoint {
+  MeasuredPoint point;  // variant, scene and frame time
+  int map_size = 0;
+  // The accuracy `bench` measured beside it (a sweep with "accuracy": true): the median
+  // over its frames of the pooled IoU against the ray cast; nullopt when not measured.
+  std::optional<double> iou;
+};
+
 // The scene the tables and the by-light figures hold fixed.
 struct ReferenceScene {
   std::string mesh;
@@ -49,8 +60,9 @@ struct ReferenceScene {
 class Measurements {
  public:
   Measurements() = default;
-  // frame_ms summaries only; other metrics are skipped. A configuration whose features
-  // JSON cannot be read keeps the counts of its row (lights, polygons, pixels).
+  // frame_ms summaries (and the map-size points' shadow_iou); other metrics are skipped.
+  // A configuration whose features JSON cannot be read keeps the counts of its row
+  // (lights, polygons, pixels).
   static Measurements from_summaries(const std::vector<measure::FlatSummary>& rows);
 
   const std::vector<MeasuredPoint>& points() const { return points_; }
@@ -78,12 +90,16 @@ class Measurements {
   std::vector<MeasuredPoint> by_quantity(const std::string& variant,
                                          const std::string& quantity) const;
 
+  // Every configuration measured at a map size of its own, in row order.
+  const std::vector<MapSizePoint>& map_size_points() const { return map_size_points_; }
+
   std::string machine;      // one line: CPU, cores, renderer
   std::string machine_key;  // "" when the rows come from several machines
   std::string source;       // the database or CSV path
 
  private:
   std::vector<MeasuredPoint> points_;
+  std::vector<MapSizePoint> map_size_points_;
   ReferenceScene reference_;
   std::map<std::string, ReferenceScene> references_;  // by subsystem
 };

@@ -70,6 +70,12 @@ struct SceneSpec {
   std::optional<CameraSpec> camera;
   std::optional<Vec3> mesh_position;
   std::vector<Vec3> light_positions;  // the first lights' positions at frame 0
+  // The edge in texels of the shadow algorithm's map or table (shadow_map and
+  // chan_durand's shadow map, mccool's depth map, thakur's angular table), for sweeping
+  // what accuracy costs in time; unset, each algorithm's own default. Each algorithm has
+  // its own range, checked where it is built (render/shadows/factory.h); an algorithm
+  // with no map refuses it.
+  std::optional<int> shadow_map_size;
 
   int lights() const { return static_lights + dynamic_lights; }
   bool calls_for(Subsystem s) const { return effects.count(s) != 0; }
@@ -85,5 +91,8 @@ inline constexpr int kMaxResolution = 16384;
 inline constexpr int kMaxLights = 1024;
 inline constexpr int kMaxObjects = 1000000;
 inline constexpr int kMaxParticles = 100000000;
+// shadow_map_size: the widest range any algorithm takes (each checks its own).
+inline constexpr int kMinShadowMapSize = 16;
+inline constexpr int kMaxShadowMapSize = 4096;
 
 }  // namespace frameplan::scene

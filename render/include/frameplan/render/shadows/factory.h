@@ -16,6 +16,7 @@
 
 #include "frameplan/render/shadow_technique.h"
 #include "frameplan/render/shadows/settings.h"
+#include "frameplan/scene/scene_spec.h"
 
 namespace frameplan::render {
 
@@ -32,5 +33,11 @@ std::span<const std::string_view> implemented_shadow_variants();
 // False, settings untouched, for a variant without one. The result may not validate
 // (each has its own range: ShadowSettings).
 bool set_map_size(std::string_view variant_id, int texels, ShadowSettings& settings);
+
+// `base` with what `spec` asks of `variant_id`'s parameters: its shadow_map_size as the
+// variant's map (or table) edge. Throws std::invalid_argument naming the variant and the
+// key when the variant has no map or the size is outside its range.
+ShadowSettings shadow_settings_for(std::string_view variant_id, const scene::SceneSpec& spec,
+                                   ShadowSettings base = {});
 
 }  // namespace frameplan::render
