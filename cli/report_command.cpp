@@ -160,17 +160,20 @@ void add_report_data_options(CLI::App* cmd, ReportDataOptions& o) {
 
 ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile* models) {
   ReportData d;
+  std::string csv;  // the CSV the measurements were read from, if any
   if (!o.db.empty()) {
     d.measurements = validate::load_measurements_db(o.db);
     d.have_measurements = true;
   } else if (!o.perf.empty()) {
+    csv = o.perf;
     d.measurements = validate::load_measurements_csv(o.perf);
     d.have_measurements = true;
   } else if (models != nullptr && !models->machine_key.empty()) {
-    const std::string csv =
+    const std::string shipped =
         std::string(FRAMEPLAN_DATA_DIR) + "/perf/" + models->machine_key + "/reference.csv";
-    if (std::filesystem::exists(csv)) {
-      d.measurements = validate::load_measurements_csv(csv);
+    if (std::filesystem::exists(shipped)) {
+      csv = shipped;
+      d.measurements = validate::load_measurements_csv(shipped);
       d.have_measurements = true;
     }
   }
@@ -179,11 +182,21 @@ ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile*
     throw std::invalid_argument("--no-accuracy and --accuracy: give one or the other");
   }
   // A map-size sweep in the measurements (bench with "accuracy": true) is the shadows'
-  // series of what accuracy costs in time per parameter, in place of any other.
+  // series of what accuracy costs in time per parameter, in place of any other; with
+  // measurements from a CSV, also one exported beside it as shadow_map_size.csv (a
+  // dataset's series measured apart from its reference rows).
   std::string series_scene;
-  const std::vector<validate::AccuracyPoint> series =
+  std::string series_from = d.measurements.source;
+  std::vector<validate::AccuracyPoint> series =
       d.have_measurements ? validate::map_size_series(d.measurements, series_scene)
                           : std::vector<validate::AccuracyPoint>{};
+  if (series.empty() && !csv.empty()) {
+    const std::filesystem::path beside = std::filesystem::path(csv).parent_path() / "shadow_map_size.csv";
+    if (std::filesystem::exists(beside) && !std::filesystem::equivalent(beside, csv)) {
+      series = validate::map_size_series(validate::load_measurements_csv(beside.string()), series_scene);
+      series_from = beside.string();
+    }
+  }
   if (!o.accuracy.empty()) {
     for (const std::string& f : o.accuracy) d.accuracy.push_back(validate::read_accuracy_json(f));
   } else if (!o.no_accuracy) {
@@ -193,12 +206,12 @@ ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile*
     auto shadows = std::find_if(d.accuracy.begin(), d.accuracy.end(),
                                 [](const validate::AccuracySubsystem& a) { return a.subsystem == "shadows"; });
     if (shadows == d.accuracy.end()) {
-      d.accuracy.push_back({"shadows", validate::kShadowErrorMeasure, "frame time (ms)", d.measurements.source, {}, ""});
+      d.accuracy.push_back({"shadows", validate::kShadowErrorMeasure, "frame time (ms)", series_from, {}, ""});
       shadows = d.accuracy.end() - 1;
     }
     std::erase_if(shadows->points, [](const validate::AccuracyPoint& p) { return p.map_size > 0; });
     shadows->points.insert(shadows->points.end(), series.begin(), series.end());
-    shadows->series_source = d.measurements.source + " (" + series_scene + ")";
+    shadows->series_source = series_from + " (" + series_scene + ")";
   }
   d.accuracy_note =
       "No accuracy data in this report. Measure it with `frameplan accuracy --scene "

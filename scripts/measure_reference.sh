@@ -15,8 +15,10 @@ db="$(mktemp -d)/reference.sqlite"
 # seconds, on the project's EPYC minutes) and reports how far the passes disagree
 # (model/include/frameplan/model/models_file.h, NoiseFloor::repeated).
 for pass in $(seq 1 "${PASSES:-2}"); do
+  # shadow_map_size: what accuracy costs in time per map size, each row with its shadow IoU
+  # (the models and the reference tables leave its rows out; the report's C4 reads them).
   for sweep in reference objects objects_meshes objects_offscreen objects_wide objects_hd \
-    groupings physics particles; do
+    groupings physics particles shadow_map_size; do
     # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
     # thread per core) makes the same configuration differ by 8% at the median between runs
     # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).
@@ -27,7 +29,7 @@ for pass in $(seq 1 "${PASSES:-2}"); do
     pin=()
     case "$sweep" in
       reference | objects | objects_meshes | objects_offscreen | objects_wide | objects_hd | \
-        groupings)
+        groupings | shadow_map_size)
         pin=(--pin-fastest)
         ;;
     esac

@@ -564,6 +564,27 @@ TEST(AccuracyCli, MapSizesMeasureEachMapBasedAlgorithmPerSize) {
   EXPECT_NE(r.err.find("mccool at 1024"), std::string::npos) << r.err;
 }
 
+// A spec's shadow_map_size sizes the map-based algorithms (one --map-sizes size; the flag
+// replaces it) and leaves the others as they are; `run` refuses it for an algorithm with
+// no map, naming the key.
+TEST(AccuracyCli, TheSpecsMapSizeSizesTheMapBasedAlgorithms) {
+  const std::string spec = ::testing::TempDir() + "/frameplan_sized_spec.json";
+  std::ofstream(spec) << R"({"resolution": [96, 54], "mesh": "car", "lights": {"static": 0, "dynamic": 1},
+      "shadow_map_size": 64, "effects": {"shadows": "depth_fail"}})";
+  const Result r = run("accuracy --json --frames 0 --scene " + spec + " --variants depth_fail,shadow_map");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["algorithms"].size(), 2u) << r.out;
+  EXPECT_EQ(doc["algorithms"][0]["map_size"], 0) << r.out;
+  EXPECT_EQ(doc["algorithms"][1]["map_size"], 64) << r.out;
+  const Result flag = run("accuracy --json --frames 0 --scene " + spec + " --variants shadow_map --map-sizes 128");
+  ASSERT_EQ(flag.status, 0) << flag.err;
+  EXPECT_EQ(nlohmann::json::parse(flag.out)["algorithms"][0]["map_size"], 128) << flag.out;
+  const Result refused = run("run --frames 1 --scene " + spec);
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("shadow_map_size: depth_fail has no map"), std::string::npos) << refused.err;
+}
+
 TEST(AccuracyCli, DiffPngOnlyForShadows) {
   const Result r = run("accuracy --subsystem physics --diff-png /tmp/x");
   EXPECT_EQ(r.status, 2);
@@ -615,6 +636,39 @@ TEST(AccuracyCli, ThakurIsBuiltAndMeasured) {
   // thakur: within its pinned 0.5% (tests/render/shadows_accuracy_test.cpp); measured 0.02%.
   EXPECT_LT(v["mismatch_share"].get<double>(), 0.005) << v.dump();
   EXPECT_GT(v["frame_ms"].get<double>(), 0) << v.dump();
+}
+
+// A map size the algorithm cannot take: exit 2, the value's place in the sweep file
+// named, no database written.
+TEST_F(DbCli, BenchRefusesAMapSizeItsAlgorithmCannotTake) {
+  std::ofstream(p("sized.json")) << R"({"name": "sized", "axes": {"variant": ["shadows.thakur"],
+      "lights": [1], "mesh": ["car"], "resolution": [[64, 36]], "shadow_map_size": [256, 4096]}})";
+  const Result r = run("bench --sweep " + p("sized.json") + " --db " + p("sized.sqlite"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("axes.shadow_map_size[1]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("thakur_table_size must be 16 to 1024"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(p("sized.sqlite")));
+}
+
+// The report's C4 reads a dataset's map-size series (data/perf/<machine>/shadow_map_size.csv
+// beside its reference.csv): measured frame times by map size with their IoU.
+TEST(ReportCli, C4ReadsTheShippedMapSizeSeries) {
+  const std::string out = ::testing::TempDir() + "/frameplan_report_series";
+  std::filesystem::remove_all(out);
+  const Result r =
+      run("report --models " + kData + "/models/6aec72d885c7b916.json --no-accuracy --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out + "/report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), {});
+  const std::size_t c4 = md.find("| C4 |");
+  ASSERT_NE(c4, std::string::npos);
+  const std::string row = md.substr(c4, md.find('\n', c4) - c4);
+  EXPECT_NE(row.find("shadow_map by map size: 32^2"), std::string::npos) << row;
+  EXPECT_NE(row.find("4096^2"), std::string::npos) << row;
+  EXPECT_NE(row.find("(IoU 0.9"), std::string::npos) << row;
+  EXPECT_NE(md.find("shadow_map_size.csv (car, 640x360, 1 dynamic light)"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out + "/figures/accuracy_shadows_map_size.svg"));
+  std::filesystem::remove_all(out);
 }
 
 TEST_F(DbCli, BenchRecordsTheCoreSplit) {

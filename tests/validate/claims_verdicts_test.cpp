@@ -128,12 +128,15 @@ TEST(ClaimVerdicts, C4ReadsTheMapSizeSweepFromTheDatabase) {
   sized("shadows.thakur", 256, 3.0, 0.95, "car");
   sized("shadows.shadow_map", 4096, 1.0, 0.99, "tiger");  // another scene: left out
   sized("shadows.mccool", 64, 9.0, 0.0, "car", false);   // no IoU: not a series point
+  // A second run of one configuration, slower: the series keeps the faster.
+  sized("shadows.shadow_map", 512, 3.9, 0.97, "car");
+  flat.back().run.run_key = flat[flat.size() - 2].run.run_key = "run2";
   Measurements m = Measurements::from_summaries(flat);
   m.source = "sweep.db";
   // The tables' points are the two at defaults; the map-size rows are apart.
   EXPECT_EQ(m.points().size(), 2u);
-  ASSERT_EQ(m.map_size_points().size(), 6u);
-  EXPECT_FALSE(m.map_size_points().back().iou.has_value());
+  ASSERT_EQ(m.map_size_points().size(), 7u);
+  EXPECT_FALSE(m.map_size_points()[5].iou.has_value());
   EXPECT_DOUBLE_EQ(*m.map_size_points().front().iou, 0.90);
   const auto sm = m.frame_ms("shadows.shadow_map", 1, LightKind::kDynamic);
   ASSERT_TRUE(sm.has_value());
@@ -143,8 +146,11 @@ TEST(ClaimVerdicts, C4ReadsTheMapSizeSweepFromTheDatabase) {
   ASSERT_EQ(series.size(), 4u);
   EXPECT_EQ(scene, "car, 320x180, 1 dynamic light");
   for (const AccuracyPoint& p : series) EXPECT_NE(p.map_size, 4096);
-  EXPECT_NEAR(series[1].error, 0.03, 1e-12);
+  // By variant and size: shadow_map 128, 512, 2048, then thakur 256.
   EXPECT_EQ(series[1].map_size, 512);
+  EXPECT_NEAR(series[1].error, 0.03, 1e-12);
+  EXPECT_DOUBLE_EQ(series[1].cost_ms, 2.6);
+  EXPECT_EQ(series[3].variant, "shadows.thakur");
   AccuracySubsystem shadows;
   shadows.subsystem = "shadows";
   shadows.points = series;

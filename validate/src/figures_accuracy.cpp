@@ -183,7 +183,14 @@ std::vector<AccuracyPoint> map_size_series(const Measurements& m, std::string& s
           (dynamic_lights > 0 ? std::to_string(dynamic_lights) + " dynamic"
                               : std::to_string(static_lights) + " static") +
           (static_lights + dynamic_lights == 1 ? " light" : " lights");
+  // A configuration measured in several runs keeps its fastest (as the models do: a slow
+  // stretch of the machine only slows a row down).
+  std::map<std::pair<std::string, int>, const MapSizePoint*> fastest;
   for (const MapSizePoint* s : best->second) {
+    const MapSizePoint*& f = fastest[{s->point.variant, s->map_size}];
+    if (f == nullptr || s->point.frame_ms < f->point.frame_ms) f = s;
+  }
+  for (const auto& [key, s] : fastest) {
     out.push_back({s->point.variant, 1.0 - *s->iou, s->point.frame_ms, s->map_size});
   }
   return out;

@@ -47,8 +47,9 @@ class Measurements;
 // The map-size points of `m` that have an IoU (a sweep `bench` ran with "accuracy": true,
 // e.g. data/sweeps/shadow_map_size.json) as the shadows' series of what accuracy costs in
 // time per parameter: those of the scene (mesh, resolution, lights) most of them share,
-// error 1 - IoU, cost the median frame time. `scene` is set to that scene, described.
-// Empty when no point has an IoU.
+// error 1 - IoU, cost the median frame time, one point per variant and size (the fastest
+// where several runs measured it), by variant and size. `scene` is set to that scene,
+// described. Empty when no point has an IoU.
 std::vector<AccuracyPoint> map_size_series(const Measurements& m, std::string& scene);
 
 inline constexpr const char* kShadowErrorMeasure =
