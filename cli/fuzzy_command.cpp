@@ -23,12 +23,25 @@ struct FuzzyEvalOptions {
   bool exact = false;
   int resolution = 0;
   bool explain = false;
+  std::string chaining;  // "", "activation" or "crisp"
 };
 
 struct FuzzyExportOptions {
   std::string kb;
   std::string to = "fcl";
+  std::string chaining;
 };
+
+constexpr const char* kChainingHelp =
+    "How a rule reading an output in its antecedent sees it: activation (fuzzylite's "
+    "reading, the default: the term's activation degree in the output's fuzzy set so far, "
+    "rules in order) or crisp (the term's membership at the output's defuzzified value, "
+    "outputs in dependency order); given, it overrides the knowledge base's "
+    "`// frameplan: chaining` line";
+
+fuzzy::Chaining chaining_of(const std::string& name) {
+  return name == "crisp" ? fuzzy::Chaining::kCrisp : fuzzy::Chaining::kActivation;
+}
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> words;
@@ -141,6 +154,7 @@ int run_eval(const FuzzyEvalOptions& opt) {
     settings.mode = fuzzy::DefuzzificationMode::kSampled;
     settings.resolution = opt.resolution;
   }
+  if (!opt.chaining.empty()) settings.chaining = chaining_of(opt.chaining);
   fuzzy::Engine engine = fuzzy::Engine::compile(fuzzy::read_fcl_file(opt.kb), settings);
   std::vector<int> header_inputs;
   std::vector<std::vector<double>> cases;
@@ -173,7 +187,12 @@ int run_eval(const FuzzyEvalOptions& opt) {
 }
 
 int run_export(const FuzzyExportOptions& opt) {
-  const std::string text = fuzzy::write_fcl(fuzzy::read_fcl_file(opt.kb));
+  fuzzy::KnowledgeBase kb = fuzzy::read_fcl_file(opt.kb);
+  if (!opt.chaining.empty()) {
+    kb.chaining = chaining_of(opt.chaining);
+    kb.validate();  // crisp chaining: the cycle check
+  }
+  const std::string text = fuzzy::write_fcl(kb);
   std::cout << text;
   return kExitOk;
 }
@@ -210,6 +229,8 @@ void add_fuzzy_command(CLI::App& app, Action& action) {
       "--explain", eval_opt->explain,
       "After each case, print its explanation: memberships, rule strengths, the aggregated shape, "
       "the chosen term and runner-up with their margin");
+  eval->add_option("--chaining", eval_opt->chaining, kChainingHelp)
+      ->check(CLI::IsMember({"activation", "crisp"}));
   eval->callback([eval_opt, &action] { action = [eval_opt] { return run_eval(*eval_opt); }; });
 
   auto export_opt = std::make_shared<FuzzyExportOptions>();
@@ -218,6 +239,10 @@ void add_fuzzy_command(CLI::App& app, Action& action) {
   exp->add_option("kb", export_opt->kb, "The knowledge base (FCL)")->required();
   exp->add_option("--to", export_opt->to, "Output format: fcl (the default)")
       ->check(CLI::IsMember({"fcl"}));
+  exp->add_option("--chaining", export_opt->chaining,
+                  "Write the knowledge base with this chaining (crisp adds the "
+                  "`// frameplan: chaining crisp` line other tools ignore)")
+      ->check(CLI::IsMember({"activation", "crisp"}));
   exp->callback(
       [export_opt, &action] { action = [export_opt] { return run_export(*export_opt); }; });
 }

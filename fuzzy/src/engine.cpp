@@ -158,7 +158,12 @@ struct Engine::Impl {
   };
   std::vector<RuleConclusion> conclusions;    // per rule, at conclusion_begin
   std::vector<std::uint32_t> conclusion_begin;  // per rule, plus one at the end
-  std::vector<Activation> chained_acts;       // per output, at chained_begin
+  std::vector<Activation> chained_acts;       // per output, at chained_begin (crisp chaining)
+  // Activation chaining with some chained rule: the rules run in order, one pass, each
+  // firing one adding its degree to the output terms it concludes (mu of an output term is
+  // its activation degree so far); direct_rules and chained_acts are then empty.
+  bool ordered = false;
+  std::vector<double> antecedent;  // ordered: each rule's antecedent as it was evaluated
   internal::Scratch scratch;
 
   // State.
@@ -240,6 +245,8 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
   if (!problem.empty()) throw InputError(source.source_file, {}, "engine settings: " + problem);
   kb = source;
   settings = s;
+  if (s.chaining) kb.chaining = *s.chaining;
+  if (kb.chaining == Chaining::kCrisp) kb.validate();  // the cycle check crisp reading needs
 
   // Terms: inputs' first, then outputs'.
   std::vector<const Term*> all_terms;
@@ -452,14 +459,21 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
     for (std::uint32_t t = co.term_begin; t < co.term_begin + co.term_count; ++t) events += terms[t].poly_count;
     max_events = std::max(max_events, events);
   }
-  for (std::uint32_t o : internal::output_order(kb)) order.push_back(o);
+  // Activation chaining with a chained rule: every rule in order, one pass (ordered).
+  ordered = kb.chaining == Chaining::kActivation &&
+            std::any_of(rules.begin(), rules.end(), [](const CompiledRule& r) { return r.chained; });
+  if (kb.chaining == Chaining::kCrisp) {
+    for (std::uint32_t o : internal::output_order(kb)) order.push_back(o);
+  } else {
+    for (std::uint32_t o = 0; o < outputs.size(); ++o) order.push_back(o);
+  }
   {
     std::vector<std::vector<RuleConclusion>> per_rule(rules.size());
     for (std::uint32_t o = 0; o < outputs.size(); ++o) {
       CompiledOutput& co = outputs[o];
       co.chained_begin = static_cast<std::uint32_t>(chained_acts.size());
       for (std::uint32_t a = co.act_begin; a < co.act_begin + co.act_count; ++a) {
-        if (rules[acts[a].rule].chained) chained_acts.push_back(acts[a]);
+        if (rules[acts[a].rule].chained && !ordered) chained_acts.push_back(acts[a]);
         else per_rule[acts[a].rule].push_back({o, acts[a].term, acts[a].implication, false});
       }
       co.chained_count = static_cast<std::uint32_t>(chained_acts.size()) - co.chained_begin;
@@ -500,7 +514,7 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
 
   build_tables();
   for (RuleConclusion& c : conclusions) c.fast = outputs[c.output].fast;
-  for (std::uint32_t r = 0; r < rules.size(); ++r) {
+  for (std::uint32_t r = 0; r < rules.size() && !ordered; ++r) {
     const CompiledRule& cr = rules[r];
     if (cr.chained) continue;
     const std::uint32_t cb = conclusion_begin[r], ce = conclusion_begin[r + 1];
@@ -518,6 +532,7 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
 
   mu.assign(terms.size(), 0.0);
   strength.assign(rules.size(), 0.0);
+  antecedent.assign(rules.size(), 0.0);
   stamp.assign(rules.size(), 0);
   stack.assign(max_depth + 1, 0.0);
   active.assign(acts.size() + 1, ActiveTerm{});
@@ -807,6 +822,26 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
       }
     }
   }
+  if (ordered) {
+    // fuzzylite's order: an output term read by a rule holds the aggregate of the degrees
+    // the rules before it added to it.
+    for (const CompiledOutput& co : outputs) {
+      if (co.chained) std::fill(mu.begin() + co.term_begin, mu.begin() + co.term_begin + co.term_count, 0.0);
+    }
+    for (std::uint32_t r = 0; r < rules.size(); ++r) {
+      const double a = run_rule(r);
+      const double s = rules[r].weight * a;
+      antecedent[r] = a;
+      strength[r] = s;
+      stamp[r] = epoch;
+      if (!(s > 0.0)) continue;
+      for (std::uint32_t c = conclusion_begin[r]; c < conclusion_begin[r + 1]; ++c) {
+        const RuleConclusion& rc = conclusions[c];
+        add_activation(rc.output, rc.term, rc.implication, s);
+        if (outputs[rc.output].chained) mu[rc.term] = compute(outputs[rc.output].aggregation, mu[rc.term], s);
+      }
+    }
+  }
   for (std::uint32_t o = 0; o < outputs.size(); ++o) {
     const CompiledOutput& co = outputs[o];
     if (!co.fast) continue;
@@ -865,7 +900,7 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
       previous[o] = value;
       has_previous[o] = 1;
     }
-    if (co.chained) {
+    if (co.chained && !ordered) {  // crisp chaining: the rules reading it see its value
       for (std::uint32_t t = co.term_begin; t < co.term_begin + co.term_count; ++t)
         mu[t] = std::isnan(value) ? 0.0 : internal::term_membership(terms[t], value);
     }
@@ -925,7 +960,7 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
       re.number = rule.number;
       re.text = format_rule(rule);
       re.weight = cr.weight;
-      re.antecedent = run_rule(r);
+      re.antecedent = ordered ? antecedent[r] : run_rule(r);
       re.strength = strength[r];
       ex->rules.push_back(std::move(re));
     }

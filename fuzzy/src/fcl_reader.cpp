@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -99,6 +100,35 @@ class Lexer {
     ++pos_;
   }
 
+  // frameplan's extension, in a line comment other tools skip: "// frameplan: chaining
+  // crisp" (or "activation"). Any other comment is a comment.
+  void directive(std::string_view comment, SourceLocation at) {
+    const auto trim = [](std::string_view v) {
+      while (!v.empty() && std::isspace(static_cast<unsigned char>(v.front()))) v.remove_prefix(1);
+      while (!v.empty() && std::isspace(static_cast<unsigned char>(v.back()))) v.remove_suffix(1);
+      return v;
+    };
+    comment = trim(comment);
+    constexpr std::string_view kPrefix = "frameplan:";
+    if (comment.substr(0, kPrefix.size()) != kPrefix) return;
+    const std::string_view d = trim(comment.substr(kPrefix.size()));
+    if (d == "chaining crisp") {
+      chaining_ = Chaining::kCrisp;
+    } else if (d == "chaining activation") {
+      chaining_ = Chaining::kActivation;
+    } else {
+      throw InputError(file_, at,
+                       "unknown frameplan directive '" + std::string(d) +
+                           "'; expected 'chaining crisp' or 'chaining activation'");
+    }
+  }
+
+ public:
+  std::optional<Chaining> chaining() const { return chaining_; }
+
+ private:
+  std::optional<Chaining> chaining_;
+
   void skip_space_and_comments() {
     while (pos_ < text_.size()) {
       const char c = text_[pos_];
@@ -106,7 +136,10 @@ class Lexer {
       if (std::isspace(static_cast<unsigned char>(c))) {
         advance();
       } else if ((c == '/' && next == '/') || c == '#') {
+        const SourceLocation at{line_, column_};
+        const std::size_t begin = pos_ + (c == '#' ? 1 : 2);
         while (pos_ < text_.size() && text_[pos_] != '\n') advance();
+        directive(text_.substr(begin, pos_ - begin), at);
       } else if ((c == '(' && next == '*') || (c == '/' && next == '*')) {
         const SourceLocation at{line_, column_};
         const char close = c == '(' ? ')' : '/';
@@ -188,7 +221,10 @@ bool is_keyword(const std::string& upper_text) {
 
 class Parser {
  public:
-  Parser(std::vector<Token> tokens, const std::string& file) : t_(std::move(tokens)), file_(file) {}
+  Parser(std::vector<Token> tokens, const std::string& file, std::optional<Chaining> chaining)
+      : t_(std::move(tokens)), file_(file) {
+    if (chaining) kb_.chaining = *chaining;
+  }
 
   KnowledgeBase run() {
     kb_.source_file = file_;
@@ -734,7 +770,8 @@ class Parser {
 
 KnowledgeBase read_fcl(std::string_view text, const std::string& file) {
   Lexer lexer(text, file);
-  Parser parser(lexer.run(), file);
+  std::vector<Token> tokens = lexer.run();
+  Parser parser(std::move(tokens), file, lexer.chaining());
   return parser.run();
 }
 

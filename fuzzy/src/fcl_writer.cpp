@@ -90,6 +90,8 @@ std::string format_rule(const Rule& rule) {
 std::string write_fcl(const KnowledgeBase& kb) {
   std::ostringstream out;
   out << "FUNCTION_BLOCK " << (kb.name.empty() ? "frameplan" : kb.name) << "\n\n";
+  // frameplan's extension (a comment to other tools): chained rules read crisp values.
+  if (kb.chaining == Chaining::kCrisp) out << "// frameplan: chaining crisp\n\n";
   out << "VAR_INPUT\n";
   for (const auto& v : kb.inputs) out << "  " << v.name << ": REAL;\n";
   out << "END_VAR\n\nVAR_OUTPUT\n";

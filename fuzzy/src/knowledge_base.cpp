@@ -125,7 +125,11 @@ void KnowledgeBase::validate() const {
       }
     }
   }
-  (void)internal::output_order(*this);
+  if (chaining == Chaining::kCrisp) (void)internal::output_order(*this);  // cycles
+}
+
+std::string_view chaining_name(Chaining c) {
+  return c == Chaining::kCrisp ? "crisp" : "activation";
 }
 
 namespace internal {

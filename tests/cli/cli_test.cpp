@@ -471,6 +471,33 @@ TEST_F(FuzzyCli, ExportedFclEvaluatesTheSame) {
   EXPECT_EQ(a.out, b.out);
 }
 
+// A knowledge base whose second block reads the first block's output: fuzzylite's reading
+// by default, the crisp one on request (flag, or the FCL line export writes).
+TEST_F(FuzzyCli, ChainingIsFuzzylitesUnlessAskedForCrisp) {
+  const std::string fcl = write("chain.fcl", R"(FUNCTION_BLOCK c
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT a : REAL; b : REAL; END_VAR
+FUZZIFY x RANGE := (0 .. 1); TERM hi := Ramp 0 1; END_FUZZIFY
+DEFUZZIFY a RANGE := (0 .. 1); TERM lo := Triangle 0 0 1; TERM hi := Triangle 0 1 1; METHOD : COG; DEFAULT := 0; END_DEFUZZIFY
+DEFUZZIFY b RANGE := (0 .. 1); TERM lo := Triangle 0 0 1; TERM hi := Triangle 0 1 1; METHOD : COG; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK first RULE 1 : IF x IS hi THEN a IS hi; RULE 2 : IF x IS NOT hi THEN a IS lo; END_RULEBLOCK
+RULEBLOCK second RULE 1 : IF a IS hi THEN b IS hi; END_RULEBLOCK
+END_FUNCTION_BLOCK
+)");
+  const std::string table = write("chain.fld", "x\n0.6\n");
+  const Result activation = run("fuzzy eval " + fcl + " --inputs " + table);
+  const Result crisp = run("fuzzy eval " + fcl + " --inputs " + table + " --chaining crisp");
+  ASSERT_EQ(activation.status, 0) << activation.err;
+  ASSERT_EQ(crisp.status, 0) << crisp.err;
+  EXPECT_NE(activation.out, crisp.out);
+  const Result exported = run("fuzzy export " + fcl + " --chaining crisp");
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  EXPECT_NE(exported.out.find("// frameplan: chaining crisp"), std::string::npos) << exported.out;
+  const Result again = run("fuzzy eval " + write("crisp.fcl", exported.out) + " --inputs " + table);
+  EXPECT_EQ(again.out, crisp.out);
+  EXPECT_EQ(run("fuzzy eval " + fcl + " --inputs " + table + " --chaining fuzzy").status, 2);
+}
+
 TEST_F(FuzzyCli, BadFclExitsTwoWithFileLineAndColumn) {
   const std::string fcl = write("bad.fcl",
                                 "FUNCTION_BLOCK f\nVAR_INPUT\n  x : REAL;\nEND_VAR\n"

@@ -255,8 +255,13 @@ END_RULEBLOCK
 END_FUNCTION_BLOCK
 )";
 
-TEST(Chaining, OutputsAreComputedInDependencyOrder) {
-  Engine e = Engine::compile(read_fcl(kChained));
+// Crisp chaining (frameplan's extension): an antecedent on an output reads the membership
+// at the output's defuzzified value, outputs computed in dependency order.
+TEST(Chaining, CrispChainingComputesOutputsInDependencyOrder) {
+  const std::string crisp = std::string("// frameplan: chaining crisp\n") + kChained;
+  const KnowledgeBase kb = read_fcl(crisp);
+  EXPECT_EQ(kb.chaining, Chaining::kCrisp);
+  Engine e = Engine::compile(kb);
   const double in[2] = {14.0, 0.8};
   double out[2];
   ASSERT_EQ(e.evaluate(in, out), EvalStatus::kOk);
@@ -283,8 +288,76 @@ TEST(Chaining, OutputsAreComputedInDependencyOrder) {
   EXPECT_LT(out[0], 1.5);  // overly complex -> low shading
 }
 
+// fuzzylite's chaining (the default): an antecedent on an output reads that term's
+// activation degree in the output's aggregated set so far, rules in order, block by block.
+TEST(Chaining, ActivationChainingReadsTheDegreeSoFarInRuleOrder) {
+  // As written, the block using overly_complex comes first: it reads degree 0 there, no
+  // rule on shading fires, and shading takes its DEFAULT.
+  Engine as_written = Engine::compile(read_fcl(kChained));
+  const double in[2] = {14.0, 0.8};
+  double out[2];
+  ASSERT_EQ(as_written.evaluate(in, out), EvalStatus::kOk);
+  EXPECT_EQ(out[0], 3.0);
+  // The crisp reading can be asked of the engine too.
+  EngineSettings crisp;
+  crisp.chaining = Chaining::kCrisp;
+  double crisp_out[2];
+  Engine::compile(read_fcl(kChained), crisp).evaluate(in, crisp_out);
+  EXPECT_LT(crisp_out[0], 1.5);
+  // Derived first: shading's rules read overly_complex's degrees, yes 0.8333 and no
+  // 0.1667, the same as an input whose terms have those memberships.
+  std::string derive_first = kChained;
+  const std::size_t use = derive_first.find("RULEBLOCK use");
+  const std::size_t derive = derive_first.find("RULEBLOCK derive");
+  const std::size_t end = derive_first.find("END_FUNCTION_BLOCK");
+  derive_first = derive_first.substr(0, use) + derive_first.substr(derive, end - derive) +
+                 derive_first.substr(use, derive - use) + derive_first.substr(end);
+  Engine ordered = Engine::compile(read_fcl(derive_first));
+  ASSERT_EQ(ordered.evaluate(in, out), EvalStatus::kOk);
+  const double yes = std::min((14.0 - 5.0) / 10.0, (0.8 - 0.3) / 0.6);
+  const std::string direct =
+      "FUNCTION_BLOCK g VAR_INPUT d : REAL; END_VAR VAR_OUTPUT sh : REAL; END_VAR\n"
+      "FUZZIFY d RANGE := (0 .. 1); TERM yes := Ramp 0 1; TERM no := Ramp 1 0; END_FUZZIFY\n"
+      "DEFUZZIFY sh RANGE := (0 .. 3); TERM low := Triangle 0 0 1.5; TERM high := Triangle 1.5 3 3; METHOD : COG; END_DEFUZZIFY\n"
+      "RULEBLOCK r RULE 1 : IF d IS yes THEN sh IS low; RULE 2 : IF d IS no THEN sh IS high; END_RULEBLOCK END_FUNCTION_BLOCK";
+  double sh = 0;
+  Engine::compile(read_fcl(direct)).evaluate(&yes, &sh);
+  EXPECT_NEAR(out[0], sh, 1e-12);
+  EXPECT_NE(out[0], crisp_out[0]);  // the two readings differ here
+  // The explanation records the degrees each rule read when it ran.
+  const Explanation ex = ordered.explain(in);
+  bool saw = false;
+  for (const RuleExplanation& r : ex.rules) {
+    if (r.block == "use" && r.number == 1) {
+      EXPECT_NEAR(r.antecedent, yes, 1e-12);
+      saw = true;
+    }
+  }
+  EXPECT_TRUE(saw);
+}
+
+TEST(Chaining, TheDirectiveRoundTripsAndAnUnknownOneIsNamed) {
+  const std::string crisp = std::string("// frameplan: chaining crisp\n") + kChained;
+  const std::string written = write_fcl(read_fcl(crisp));
+  EXPECT_NE(written.find("// frameplan: chaining crisp"), std::string::npos) << written;
+  EXPECT_EQ(read_fcl(written).chaining, Chaining::kCrisp);
+  EXPECT_EQ(write_fcl(read_fcl(kChained)).find("frameplan:"), std::string::npos);
+  try {
+    read_fcl(std::string("\n  // frameplan: chaining fuzzy\n") + kChained, "d.fcl");
+    FAIL() << "accepted an unknown directive";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("d.fcl:2:3"), std::string::npos) << what;
+    EXPECT_NE(what.find("'chaining crisp' or 'chaining activation'"), std::string::npos) << what;
+  }
+  // Other comments stay comments.
+  EXPECT_EQ(read_fcl(std::string("// framepla: x\n// frameplan is a tool\n") + kChained).chaining,
+            Chaining::kActivation);
+}
+
 TEST(Chaining, CycleIsAnErrorNamingTheVariables) {
   const std::string fcl =
+      "// frameplan: chaining crisp\n"
       "FUNCTION_BLOCK c VAR_INPUT x : REAL; END_VAR VAR_OUTPUT a : REAL; b : REAL; END_VAR\n"
       "FUZZIFY x RANGE := (0 .. 1); TERM t := Ramp 0 1; END_FUZZIFY\n"
       "DEFUZZIFY a RANGE := (0 .. 1); TERM t := Ramp 0 1; END_DEFUZZIFY\n"
@@ -299,6 +372,18 @@ TEST(Chaining, CycleIsAnErrorNamingTheVariables) {
     EXPECT_NE(what.find("a -> b -> a"), std::string::npos) << what;
     EXPECT_NE(what.find("cycle.fcl:"), std::string::npos) << what;
   }
+  // Read as fuzzylite reads it, the same rules are no cycle: each reads what the rules
+  // before it added (rule 1 reads b at 0, so neither fires).
+  const std::string activation = fcl.substr(fcl.find('\n') + 1);
+  Engine e = Engine::compile(read_fcl(activation, "cycle.fcl"));
+  const double x = 0.9;
+  double out[2];
+  ASSERT_EQ(e.evaluate(&x, out), EvalStatus::kOk);
+  EXPECT_TRUE(std::isnan(out[0]) && std::isnan(out[1]));
+  // Asking the engine for the crisp reading of it is the cycle error again.
+  EngineSettings crisp;
+  crisp.chaining = Chaining::kCrisp;
+  EXPECT_THROW(Engine::compile(read_fcl(activation, "cycle.fcl"), crisp), InputError);
 }
 
 }  // namespace

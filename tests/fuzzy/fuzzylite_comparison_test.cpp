@@ -177,6 +177,106 @@ TEST(FuzzyliteComparison, SingletonOutputs) {
   compare_with_fuzzylite(generate(w, 17), "singletons_weighted_sum", kCases, 107);
 }
 
+// ---- Chained knowledge bases ------------------------------------------------------------
+// Outputs read in later rules' antecedents (forward chaining, thesis F2), as fuzzylite
+// reads them: the activation degree of the term in the output's aggregated set so far.
+// Three outputs over two rule blocks, rules in a random order (so some read an output
+// before any rule concluded on it, and some read an output a later rule concludes on),
+// with hedges and NOT on inputs and outputs alike, rule weights, and per output its own
+// defuzzifier and ACCU.
+
+struct ChainStyle {
+  std::vector<std::string> input_shapes;
+  std::vector<std::string> output_shapes;
+  std::vector<std::string> methods;  // per output, cycled
+  std::vector<std::string> accus;    // per output, cycled
+  std::string and_norm, or_norm, act;
+  int rules;
+};
+
+std::string generate_chained(const ChainStyle& s, unsigned seed) {
+  std::mt19937 rng(seed);
+  constexpr int kInputs = 3, kOutputs = 3;
+  std::ostringstream f;
+  f.precision(17);
+  f << "FUNCTION_BLOCK chained\nVAR_INPUT\n";
+  for (int i = 0; i < kInputs; ++i) f << "  x" << i << " : REAL;\n";
+  f << "END_VAR\nVAR_OUTPUT\n";
+  for (int o = 0; o < kOutputs; ++o) f << "  y" << o << " : REAL;\n";
+  f << "END_VAR\n";
+  for (int i = 0; i < kInputs; ++i) {
+    f << "FUZZIFY x" << i << "\n  RANGE := (0 .. " << 10 * (i + 1) << ");\n";
+    for (int t = 0; t < 4; ++t)
+      f << "  TERM t" << t << " := " << shape_text(rng, s.input_shapes[(t + i) % s.input_shapes.size()], 0, 10.0 * (i + 1)) << ";\n";
+    f << "END_FUZZIFY\n";
+  }
+  for (int o = 0; o < kOutputs; ++o) {
+    f << "DEFUZZIFY y" << o << "\n  RANGE := (-2 .. 3);\n";
+    for (int t = 0; t < 4; ++t)
+      f << "  TERM o" << t << " := " << shape_text(rng, s.output_shapes[(t + o) % s.output_shapes.size()], -2, 3) << ";\n";
+    f << "  METHOD : " << s.methods[o % s.methods.size()] << ";\n  ACCU : " << s.accus[o % s.accus.size()]
+      << ";\n  DEFAULT := nan;\nEND_DEFUZZIFY\n";
+  }
+  static const char* kHedges[] = {"", "", "very ", "somewhat ", "extremely ", "seldom ", "not "};
+  std::uniform_real_distribution<double> weight(0.2, 1.0);
+  int number = 0;
+  for (int block = 0; block < 2; ++block) {
+    f << "RULEBLOCK b" << block << "\n  AND : " << s.and_norm << ";\n  OR : " << s.or_norm << ";\n  ACT : " << s.act
+      << ";\n";
+    for (int r = 0; r < s.rules / 2; ++r) {
+      f << "  RULE " << ++number << " : IF ";
+      const int props = 1 + static_cast<int>(rng() % 3);
+      const int concludes = static_cast<int>(rng() % kOutputs);
+      for (int k = 0; k < props; ++k) {
+        if (k > 0) f << (rng() % 3 ? " AND " : " OR ");
+        // Inputs mostly; an output (any, its own included) in one proposition of three.
+        if (rng() % 3 == 0) {
+          f << 'y' << rng() % kOutputs << " IS " << kHedges[rng() % 7] << 'o' << rng() % 4;
+        } else {
+          f << 'x' << rng() % kInputs << " IS " << kHedges[rng() % 7] << 't' << rng() % 4;
+        }
+      }
+      f << " THEN y" << concludes << " IS o" << rng() % 4;
+      if (rng() % 2) f << " WITH " << weight(rng);
+      f << ";\n";
+    }
+    f << "END_RULEBLOCK\n";
+  }
+  f << "END_FUNCTION_BLOCK\n";
+  return f.str();
+}
+
+TEST(FuzzyliteComparison, ChainedOutputsCentroidAndBisector) {
+  const ChainStyle s{{"Triangle", "Trapezoid", "Points", "Ramp"}, {"Triangle", "Trapezoid", "Points"},
+                     {"COG", "COA"}, {"MAX", "UnboundedSum", "NSUM"}, "MIN", "MAX", "MIN", 24};
+  for (unsigned seed : {21u, 22u, 23u}) {
+    compare_with_fuzzylite(generate_chained(s, seed), "chained_cog_coa_" + std::to_string(seed), kCases, 300 + seed);
+  }
+}
+
+TEST(FuzzyliteComparison, ChainedOutputsMaxima) {
+  const ChainStyle s{{"Triangle", "Trapezoid", "Points"}, {"Triangle", "Trapezoid", "Points"},
+                     {"MM", "LM", "RM"}, {"MAX"}, "MIN", "MAX", "MIN", 20};
+  for (unsigned seed : {31u, 32u, 33u}) {
+    compare_with_fuzzylite(generate_chained(s, seed), "chained_maxima_" + std::to_string(seed), kCases, 300 + seed);
+  }
+}
+
+TEST(FuzzyliteComparison, ChainedOutputsOtherNormsAndSmoothShapes) {
+  const ChainStyle s{{"Gaussian", "Bell", "Triangle", "Sigmoid"}, {"Gaussian", "Triangle", "Bell"},
+                     {"COG"}, {"ASUM", "MAX"}, "PROD", "ASUM", "PROD", 20};
+  compare_with_fuzzylite(generate_chained(s, 41), "chained_prod_smooth", kCases, 341);
+  const ChainStyle e{{"Triangle", "Trapezoid"}, {"Triangle", "Trapezoid"}, {"COG", "COA"}, {"ESUM", "BSUM"},
+                     "EPROD", "HSUM", "BDIF", 20};
+  compare_with_fuzzylite(generate_chained(e, 42), "chained_einstein_bounded", kCases, 342);
+}
+
+TEST(FuzzyliteComparison, ChainedSingletonOutputs) {
+  const ChainStyle s{{"Triangle", "Trapezoid", "Gaussian"}, {"singleton"}, {"COGS"}, {"UnboundedSum"},
+                     "MIN", "MAX", "MIN", 20};
+  compare_with_fuzzylite(generate_chained(s, 51), "chained_singletons", kCases, 351);
+}
+
 // ---- The thesis knowledge bases ---------------------------------------------------------
 
 TEST(FuzzyliteComparison, EveryThesisKnowledgeBase) {

@@ -23,6 +23,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,6 +43,9 @@ struct EngineSettings {
   // Adaptive integration (non-piecewise-linear shapes or norms): the crisp value's error
   // bound as a fraction of the output range.
   double tolerance = 1e-9;
+  // How chained antecedents read an output (knowledge_base.h Chaining); unset: as the
+  // knowledge base says (fuzzylite's activation degree unless its FCL asks for crisp).
+  std::optional<Chaining> chaining;
 
   // What is wrong, or empty.
   std::string validate() const;

@@ -4,13 +4,15 @@
 //
 // Rules may use an output variable in their antecedent (forward chaining, thesis F2): a
 // derived concept such as "overly complex" is concluded from "a lot of lights" and "high
-// geometric complexity" and then used by further rules. Outputs are computed in dependency
-// order; the antecedent sees the output's crisp (defuzzified) value.
+// geometric complexity" and then used by further rules. How such an antecedent reads the
+// output is the knowledge base's Chaining (below): by default as fuzzylite 6 reads it.
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "frameplan/fuzzy/errors.h"
@@ -83,16 +85,33 @@ struct RuleBlock {
   SourceLocation location;
 };
 
+// What "output IS term" in an antecedent reads.
+enum class Chaining : std::uint8_t {
+  // fuzzylite 6's reading: the term's activation degree in the output's aggregated fuzzy
+  // set so far (the output's ACCU over the degrees of the rules concluding "output IS
+  // term" that fired before this one), rules taken in order, block by block. A rule
+  // before the ones concluding on the output reads 0; cycles are allowed.
+  kActivation,
+  // The term's membership at the output's crisp (defuzzified) value: outputs are computed
+  // in dependency order, every rule concluding on an output before any rule reading it,
+  // and a cycle between outputs is an error. In FCL the line comment
+  // `// frameplan: chaining crisp` (other tools ignore it) asks for it.
+  kCrisp,
+};
+std::string_view chaining_name(Chaining c);  // "activation", "crisp"
+
 struct KnowledgeBase {
   std::string name;         // FUNCTION_BLOCK name
   std::string source_file;  // for error messages; may be empty
   std::vector<InputVariable> inputs;
   std::vector<OutputVariable> outputs;
   std::vector<RuleBlock> rule_blocks;
+  Chaining chaining = Chaining::kActivation;
 
   // Throws InputError naming the place and what is wrong: duplicate names, empty or
   // inverted ranges, bad term parameters, undefined variables or terms in rules, weights
-  // outside [0, 1], defuzzifiers that do not fit the output's terms, chaining cycles.
+  // outside [0, 1], defuzzifiers that do not fit the output's terms, chaining cycles
+  // (with Chaining::kCrisp).
   void validate() const;
 
   const InputVariable* find_input(std::string_view name) const;
