@@ -1,7 +1,10 @@
-// frameplan select --scene S [--kb DIR] [--facts name=value,...] [--explain] [--json]
-// The knowledge bases of the subsystems the scene calls for with `auto`, evaluated on the
-// scene's facts plus the load facts given on the command line: one selection per
-// subsystem, with the runner-up and margin, and on request the full explanation.
+// frameplan select --scene S [--kb DIR] [--facts name=value,...] [--models M | --no-models]
+//                  [--explain] [--json]
+// The knowledge bases of the subsystems the scene calls for with `auto`, evaluated on a
+// fact database (validate/decide.h): the facts given, the scene's, and the load facts
+// predicted from the models with the selection in place. One selection per subsystem,
+// with the runner-up and margin, each fact's value and source, and on request the full
+// explanation.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <iostream>
@@ -10,8 +13,10 @@
 
 #include "command.h"
 #include "frameplan/fuzzy/selector.h"
-#include "frameplan/scene/features.h"
+#include "frameplan/model/models_file.h"
 #include "frameplan/scene/scene_json.h"
+#include "frameplan/validate/decide.h"
+#include "llvmpipe_env.h"
 
 namespace frameplan::cli {
 namespace {
@@ -23,6 +28,9 @@ struct SelectOptions {
   bool explain = false;
   bool json = false;
   std::string device = "cpu";
+  std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
+  bool models_given = false;
+  bool no_models = false;
 };
 
 // "a=1,b=2.5" -> map; throws std::invalid_argument naming the bad item.
@@ -49,65 +57,106 @@ std::map<std::string, double> parse_facts(const std::string& text) {
   return out;
 }
 
-std::string variant_id(scene::Subsystem s, const std::string& level, const std::string& device) {
-  return scene::has_device(s) ? device + "." + level : level;
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
 }
 
 int run_select(const SelectOptions& o) {
   const scene::SceneSpec spec = scene::load_scene_file(o.scene);
-  const scene::Features features = scene::features(spec);
-  std::map<std::string, double> facts = features.facts();
-  for (const auto& [k, v] : parse_facts(o.facts)) facts[k] = v;  // the flags win
-
-  std::vector<std::string> automatic;
-  for (const scene::ActiveSubsystem& a : features.active) {
-    if (a.choice.automatic) automatic.emplace_back(scene::subsystem_name(a.subsystem));
+  validate::DecideOptions d;
+  d.kb_dir = o.kb_dir;
+  d.given = parse_facts(o.facts);
+  d.device = o.device;
+  d.explain = o.explain;
+  model::ModelsFile models;
+  if (o.no_models) {
+    d.models_problem = "--no-models";
+  } else {
+    try {
+      models = model::read_models_file(o.models);
+      d.models = &models;
+      d.models_file = o.models;
+      note_models_machine(models, std::cerr);
+    } catch (const std::invalid_argument& e) {
+      if (o.models_given) throw;  // a file the user named must be readable
+      d.models_problem = e.what();
+    }
   }
-  fuzzy::Selector selector = fuzzy::Selector::load(o.kb_dir, automatic);
+  const validate::Decision decision = validate::decide(spec, d);
 
-  nlohmann::json doc = {
-      {"scene", o.scene}, {"facts", facts}, {"selections", nlohmann::json::array()}};
+  nlohmann::json doc = {{"scene", o.scene}, {"selections", nlohmann::json::array()}};
   std::ostringstream text;
-  for (const scene::ActiveSubsystem& a : features.active) {
-    const std::string name(scene::subsystem_name(a.subsystem));
-    nlohmann::json row = {{"subsystem", name}};
-    if (!a.choice.automatic) {
-      row["variant"] = a.choice.variant;
+  for (const validate::SubsystemDecision& sd : decision.subsystems) {
+    nlohmann::json row = {{"subsystem", sd.subsystem}};
+    if (sd.fixed) {
+      row["variant"] = sd.variant;
       row["source"] = "spec";
-      text << name << ": " << a.choice.variant << " (fixed by the spec)\n";
+      text << sd.subsystem << ": " << sd.variant << " (fixed by the spec)\n";
       doc["selections"].push_back(row);
       continue;
     }
-    const fuzzy::SubsystemSelection s = selector.select(name, facts, o.explain);
+    const fuzzy::SubsystemSelection& s = sd.selection;
     row["source"] = "selector";
     row["knowledge_base"] = s.file;
-    if (s.variant.empty()) {
+    if (sd.variant.empty()) {
       row["variant"] = nullptr;
       row["no_rule_fired"] = true;
-      text << name << ": no rule fired (the knowledge base leaves these facts uncovered)\n";
+      row["in_frame"] = sd.in_frame;
+      text << sd.subsystem << ": no rule fired (the knowledge base leaves these facts uncovered; the frame "
+           << "is predicted with " << sd.in_frame << ")\n";
     } else {
-      const std::string id = variant_id(a.subsystem, s.variant, o.device);
-      row["variant"] = id;
+      row["variant"] = sd.variant;
       row["crisp"] = s.crisp;
-      row["runner_up"] =
-          s.runner_up.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.runner_up);
+      row["runner_up"] = s.runner_up.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.runner_up);
       row["margin"] = s.margin;
-      text << name << ": " << id << "  (crisp " << s.crisp;
-      if (!s.runner_up.empty()) text << ", runner-up " << s.runner_up << " by " << s.margin;
-      text << ")\n";
+      if (!sd.rules_pick.empty()) {
+        // Kept where the rules alternate: what they pick at its loads, and their margin.
+        row["rules_pick"] = sd.rules_pick;
+        text << sd.subsystem << ": " << sd.variant << "  (kept; at its loads the rules pick " << sd.rules_pick
+             << ", crisp " << s.crisp << ")\n";
+      } else {
+        text << sd.subsystem << ": " << sd.variant << "  (crisp " << s.crisp;
+        if (!s.runner_up.empty()) text << ", runner-up " << s.runner_up << " by " << s.margin;
+        text << ")\n";
+      }
     }
+    nlohmann::json facts = nlohmann::json::object();
+    for (const auto& [name, f] : sd.facts) {
+      facts[name] = {{"value", f.value}, {"source", f.source}};
+      if (!f.detail.empty()) facts[name]["detail"] = f.detail;
+    }
+    row["facts"] = facts;
     if (!s.clamped_facts.empty()) row["clamped_facts"] = s.clamped_facts;
     if (o.explain) {
+      text << "  facts:\n";
+      for (const auto& [name, f] : sd.facts) {
+        text << "    " << name << " = " << number(f.value) << "  (" << f.source
+             << (f.detail.empty() ? "" : ": " + f.detail) << ")\n";
+      }
       row["explanation"] = nlohmann::json::parse(s.explanation.to_json());
       text << s.explanation.to_text() << "\n";
     }
     doc["selections"].push_back(row);
   }
+  doc["evaluations"] = decision.evaluations;
+  doc["settled"] = decision.settled;
+  if (!decision.note.empty()) doc["note"] = decision.note;
+  doc["models"] = d.models != nullptr ? nlohmann::json(o.models) : nlohmann::json(nullptr);
+  if (decision.predicted_frame_ms) doc["predicted_frame_ms"] = *decision.predicted_frame_ms;
   if (o.json) {
     std::cout << doc.dump(2) << "\n";
   } else {
     std::cout << text.str();
-    if (features.active.empty()) std::cout << "(the scene calls for no subsystem)\n";
+    if (decision.subsystems.empty()) std::cout << "(the scene calls for no subsystem)\n";
+    if (d.models != nullptr && decision.evaluations > 1) {
+      std::cout << "decided over the models (" << o.models << ") in " << decision.evaluations
+                << " evaluations";
+      if (decision.predicted_frame_ms) std::cout << "; predicted frame " << number(*decision.predicted_frame_ms) << " ms";
+      std::cout << "\n";
+    }
+    if (!decision.note.empty()) std::cout << "note: " << decision.note << "\n";
   }
   return kExitOk;
 }
@@ -124,9 +173,16 @@ void add_select_command(CLI::App& app, Action& action) {
   cmd->add_option("--kb", o->kb_dir, "Folder of <subsystem>.fcl knowledge bases")
       ->capture_default_str();
   cmd->add_option("--facts", o->facts,
-                  "Facts beside the scene's, name=value,... (gpu_load, cpu_load, cpu_can_help, "
-                  "others_need_resources, higher_overburdens, smoothness_drop; "
-                  "data/knowledge/README.md)");
+                  "Facts that override every other source, name=value,... (the scene's, and "
+                  "gpu_load, cpu_load, cpu_can_help, others_need_resources, higher_overburdens, "
+                  "smoothness_drop; data/knowledge/README.md)");
+  cmd->add_option("--models", o->models,
+                  "Models file the load facts are predicted from (the frame with the selection "
+                  "in place, settled over the models)")
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->models_given = true; });
+  CLI::Option* models_option = cmd->get_option("--models");
+  cmd->add_flag("--no-models", o->no_models, "Load facts only from --facts")->excludes(models_option);
   cmd->add_option("--device", o->device,
                   "Device for physics and particles (the thesis states no rule for it)")
       ->check(CLI::IsMember({"cpu", "gpu"}))

@@ -4,7 +4,7 @@
 # frameplan's Mamdani engine against fuzzylite 6 on the same FCL (thesis 5.2 selector).
 add_executable(frameplan_fuzzy_benchmark benchmarks/fuzzy_benchmark.cpp)
 target_link_libraries(frameplan_fuzzy_benchmark PRIVATE
-  benchmark::benchmark frameplan_fuzzy PkgConfig::FUZZYLITE frameplan_options)
+  benchmark::benchmark frameplan_fuzzy frameplan_model PkgConfig::FUZZYLITE frameplan_options)
 target_compile_definitions(frameplan_fuzzy_benchmark PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Physics and particle microbenchmarks with Bullet as the peer (issue 5).

@@ -37,6 +37,14 @@ const Selector::Entry& Selector::entry(const std::string& subsystem) const {
   return const_cast<Selector*>(this)->entry(subsystem);
 }
 
+std::vector<std::string> Selector::variants(const std::string& subsystem) const {
+  const Entry& e = entry(subsystem);
+  const auto output = static_cast<std::size_t>(e.output);
+  std::vector<std::string> out(e.engine.term_count(output));
+  for (std::size_t t = 0; t < out.size(); ++t) out[t] = e.engine.term_name(output, t);
+  return out;
+}
+
 std::vector<std::string> Selector::facts_needed(const std::string& subsystem) const {
   const Engine& e = entry(subsystem).engine;
   std::vector<std::string> out;

@@ -19,12 +19,18 @@
 
 #include <fl/Headers.h>
 
+#include "frameplan/model/composition.h"
+#include "frameplan/model/models_file.h"
+#include "frameplan/scene/scene_json.h"
+
 #include "frameplan/fuzzy/engine.h"
 #include "frameplan/fuzzy/fcl.h"
 
 namespace {
 
 namespace fz = frameplan::fuzzy;
+namespace model = frameplan::model;
+namespace scene = frameplan::scene;
 
 constexpr std::size_t kPrepared = 1024;
 
@@ -51,6 +57,39 @@ std::string generated_kb() {
   for (int r = 0; r < 50; ++r) {
     f << "  RULE " << r + 1 << " : IF x0 IS t" << next(5) << " AND x1 IS t" << next(5) << " AND x2 IS t" << next(5)
       << " THEN y IS o" << next(7) << ";\n";
+  }
+  f << "END_RULEBLOCK\nEND_FUNCTION_BLOCK\n";
+  return f.str();
+}
+
+// A deterministic chained knowledge base: 3 inputs, an intermediate output `load` concluded
+// from them by 25 rules, and `y` concluded by 25 rules that read `load`'s terms beside the
+// inputs (fuzzylite's reading: the term's activation degree so far).
+std::string chained_kb() {
+  std::ostringstream f;
+  f << "FUNCTION_BLOCK chained\nVAR_INPUT x0 : REAL; x1 : REAL; x2 : REAL; END_VAR\n"
+       "VAR_OUTPUT load : REAL; y : REAL; END_VAR\n";
+  for (int i = 0; i < 3; ++i) {
+    f << "FUZZIFY x" << i << " RANGE := (0 .. 10);\n";
+    for (int t = 0; t < 5; ++t) f << "  TERM t" << t << " := Triangle " << 2.5 * t - 2.5 << ' ' << 2.5 * t << ' ' << 2.5 * t + 2.5 << ";\n";
+    f << "END_FUZZIFY\n";
+  }
+  for (const char* out : {"load", "y"}) {
+    f << "DEFUZZIFY " << out << " RANGE := (0 .. 1);\n";
+    for (int t = 0; t < 5; ++t) f << "  TERM o" << t << " := Triangle " << (t - 1) / 4.0 << ' ' << t / 4.0 << ' ' << (t + 1) / 4.0 << ";\n";
+    f << "  METHOD : COG; ACCU : MAX; DEFAULT := nan;\nEND_DEFUZZIFY\n";
+  }
+  f << "RULEBLOCK rules AND : MIN; OR : MAX; ACT : MIN;\n";
+  std::uint32_t s = 777;
+  const auto next = [&s](std::uint32_t n) {
+    s = s * 1664525u + 1013904223u;
+    return (s >> 16) % n;
+  };
+  for (int r = 0; r < 25; ++r) {
+    f << "  RULE " << r + 1 << " : IF x0 IS t" << next(5) << " AND x1 IS t" << next(5) << " THEN load IS o" << next(5) << ";\n";
+  }
+  for (int r = 0; r < 25; ++r) {
+    f << "  RULE " << r + 26 << " : IF load IS o" << next(5) << " AND x2 IS t" << next(5) << " THEN y IS o" << next(5) << ";\n";
   }
   f << "END_RULEBLOCK\nEND_FUNCTION_BLOCK\n";
   return f.str();
@@ -91,6 +130,8 @@ Subject* subject(const std::string& which, benchmark::State& state) {
   try {
     if (which == "generated") {
       cache[which] = make_subject(generated_kb(), "generated");
+    } else if (which == "chained") {
+      cache[which] = make_subject(chained_kb(), "chained");
     } else {
       const std::string path = knowledge_dir() + which + ".fcl";
       if (!std::filesystem::exists(path)) {
@@ -195,8 +236,40 @@ BENCHMARK_CAPTURE(ours_batch, shadows, std::string("shadows"));
 BENCHMARK_CAPTURE(theirs_batch, shadows, std::string("shadows"));
 BENCHMARK_CAPTURE(ours_batch, generated_3in_50rules, std::string("generated"));
 BENCHMARK_CAPTURE(theirs_batch, generated_3in_50rules, std::string("generated"));
+BENCHMARK_CAPTURE(ours_single, chained_3in_50rules, std::string("chained"));
+BENCHMARK_CAPTURE(theirs_single, chained_3in_50rules, std::string("chained"));
 BENCHMARK_CAPTURE(seven_subsystems, frameplan, false);
 BENCHMARK_CAPTURE(seven_subsystems, fuzzylite, true);
+
+// The model half of a decision from the fact database (validate/decide.h): one round's
+// predictions for data/scenes/every_subsystem.json, the frame with the selection in place
+// and, per subsystem whose rules read higher_overburdens or smoothness_drop, the frame
+// with that subsystem at its top variant (seven frames), with the shipped models. The
+// inference half is seven_subsystems above.
+void model_facts(benchmark::State& state) {
+  static const model::ModelsFile models =
+      model::read_models_file(std::string(FRAMEPLAN_SOURCE_DIR) + "/data/models/default.json");
+  static const scene::SceneSpec spec =
+      scene::load_scene_file(std::string(FRAMEPLAN_SOURCE_DIR) + "/data/scenes/every_subsystem.json");
+  using S = scene::Subsystem;
+  const std::map<S, std::string> state_now = {
+      {S::kShadows, "shadow_map"}, {S::kShading, "low"}, {S::kIllumination, "low"}, {S::kReflection, "low"},
+      {S::kPhysics, "cpu.off"},    {S::kParticles, "cpu.low"}, {S::kPost, "low"}};
+  const std::map<S, std::string> tops = {{S::kShading, "very_high"},   {S::kIllumination, "high"},
+                                         {S::kReflection, "high"},     {S::kPhysics, "cpu.very_high"},
+                                         {S::kParticles, "cpu.very_high"}, {S::kPost, "high"}};
+  for (auto _ : state) {
+    double sum = model::predict_frame(models, spec, state_now).frame_ms;
+    for (const auto& [sub, top] : tops) {
+      std::map<S, std::string> with_top = state_now;
+      with_top[sub] = top;
+      sum += model::predict_frame(models, spec, with_top).frame_ms;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(model_facts);
 
 }  // namespace
 

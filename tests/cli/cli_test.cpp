@@ -383,10 +383,67 @@ TEST(SelectCli, FixedVariantsAreReportedNotSelected) {
   EXPECT_EQ(doc["selections"][1]["source"], "spec");
 }
 
+// Without the models nothing gives the load facts: one message naming every missing
+// fact, the subsystems that need it and the sources tried.
 TEST(SelectCli, MissingLoadFactsExitTwoAndNameThem) {
-  const Result r = run("select --scene " + kData + "/scenes/every_subsystem.json");
+  const Result r = run("select --no-models --scene " + kData + "/scenes/every_subsystem.json");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("shading.fcl"), std::string::npos) << r.err;
+  for (const char* fact : {"gpu_load, needed by shading, illumination, reflection, physics, particles, post",
+                           "cpu_load", "cpu_can_help", "others_need_resources", "higher_overburdens",
+                           "smoothness_drop, needed by physics, particles"}) {
+    EXPECT_NE(r.err.find(fact), std::string::npos) << fact << "\n" << r.err;
+  }
+  EXPECT_NE(r.err.find("tried --facts, the scene and the models"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+// The fact database: the scene's facts from its spec, the load facts predicted from the
+// models with the selection in place; every fact named with its source.
+TEST(SelectCli, EverySubsystemDecidesWithoutHandTypedFacts) {
+  const Result r = run("select --json --scene " + kData + "/scenes/every_subsystem.json --models " + kData +
+                       "/models/84017e46351272e3.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["selections"].size(), 7u) << r.out;
+  for (const auto& s : doc["selections"]) {
+    EXPECT_EQ(s["source"], "selector") << s.dump();
+    ASSERT_TRUE(s["facts"].is_object()) << s.dump();
+    for (const auto& [name, f] : s["facts"].items()) {
+      const std::string source = f["source"];
+      const bool load = name.find("load") != std::string::npos || name == "cpu_can_help" ||
+                        name == "others_need_resources" || name == "higher_overburdens" ||
+                        name == "smoothness_drop";
+      EXPECT_EQ(source, load ? "models" : "scene") << s["subsystem"] << " " << name;
+      // The predicted ones name the file; the derived ones (cpu_can_help, ...) their rule.
+      if (name == "gpu_load" || name == "cpu_load" || name == "higher_overburdens" || name == "smoothness_drop") {
+        EXPECT_NE(f["detail"].get<std::string>().find("84017e46351272e3.json"), std::string::npos) << f.dump();
+      }
+    }
+  }
+  EXPECT_GE(doc["evaluations"].get<int>(), 1);
+  EXPECT_GT(doc["predicted_frame_ms"].get<double>(), 0.0);
+  // A given fact wins over the models, and says so.
+  const Result given = run("select --json --scene " + kData + "/scenes/every_subsystem.json --facts gpu_load=0.3");
+  ASSERT_EQ(given.status, 0) << given.err;
+  for (const auto& s : nlohmann::json::parse(given.out)["selections"]) {
+    if (s["facts"].contains("gpu_load")) {
+      EXPECT_EQ(s["facts"]["gpu_load"]["source"], "given");
+      EXPECT_EQ(s["facts"]["gpu_load"]["value"], 0.3);
+    }
+  }
+  // --explain names each fact's value and source.
+  const Result explained = run("select --explain --scene " + kData + "/scenes/every_subsystem.json");
+  ASSERT_EQ(explained.status, 0) << explained.err;
+  EXPECT_NE(explained.out.find("gpu_load = "), std::string::npos) << explained.out;
+  EXPECT_NE(explained.out.find("(models: "), std::string::npos) << explained.out;
+  EXPECT_NE(explained.out.find("caster_distance = 15  (scene)"), std::string::npos) << explained.out;
+}
+
+TEST(SelectCli, AFactNoKnowledgeBaseReadsIsAnError) {
+  const Result r = run("select --scene " + kData + "/scenes/every_subsystem.json --facts gpu_lod=3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("\"gpu_lod\" is no fact"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("known: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("gpu_load"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
 }

@@ -45,6 +45,8 @@ class Selector {
   const std::vector<std::string>& subsystems() const { return names_; }
   // The facts a subsystem's knowledge base reads (its input variables), in its order.
   std::vector<std::string> facts_needed(const std::string& subsystem) const;
+  // The variants a subsystem's knowledge base can select (its output terms), in its order.
+  std::vector<std::string> variants(const std::string& subsystem) const;
 
   // Throws InputError naming the knowledge base and every fact it needs that is missing,
   // or a NaN fact; std::out_of_range for a subsystem not loaded.
