@@ -52,7 +52,7 @@ struct CompiledRule {
 
 constexpr std::uint32_t kGroupStart = 0x80000000u;
 
-struct Activation {
+struct RuleAct {  // a rule concluding on an output term
   std::uint32_t rule;
   std::uint32_t term;  // global term index
   TNorm implication;
@@ -118,7 +118,7 @@ struct Engine::Impl {
   std::vector<CompiledRule> rules;
   std::vector<std::uint32_t> flat_terms;
   std::vector<std::uint32_t> min_max_codes;
-  std::vector<Activation> acts;
+  std::vector<RuleAct> acts;
   // The rules that are not chained, in order, in the form the evaluation loop reads.
   struct DirectRule {
     std::uint32_t rule;
@@ -158,12 +158,17 @@ struct Engine::Impl {
   };
   std::vector<RuleConclusion> conclusions;    // per rule, at conclusion_begin
   std::vector<std::uint32_t> conclusion_begin;  // per rule, plus one at the end
-  std::vector<Activation> chained_acts;       // per output, at chained_begin (crisp chaining)
+  std::vector<RuleAct> chained_acts;       // per output, at chained_begin (crisp chaining)
   // Activation chaining with some chained rule: the rules run in order, one pass, each
   // firing one adding its degree to the output terms it concludes (mu of an output term is
   // its activation degree so far); direct_rules and chained_acts are then empty.
   bool ordered = false;
   std::vector<double> antecedent;  // ordered: each rule's antecedent as it was evaluated
+  // Ordered: per rule block its activation method and its rules' range in `rules`.
+  std::vector<Activation> block_activation;
+  std::vector<std::uint32_t> block_begin;  // one per block, plus the end
+  std::vector<std::pair<double, std::uint32_t>> heap;  // Highest / Lowest: (degree, rule)
+  void trigger(std::uint32_t r, double s);
   internal::Scratch scratch;
 
   // State.
@@ -327,7 +332,7 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
 
   // Rules to postfix code.
   std::size_t max_depth = 1;
-  std::vector<std::vector<Activation>> per_output(outputs.size());
+  std::vector<std::vector<RuleAct>> per_output(outputs.size());
   std::vector<std::optional<SNorm>> block_accu(outputs.size());
   for (std::size_t b = 0; b < kb.rule_blocks.size(); ++b) {
     const RuleBlock& block = kb.rule_blocks[b];
@@ -453,15 +458,26 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
     max_terms = std::max<std::size_t>(max_terms, co.term_count);
     // Events: vertices and clip crossings (exact), or characteristic points (adaptive).
     std::size_t events = 4;
-    for (const Activation& a : per_output[o]) {
+    for (const RuleAct& a : per_output[o]) {
       events += 2 * terms[a.term].poly_count + 2 * terms[a.term].param_count + 4;
     }
     for (std::uint32_t t = co.term_begin; t < co.term_begin + co.term_count; ++t) events += terms[t].poly_count;
     max_events = std::max(max_events, events);
   }
   // Activation chaining with a chained rule: every rule in order, one pass (ordered).
-  ordered = kb.chaining == Chaining::kActivation &&
-            std::any_of(rules.begin(), rules.end(), [](const CompiledRule& r) { return r.chained; });
+  ordered = (kb.chaining == Chaining::kActivation &&
+             std::any_of(rules.begin(), rules.end(), [](const CompiledRule& r) { return r.chained; })) ||
+            std::any_of(kb.rule_blocks.begin(), kb.rule_blocks.end(),
+                        [](const RuleBlock& b) { return b.activation.kind != Activation::Kind::kGeneral; });
+  {
+    std::uint32_t begin = 0;
+    for (const RuleBlock& b : kb.rule_blocks) {
+      block_activation.push_back(b.activation);
+      block_begin.push_back(begin);
+      begin += static_cast<std::uint32_t>(b.rules.size());
+    }
+    block_begin.push_back(begin);
+  }
   if (kb.chaining == Chaining::kCrisp) {
     for (std::uint32_t o : internal::output_order(kb)) order.push_back(o);
   } else {
@@ -533,6 +549,7 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
   mu.assign(terms.size(), 0.0);
   strength.assign(rules.size(), 0.0);
   antecedent.assign(rules.size(), 0.0);
+  heap.reserve(rules.size());
   stamp.assign(rules.size(), 0);
   stack.assign(max_depth + 1, 0.0);
   active.assign(acts.size() + 1, ActiveTerm{});
@@ -690,6 +707,17 @@ void Engine::Impl::add_activation(std::uint32_t o, std::uint32_t term, TNorm imp
   act[n++] = {term, implication, s};
 }
 
+// Ordered evaluation: rule r fires with degree s into every output term it concludes; an
+// output term that antecedents read takes it into its activation degree so far.
+void Engine::Impl::trigger(std::uint32_t r, double s) {
+  strength[r] = s;
+  for (std::uint32_t c = conclusion_begin[r]; c < conclusion_begin[r + 1]; ++c) {
+    const RuleConclusion& rc = conclusions[c];
+    add_activation(rc.output, rc.term, rc.implication, s);
+    if (outputs[rc.output].chained) mu[rc.term] = compute(outputs[rc.output].aggregation, mu[rc.term], s);
+  }
+}
+
 [[gnu::always_inline]] inline double Engine::Impl::run_rule(std::uint32_t r) {
   const CompiledRule& cr = rules[r];
   if (cr.form != Form::kGeneral) {
@@ -828,17 +856,92 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
     for (const CompiledOutput& co : outputs) {
       if (co.chained) std::fill(mu.begin() + co.term_begin, mu.begin() + co.term_begin + co.term_count, 0.0);
     }
-    for (std::uint32_t r = 0; r < rules.size(); ++r) {
+    // fuzzylite compares degrees to 1e-6 (its macheps): a rule fires above it.
+    constexpr double kEps = 1e-6;
+    const auto activate = [&](std::uint32_t r) {
       const double a = run_rule(r);
-      const double s = rules[r].weight * a;
       antecedent[r] = a;
-      strength[r] = s;
+      strength[r] = 0.0;
       stamp[r] = epoch;
-      if (!(s > 0.0)) continue;
-      for (std::uint32_t c = conclusion_begin[r]; c < conclusion_begin[r + 1]; ++c) {
-        const RuleConclusion& rc = conclusions[c];
-        add_activation(rc.output, rc.term, rc.implication, s);
-        if (outputs[rc.output].chained) mu[rc.term] = compute(outputs[rc.output].aggregation, mu[rc.term], s);
+      return rules[r].weight * a;
+    };
+    for (std::size_t b = 0; b < block_activation.size(); ++b) {
+      const Activation& act = block_activation[b];
+      const std::uint32_t rb = block_begin[b], re = block_begin[b + 1];
+      switch (act.kind) {
+        case Activation::Kind::kGeneral:
+          for (std::uint32_t r = rb; r < re; ++r) {
+            const double s = activate(r);
+            if (s > 0.0) trigger(r, s);
+          }
+          break;
+        case Activation::Kind::kFirst:
+        case Activation::Kind::kLast: {
+          int fired_rules = 0;
+          const bool first = act.kind == Activation::Kind::kFirst;
+          for (std::uint32_t k = 0; k < re - rb; ++k) {
+            const std::uint32_t r = first ? rb + k : re - 1 - k;
+            const double s = activate(r);
+            if (fired_rules < act.count && s > kEps && s > act.threshold - kEps) {
+              trigger(r, s);
+              ++fired_rules;
+            }
+          }
+          break;
+        }
+        case Activation::Kind::kHighest:
+        case Activation::Kind::kLowest: {
+          // Every rule first, then the `count` best, as a binary heap of the rules in order
+          // (fuzzylite's priority queue: the same comparisons, so the same order on ties).
+          const bool highest = act.kind == Activation::Kind::kHighest;
+          const auto less = [highest](const std::pair<double, std::uint32_t>& x,
+                                      const std::pair<double, std::uint32_t>& y) {
+            return highest ? x.first < y.first : x.first > y.first;
+          };
+          heap.clear();
+          for (std::uint32_t r = rb; r < re; ++r) {
+            const double s = activate(r);
+            if (s > kEps) {
+              heap.emplace_back(s, r);
+              std::push_heap(heap.begin(), heap.end(), less);
+            }
+          }
+          for (int n = 0; n < act.count && !heap.empty(); ++n) {
+            std::pop_heap(heap.begin(), heap.end(), less);
+            trigger(heap.back().second, heap.back().first);
+            heap.pop_back();
+          }
+          break;
+        }
+        case Activation::Kind::kProportional: {
+          double sum = 0.0;
+          for (std::uint32_t r = rb; r < re; ++r) {
+            strength[r] = activate(r);
+            sum += strength[r];
+          }
+          for (std::uint32_t r = rb; r < re; ++r) {
+            const double s = strength[r] / sum;
+            strength[r] = 0.0;
+            if (s > kEps) trigger(r, s);
+          }
+          break;
+        }
+        case Activation::Kind::kThreshold:
+          for (std::uint32_t r = rb; r < re; ++r) {
+            const double s = activate(r);
+            const bool equal = std::abs(s - act.threshold) < kEps;
+            bool pass = false;
+            switch (act.comparison) {
+              case Activation::Comparison::kLess: pass = !equal && s < act.threshold; break;
+              case Activation::Comparison::kLessOrEqual: pass = equal || s < act.threshold; break;
+              case Activation::Comparison::kEqual: pass = equal; break;
+              case Activation::Comparison::kNotEqual: pass = !equal; break;
+              case Activation::Comparison::kGreaterOrEqual: pass = equal || s > act.threshold; break;
+              case Activation::Comparison::kGreater: pass = !equal && s > act.threshold; break;
+            }
+            if (pass && s > kEps) trigger(r, s);
+          }
+          break;
       }
     }
   }
@@ -852,7 +955,7 @@ EvalStatus Engine::Impl::evaluate(const double* in, double* out, Explanation* ex
   for (std::uint32_t o : order) {
     const CompiledOutput& co = outputs[o];
     for (std::uint32_t a = co.chained_begin; a < co.chained_begin + co.chained_count; ++a) {
-      const Activation& act = chained_acts[a];
+      const RuleAct& act = chained_acts[a];
       if (stamp[act.rule] != epoch) {
         stamp[act.rule] = epoch;
         strength[act.rule] = rules[act.rule].weight * run_rule(act.rule);

@@ -116,18 +116,85 @@ class Lexer {
       chaining_ = Chaining::kCrisp;
     } else if (d == "chaining activation") {
       chaining_ = Chaining::kActivation;
+    } else if (d.substr(0, 11) == "activation ") {
+      activations_.push_back({at, parse_activation(d.substr(11), at)});
     } else {
       throw InputError(file_, at,
                        "unknown frameplan directive '" + std::string(d) +
-                           "'; expected 'chaining crisp' or 'chaining activation'");
+                           "'; expected 'chaining crisp', 'chaining activation' or 'activation METHOD'");
     }
+  }
+
+  Activation parse_activation(std::string_view text, SourceLocation at) const {
+    std::istringstream in{std::string(text)};
+    std::vector<std::string> words;
+    for (std::string w; in >> w;) words.push_back(w);
+    const std::string expected =
+        "expected an activation method: general, first N [T], last N [T], highest N, lowest N, proportional "
+        "or threshold OP T (OP one of < <= == != >= >), got '" + std::string(text) + "'";
+    const auto number = [&](std::size_t i, double lo, double hi, bool whole) {
+      if (i >= words.size()) throw InputError(file_, at, expected);
+      double v = 0;
+      const char* b = words[i].data();
+      const auto [end, ec] = std::from_chars(b, b + words[i].size(), v);
+      if (ec != std::errc() || end != b + words[i].size() || !(v >= lo && v <= hi) || (whole && v != std::floor(v))) {
+        throw InputError(file_, at, expected);
+      }
+      return v;
+    };
+    Activation a;
+    if (words.empty()) throw InputError(file_, at, expected);
+    const std::string& m = words[0];
+    std::size_t used = 1;
+    if (m == "general") {
+      a.kind = Activation::Kind::kGeneral;
+    } else if (m == "first" || m == "last") {
+      a.kind = m == "first" ? Activation::Kind::kFirst : Activation::Kind::kLast;
+      a.count = static_cast<int>(number(1, 1, 1e9, true));
+      used = 2;
+      if (words.size() > 2) {
+        a.threshold = number(2, 0, 1, false);
+        used = 3;
+      }
+    } else if (m == "highest" || m == "lowest") {
+      a.kind = m == "highest" ? Activation::Kind::kHighest : Activation::Kind::kLowest;
+      a.count = static_cast<int>(number(1, 1, 1e9, true));
+      used = 2;
+    } else if (m == "proportional") {
+      a.kind = Activation::Kind::kProportional;
+    } else if (m == "threshold") {
+      static const std::pair<const char*, Activation::Comparison> kOps[] = {
+          {"<", Activation::Comparison::kLess},           {"<=", Activation::Comparison::kLessOrEqual},
+          {"==", Activation::Comparison::kEqual},         {"!=", Activation::Comparison::kNotEqual},
+          {">=", Activation::Comparison::kGreaterOrEqual}, {">", Activation::Comparison::kGreater}};
+      if (words.size() < 3) throw InputError(file_, at, expected);
+      bool found = false;
+      for (const auto& [op, c] : kOps) {
+        if (words[1] == op) {
+          a.comparison = c;
+          found = true;
+        }
+      }
+      if (!found) throw InputError(file_, at, expected);
+      a.kind = Activation::Kind::kThreshold;
+      a.threshold = number(2, 0, 1, false);
+      used = 3;
+    } else {
+      throw InputError(file_, at, expected);
+    }
+    if (used != words.size()) throw InputError(file_, at, expected);
+    return a;
   }
 
  public:
   std::optional<Chaining> chaining() const { return chaining_; }
+  // Each `// frameplan: activation ...` line, where it was: the parser gives it to the
+  // rule block it lies in.
+  const std::vector<std::pair<SourceLocation, Activation>>& activations() const { return activations_; }
 
  private:
   std::optional<Chaining> chaining_;
+  std::vector<std::pair<SourceLocation, Activation>> activations_;
 
   void skip_space_and_comments() {
     while (pos_ < text_.size()) {
@@ -221,8 +288,9 @@ bool is_keyword(const std::string& upper_text) {
 
 class Parser {
  public:
-  Parser(std::vector<Token> tokens, const std::string& file, std::optional<Chaining> chaining)
-      : t_(std::move(tokens)), file_(file) {
+  Parser(std::vector<Token> tokens, const std::string& file, std::optional<Chaining> chaining,
+         std::vector<std::pair<SourceLocation, Activation>> activations)
+      : t_(std::move(tokens)), file_(file), activations_(std::move(activations)) {
     if (chaining) kb_.chaining = *chaining;
   }
 
@@ -257,6 +325,9 @@ class Parser {
     }
     for (const auto& [name, at] : declared_outputs_) {
       if (!defined_.count(name)) fail(at, "output variable '" + name + "' has no DEFUZZIFY block");
+    }
+    for (const auto& [at, activation] : activations_) {
+      if (claimed_.count(at.line) == 0) fail(at, "an activation directive outside any RULEBLOCK");
     }
     kb_.validate();
     return std::move(kb_);
@@ -582,6 +653,7 @@ class Parser {
         !peek_word("ACCU") && !peek_word("RULE") && !peek_word("END_RULEBLOCK"))
       block.name = next().text;
     while (!peek_word("END_RULEBLOCK")) {
+      if (peek().kind == Kind::kEnd) fail(peek(), "expected END_RULEBLOCK before the end of the file");
       if (peek_word("AND")) {
         next();
         expect_symbol(":");
@@ -608,7 +680,21 @@ class Parser {
         fail(peek(), "expected AND, OR, ACT, ACCU, RULE or END_RULEBLOCK, found " + describe(peek()));
       }
     }
-    next();
+    const Token& end = next();
+    // The activation directive between RULEBLOCK and END_RULEBLOCK, if any.
+    const auto before = [](SourceLocation a, SourceLocation b) {
+      return a.line < b.line || (a.line == b.line && a.column < b.column);
+    };
+    for (auto& [at, activation] : activations_) {
+      if (before(kw.at, at) && before(at, end.at)) {
+        if (claimed_.count(at.line) != 0) continue;
+        if (block_has_activation_) fail(at, "a second activation directive in rule block " + block.name);
+        block.activation = activation;
+        block_has_activation_ = true;
+        claimed_.insert(at.line);
+      }
+    }
+    block_has_activation_ = false;
     kb_.rule_blocks.push_back(std::move(block));
   }
 
@@ -762,6 +848,9 @@ class Parser {
   std::map<std::string, SourceLocation> declared_inputs_, declared_outputs_;
   std::vector<std::string> input_order_, output_order_;
   std::set<std::string> defined_;
+  std::vector<std::pair<SourceLocation, Activation>> activations_;
+  std::set<int> claimed_;  // lines of the activation directives given to a block
+  bool block_has_activation_ = false;
   Rule* rule_ = nullptr;
   int depth_ = 0;
 };
@@ -771,7 +860,7 @@ class Parser {
 KnowledgeBase read_fcl(std::string_view text, const std::string& file) {
   Lexer lexer(text, file);
   std::vector<Token> tokens = lexer.run();
-  Parser parser(std::move(tokens), file, lexer.chaining());
+  Parser parser(std::move(tokens), file, lexer.chaining(), lexer.activations());
   return parser.run();
 }
 

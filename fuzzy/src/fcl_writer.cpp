@@ -128,6 +128,10 @@ std::string write_fcl(const KnowledgeBase& kb) {
     out << "  AND : " << fcl_name(b.conjunction) << ";\n";
     out << "  OR : " << snorm_text(b.disjunction) << ";\n";
     out << "  ACT : " << fcl_name(b.implication) << ";\n";
+    // frameplan's extension (a comment to other tools): fuzzylite's activation method.
+    if (b.activation.kind != Activation::Kind::kGeneral) {
+      out << "  // frameplan: activation " << activation_text(b.activation) << "\n";
+    }
     // The rules' own numbers when they are all positive and distinct, else 1, 2, ...
     std::set<int> numbers;
     for (const Rule& r : b.rules) {

@@ -1,5 +1,7 @@
 #include "frameplan/fuzzy/knowledge_base.h"
 
+#include <sstream>
+
 #include <cmath>
 #include <functional>
 #include <set>
@@ -126,6 +128,24 @@ void KnowledgeBase::validate() const {
     }
   }
   if (chaining == Chaining::kCrisp) (void)internal::output_order(*this);  // cycles
+}
+
+std::string activation_text(const Activation& a) {
+  static const char* kComparisons[] = {"<", "<=", "==", "!=", ">=", ">"};
+  std::ostringstream out;
+  out.precision(17);
+  switch (a.kind) {
+    case Activation::Kind::kGeneral: out << "general"; break;
+    case Activation::Kind::kFirst: out << "first " << a.count << ' ' << a.threshold; break;
+    case Activation::Kind::kLast: out << "last " << a.count << ' ' << a.threshold; break;
+    case Activation::Kind::kHighest: out << "highest " << a.count; break;
+    case Activation::Kind::kLowest: out << "lowest " << a.count; break;
+    case Activation::Kind::kProportional: out << "proportional"; break;
+    case Activation::Kind::kThreshold:
+      out << "threshold " << kComparisons[static_cast<int>(a.comparison)] << ' ' << a.threshold;
+      break;
+  }
+  return out.str();
 }
 
 std::string_view chaining_name(Chaining c) {

@@ -348,11 +348,67 @@ TEST(Chaining, TheDirectiveRoundTripsAndAnUnknownOneIsNamed) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("d.fcl:2:3"), std::string::npos) << what;
-    EXPECT_NE(what.find("'chaining crisp' or 'chaining activation'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'chaining crisp', 'chaining activation' or 'activation METHOD'"), std::string::npos) << what;
   }
   // Other comments stay comments.
   EXPECT_EQ(read_fcl(std::string("// framepla: x\n// frameplan is a tool\n") + kChained).chaining,
             Chaining::kActivation);
+}
+
+// fuzzylite's rule-block activation methods, as a comment directive inside the block.
+TEST(Activation, DirectivesAreReadPerBlockAndWrittenBack) {
+  std::string fcl = kChained;
+  fcl.insert(fcl.find("  RULE 1 : IF overly_complex"), "  // frameplan: activation highest 1\n");
+  fcl.insert(fcl.find("  RULE 1 : IF lights"), "  // frameplan: activation threshold >= 0.25\n");
+  const KnowledgeBase kb = read_fcl(fcl, "a.fcl");
+  ASSERT_EQ(kb.rule_blocks.size(), 2u);
+  EXPECT_EQ(kb.rule_blocks[0].activation.kind, Activation::Kind::kHighest);
+  EXPECT_EQ(kb.rule_blocks[0].activation.count, 1);
+  EXPECT_EQ(kb.rule_blocks[1].activation.kind, Activation::Kind::kThreshold);
+  EXPECT_EQ(kb.rule_blocks[1].activation.comparison, Activation::Comparison::kGreaterOrEqual);
+  EXPECT_EQ(kb.rule_blocks[1].activation.threshold, 0.25);
+  const KnowledgeBase back = read_fcl(write_fcl(kb));
+  EXPECT_EQ(back.rule_blocks[0].activation, kb.rule_blocks[0].activation);
+  EXPECT_EQ(back.rule_blocks[1].activation, kb.rule_blocks[1].activation);
+  EXPECT_EQ(activation_text(kb.rule_blocks[1].activation), "threshold >= 0.25");
+  const auto rejected = [](const std::string& text, const std::string& fragment) {
+    try {
+      read_fcl(text, "bad.fcl");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.fcl:"), std::string::npos) << e.what();
+    }
+  };
+  rejected("// frameplan: activation first 2\n" + std::string(kChained), "outside any RULEBLOCK");
+  std::string twice = kChained;
+  twice.insert(twice.find("  RULE 1 : IF lights"), "  // frameplan: activation first 1\n  // frameplan: activation last 1\n");
+  rejected(twice, "a second activation directive");
+  std::string bad = kChained;
+  bad.insert(bad.find("  RULE 1 : IF lights"), "  // frameplan: activation highest two\n");
+  rejected(bad, "expected an activation method");
+  bad = kChained;
+  bad.insert(bad.find("  RULE 1 : IF lights"), "  // frameplan: activation threshold => 0.5\n");
+  rejected(bad, "expected an activation method");
+}
+
+// Highest 1: of the two rules deriving overly_complex only the stronger fires.
+TEST(Activation, HighestFiresOnlyTheStrongestRules) {
+  std::string fcl = kChained;
+  fcl.insert(fcl.find("  RULE 1 : IF lights"), "  // frameplan: activation highest 1\n");
+  Engine e = Engine::compile(read_fcl(fcl));
+  const double in[2] = {14.0, 0.8};  // RULE 1 of derive at 0.8333, RULE 2 at 0.1667
+  const Explanation ex = e.explain(in);
+  for (const RuleExplanation& r : ex.rules) {
+    if (r.block != "derive") continue;
+    if (r.number == 1) {
+      EXPECT_NEAR(r.strength, 0.8333333333333334, 1e-12);
+    }
+    if (r.number == 2) {
+      EXPECT_NEAR(r.antecedent, 1.0 - 0.8333333333333334, 1e-12);
+      EXPECT_EQ(r.strength, 0.0);  // evaluated, not fired
+    }
+  }
 }
 
 TEST(Chaining, CycleIsAnErrorNamingTheVariables) {

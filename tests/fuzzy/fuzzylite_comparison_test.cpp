@@ -38,6 +38,33 @@ void compare_with_fuzzylite(const std::string& fcl, const std::string& label, in
   }
   Engine ours = Engine::compile(kb);
   std::unique_ptr<fl::Engine> theirs(fl::FclImporter().fromString(written));
+  // fuzzylite's FCL importer knows no activation method (ours is a comment to it): set
+  // each rule block's as the knowledge base says.
+  for (std::size_t b = 0; b < kb.rule_blocks.size() && b < theirs->numberOfRuleBlocks(); ++b) {
+    const Activation& a = kb.rule_blocks[b].activation;
+    fl::RuleBlock* block = theirs->getRuleBlock(b);
+    using K = Activation::Kind;
+    using C = Activation::Comparison;
+    switch (a.kind) {
+      case K::kGeneral: break;
+      case K::kFirst: block->setActivation(new fl::First(a.count, a.threshold)); break;
+      case K::kLast: block->setActivation(new fl::Last(a.count, a.threshold)); break;
+      case K::kHighest: block->setActivation(new fl::Highest(a.count)); break;
+      case K::kLowest: block->setActivation(new fl::Lowest(a.count)); break;
+      case K::kProportional: block->setActivation(new fl::Proportional()); break;
+      case K::kThreshold: {
+        const fl::Threshold::Comparison c =
+            a.comparison == C::kLess             ? fl::Threshold::LessThan
+            : a.comparison == C::kLessOrEqual    ? fl::Threshold::LessThanOrEqualTo
+            : a.comparison == C::kEqual          ? fl::Threshold::EqualTo
+            : a.comparison == C::kNotEqual       ? fl::Threshold::NotEqualTo
+            : a.comparison == C::kGreaterOrEqual ? fl::Threshold::GreaterThanOrEqualTo
+                                                 : fl::Threshold::GreaterThan;
+        block->setActivation(new fl::Threshold(c, a.threshold));
+        break;
+      }
+    }
+  }
   for (std::size_t o = 0; o < theirs->numberOfOutputVariables(); ++o) {
     if (auto* d = dynamic_cast<fl::IntegralDefuzzifier*>(theirs->getOutputVariable(o)->getDefuzzifier()))
       d->setResolution(kFuzzyliteResolution);
@@ -192,6 +219,7 @@ struct ChainStyle {
   std::vector<std::string> accus;    // per output, cycled
   std::string and_norm, or_norm, act;
   int rules;
+  std::vector<std::string> activations = {};  // per rule block, cycled ("" or none: general)
 };
 
 std::string generate_chained(const ChainStyle& s, unsigned seed) {
@@ -223,6 +251,9 @@ std::string generate_chained(const ChainStyle& s, unsigned seed) {
   for (int block = 0; block < 2; ++block) {
     f << "RULEBLOCK b" << block << "\n  AND : " << s.and_norm << ";\n  OR : " << s.or_norm << ";\n  ACT : " << s.act
       << ";\n";
+    if (!s.activations.empty() && !s.activations[block % s.activations.size()].empty()) {
+      f << "  // frameplan: activation " << s.activations[block % s.activations.size()] << "\n";
+    }
     for (int r = 0; r < s.rules / 2; ++r) {
       f << "  RULE " << ++number << " : IF ";
       const int props = 1 + static_cast<int>(rng() % 3);
@@ -269,6 +300,23 @@ TEST(FuzzyliteComparison, ChainedOutputsOtherNormsAndSmoothShapes) {
   const ChainStyle e{{"Triangle", "Trapezoid"}, {"Triangle", "Trapezoid"}, {"COG", "COA"}, {"ESUM", "BSUM"},
                      "EPROD", "HSUM", "BDIF", 20};
   compare_with_fuzzylite(generate_chained(e, 42), "chained_einstein_bounded", kCases, 342);
+}
+
+// fuzzylite's rule-block activation methods, chained and not, against fuzzylite with the
+// same method set on its rule blocks.
+TEST(FuzzyliteComparison, ActivationMethods) {
+  const std::vector<std::vector<std::string>> methods = {
+      {"first 2", "last 3 0.2"}, {"highest 3", "lowest 2"}, {"proportional", "threshold >= 0.3"},
+      {"threshold < 0.6", "first 1 0.5"}, {"threshold != 0.5", "highest 1"}};
+  unsigned seed = 60;
+  for (const auto& m : methods) {
+    ChainStyle s{{"Triangle", "Gaussian", "Bell"}, {"Triangle", "Gaussian"}, {"COG", "COA"}, {"MAX", "ASUM"},
+                 "MIN", "MAX", "MIN", 20, m};
+    const std::string fcl = generate_chained(s, ++seed);
+    const KnowledgeBase kb = read_fcl(fcl, "activation");
+    ASSERT_EQ(kb.rule_blocks[0].activation, read_fcl(write_fcl(kb)).rule_blocks[0].activation) << m[0];
+    compare_with_fuzzylite(fcl, "activation_" + m[0] + "_" + m[1], kCases, 400 + seed);
+  }
 }
 
 TEST(FuzzyliteComparison, ChainedSingletonOutputs) {

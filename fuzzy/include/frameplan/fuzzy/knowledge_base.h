@@ -75,12 +75,40 @@ struct Rule {
   SourceLocation location;
 };
 
+// How a rule block fires its rules: fuzzylite 6's activation methods (RuleBlock
+// activation), General being the IEC 61131-7 behaviour. In FCL, frameplan's extension is
+// a line comment in the RULEBLOCK, which other tools skip:
+//   // frameplan: activation highest 2
+// (general, first N [T], last N [T], highest N, lowest N, proportional, threshold OP T,
+// OP one of < <= == != >= >). As fuzzylite compares degrees, a rule fires only with a
+// degree above 1e-6 and the comparisons allow 1e-6.
+struct Activation {
+  enum class Kind : std::uint8_t { kGeneral, kFirst, kLast, kHighest, kLowest, kProportional, kThreshold };
+  enum class Comparison : std::uint8_t { kLess, kLessOrEqual, kEqual, kNotEqual, kGreaterOrEqual, kGreater };
+  Kind kind = Kind::kGeneral;
+  // General: every rule in order, each firing as it is evaluated.
+  // First / Last: the first (last) `count` rules in order (in reverse) whose degree is at
+  //   least `threshold`, each firing as it is evaluated.
+  // Highest / Lowest: every rule evaluated, then the `count` with the highest (lowest)
+  //   degrees fire, in that order.
+  // Proportional: every rule evaluated, then each fires with its degree over their sum.
+  // Threshold: every rule whose degree compares with `threshold` by `comparison` fires,
+  //   each as it is evaluated.
+  int count = 1;
+  double threshold = 0.0;
+  Comparison comparison = Comparison::kGreaterOrEqual;
+  bool operator==(const Activation&) const = default;
+};
+// "highest 2", "threshold >= 0.25", "general", ...
+std::string activation_text(const Activation& a);
+
 struct RuleBlock {
   std::string name;
   TNorm conjunction = TNorm::kMinimum;  // AND
   SNorm disjunction = SNorm::kMaximum;  // OR
   TNorm implication = TNorm::kMinimum;  // ACT
   std::optional<SNorm> accumulation;    // ACCU (standard place; fuzzylite puts it in DEFUZZIFY)
+  Activation activation;
   std::vector<Rule> rules;
   SourceLocation location;
 };
