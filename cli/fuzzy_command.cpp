@@ -13,6 +13,7 @@
 #include "frameplan/fuzzy/engine.h"
 #include "frameplan/fuzzy/explanation.h"
 #include "frameplan/fuzzy/fcl.h"
+#include "frameplan/fuzzy/fll.h"
 
 namespace frameplan::cli {
 namespace {
@@ -155,7 +156,7 @@ int run_eval(const FuzzyEvalOptions& opt) {
     settings.resolution = opt.resolution;
   }
   if (!opt.chaining.empty()) settings.chaining = chaining_of(opt.chaining);
-  fuzzy::Engine engine = fuzzy::Engine::compile(fuzzy::read_fcl_file(opt.kb), settings);
+  fuzzy::Engine engine = fuzzy::Engine::compile(fuzzy::read_knowledge_base_file(opt.kb), settings);
   std::vector<int> header_inputs;
   std::vector<std::vector<double>> cases;
   if (opt.inputs == "-") {
@@ -187,12 +188,14 @@ int run_eval(const FuzzyEvalOptions& opt) {
 }
 
 int run_export(const FuzzyExportOptions& opt) {
-  fuzzy::KnowledgeBase kb = fuzzy::read_fcl_file(opt.kb);
+  fuzzy::KnowledgeBase kb = fuzzy::read_knowledge_base_file(opt.kb);
   if (!opt.chaining.empty()) {
     kb.chaining = chaining_of(opt.chaining);
     kb.validate();  // crisp chaining: the cycle check
   }
-  const std::string text = fuzzy::write_fcl(kb);
+  const std::string text = opt.to == "fll"   ? fuzzy::write_fll(kb)
+                           : opt.to == "fis" ? fuzzy::write_fis(kb)
+                                             : fuzzy::write_fcl(kb);
   std::cout << text;
   return kExitOk;
 }
@@ -212,7 +215,9 @@ void add_fuzzy_command(CLI::App& app, Action& action) {
       "space-separated numbers per case. Prints the inputs and then the outputs, 9 decimals, "
       "'nan' where no rule fired and the output has no DEFAULT. Inputs outside their range are "
       "clamped (see --explain); a nan input is an error.");
-  eval->add_option("kb", eval_opt->kb, "The knowledge base (FCL, IEC 61131-7)")->required();
+  eval->add_option("kb", eval_opt->kb,
+                   "The knowledge base: FCL (IEC 61131-7, .fcl), fuzzylite's FLL (.fll) or MATLAB's FIS (.fis)")
+      ->required();
   eval->add_option("--inputs", eval_opt->inputs,
                    "The table of cases, or - for standard input (default)");
   CLI::Option* exact = eval->add_flag(
@@ -236,9 +241,11 @@ void add_fuzzy_command(CLI::App& app, Action& action) {
   auto export_opt = std::make_shared<FuzzyExportOptions>();
   CLI::App* exp =
       fuzzy->add_subcommand("export", "Write KB.fcl back in normalised form to standard output");
-  exp->add_option("kb", export_opt->kb, "The knowledge base (FCL)")->required();
-  exp->add_option("--to", export_opt->to, "Output format: fcl (the default)")
-      ->check(CLI::IsMember({"fcl"}));
+  exp->add_option("kb", export_opt->kb, "The knowledge base (.fcl, fuzzylite's .fll or MATLAB's .fis)")->required();
+  exp->add_option("--to", export_opt->to,
+                  "Output format: fcl (the default), fll (fuzzylite) or fis (MATLAB; flat rules of input "
+                  "terms only: what it cannot say is an error naming it)")
+      ->check(CLI::IsMember({"fcl", "fll", "fis"}));
   exp->add_option("--chaining", export_opt->chaining,
                   "Write the knowledge base with this chaining (crisp adds the "
                   "`// frameplan: chaining crisp` line other tools ignore)")

@@ -8,6 +8,8 @@ add_library(frameplan_fuzzy
   src/knowledge_base.cpp
   src/fcl_reader.cpp
   src/fcl_writer.cpp
+  src/fll.cpp
+  src/fis.cpp
   src/engine.cpp
   src/defuzzify.cpp
   src/explanation.cpp

@@ -82,6 +82,12 @@ std::string_view fcl_name(Defuzzifier method) {
   return kDefuzzifierNames[static_cast<std::size_t>(method)].fcl;
 }
 
+std::string_view fuzzylite_name(TNorm norm) { return kTNormNames[static_cast<std::size_t>(norm)].fuzzylite; }
+std::string_view fuzzylite_name(SNorm norm) { return kSNormNames[static_cast<std::size_t>(norm)].fuzzylite; }
+std::string_view fuzzylite_name(Defuzzifier method) {
+  return kDefuzzifierNames[static_cast<std::size_t>(method)].fuzzylite;
+}
+
 std::optional<TNorm> parse_tnorm(std::string_view name) { return parse<TNorm>(kTNormNames, name); }
 std::optional<SNorm> parse_snorm(std::string_view name) {
   if (iequals(name, "BOUNDED_SUM") || iequals(name, "BSUM")) return SNorm::kBoundedSum;

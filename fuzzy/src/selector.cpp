@@ -1,18 +1,33 @@
 #include "frameplan/fuzzy/selector.h"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "frameplan/fuzzy/fcl.h"
+#include "frameplan/fuzzy/fll.h"
 
 namespace frameplan::fuzzy {
+
+std::string knowledge_base_path(const std::string& dir, const std::string& subsystem) {
+  std::vector<std::string> found;
+  for (const char* ext : {".fcl", ".fll", ".fis"}) {
+    const std::string file = dir + "/" + subsystem + ext;
+    if (std::filesystem::exists(file)) found.push_back(file);
+  }
+  if (found.size() > 1) {
+    throw InputError(found[0], {}, "two knowledge bases for " + subsystem + " (" + found[0] + ", " + found[1] +
+                                       "): keep one");
+  }
+  return found.empty() ? dir + "/" + subsystem + ".fcl" : found.front();
+}
 
 Selector Selector::load(const std::string& dir, const std::vector<std::string>& subsystems,
                         const EngineSettings& settings) {
   Selector s;
   for (const std::string& name : subsystems) {
-    const std::string file = dir + "/" + name + ".fcl";
-    const KnowledgeBase kb = read_fcl_file(file);
+    const std::string file = knowledge_base_path(dir, name);
+    const KnowledgeBase kb = read_knowledge_base_file(file);
     Engine engine = Engine::compile(kb, settings);
     const int output = engine.output_index(name);
     if (output < 0) {

@@ -555,6 +555,33 @@ END_FUNCTION_BLOCK
   EXPECT_EQ(run("fuzzy eval " + fcl + " --inputs " + table + " --chaining fuzzy").status, 2);
 }
 
+// fuzzylite's FLL and MATLAB's FIS: exported, read back by eval and select, evaluated the
+// same; what FIS cannot say is an error naming it.
+TEST_F(FuzzyCli, FllAndFisLoadAsFclDoes) {
+  const std::string table = write("s.fld", "light_nature dynamic_lights caster_distance\n1 10 80\n0 0 20\n1 3 12\n");
+  const Result fcl = run("fuzzy eval " + kData + "/knowledge/shadows.fcl --inputs " + table);
+  ASSERT_EQ(fcl.status, 0) << fcl.err;
+  const Result fll = run("fuzzy export " + kData + "/knowledge/shadows.fcl --to fll");
+  ASSERT_EQ(fll.status, 0) << fll.err;
+  EXPECT_NE(fll.out.find("RuleBlock: "), std::string::npos) << fll.out;
+  const std::string fll_file = write("shadows.fll", fll.out);
+  EXPECT_EQ(run("fuzzy eval " + fll_file + " --inputs " + table).out, fcl.out);
+  EXPECT_EQ(run("fuzzy export " + fll_file + " --to fll").out, fll.out);  // round trip
+  const Result fis = run("fuzzy export " + kData + "/knowledge/shadows.fcl --to fis");
+  EXPECT_EQ(fis.status, 2);
+  EXPECT_NE(fis.err.find("FIS cannot say a Discrete term (stationary)"), std::string::npos) << fis.err;
+  // select --kb reads <subsystem>.fll as it reads .fcl.
+  const std::filesystem::path kb = dir_ / "kb";
+  std::filesystem::create_directories(kb);
+  std::filesystem::copy_file(fll_file, kb / "shadows.fll");
+  const Result a = run("select --json --scene " + kData + "/scenes/reference_room.json");
+  const Result b = run("select --json --scene " + kData + "/scenes/reference_room.json --kb " + kb.string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["selections"][0]["variant"],
+            nlohmann::json::parse(b.out)["selections"][0]["variant"]);
+  EXPECT_EQ(run("fuzzy eval " + write("k.txt", "x") + " --inputs " + table).status, 2);
+}
+
 TEST_F(FuzzyCli, BadFclExitsTwoWithFileLineAndColumn) {
   const std::string fcl = write("bad.fcl",
                                 "FUNCTION_BLOCK f\nVAR_INPUT\n  x : REAL;\nEND_VAR\n"

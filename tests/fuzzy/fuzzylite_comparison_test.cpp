@@ -12,12 +12,14 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include <fl/Headers.h>
 #include <gtest/gtest.h>
 
 #include "frameplan/fuzzy/engine.h"
 #include "frameplan/fuzzy/fcl.h"
+#include "frameplan/fuzzy/fll.h"
 
 namespace frameplan::fuzzy {
 namespace {
@@ -30,14 +32,21 @@ constexpr int kCases = 400;
 constexpr int kFuzzyliteResolution = 100000;
 constexpr double kTolerance = 1e-5;  // of each output's range
 
+void compare_engines(KnowledgeBase kb, fl::Engine* theirs, const std::string& label, int cases, unsigned seed);
+
 void compare_with_fuzzylite(const std::string& fcl, const std::string& label, int cases, unsigned seed) {
   KnowledgeBase kb = read_fcl(fcl, label);
   const std::string written = write_fcl(kb);
+  std::unique_ptr<fl::Engine> theirs(fl::FclImporter().fromString(written));
+  compare_engines(kb, theirs.get(), label, cases, seed);
+}
+
+// Our engine on `kb` against fuzzylite's `theirs` on random inputs.
+void compare_engines(KnowledgeBase kb, fl::Engine* theirs, const std::string& label, int cases, unsigned seed) {
   for (OutputVariable& o : kb.outputs) {
     if (o.terms.front().shape == TermShape::kSingleton) o.accumulation = SNorm::kUnboundedSum;
   }
   Engine ours = Engine::compile(kb);
-  std::unique_ptr<fl::Engine> theirs(fl::FclImporter().fromString(written));
   // fuzzylite's FCL importer knows no activation method (ours is a comment to it): set
   // each rule block's as the knowledge base says.
   for (std::size_t b = 0; b < kb.rule_blocks.size() && b < theirs->numberOfRuleBlocks(); ++b) {
@@ -323,6 +332,167 @@ TEST(FuzzyliteComparison, ChainedSingletonOutputs) {
   const ChainStyle s{{"Triangle", "Trapezoid", "Gaussian"}, {"singleton"}, {"COGS"}, {"UnboundedSum"},
                      "MIN", "MAX", "MIN", 20};
   compare_with_fuzzylite(generate_chained(s, 51), "chained_singletons", kCases, 351);
+}
+
+// ---- The other tools' formats: FLL and FIS -----------------------------------------------
+
+// fuzzylite's exporters print 3 decimals by default; at 17 the text holds its numbers.
+struct FullPrecision {
+  int saved = fl::fuzzylite::decimals();
+  FullPrecision() { fl::fuzzylite::setDecimals(17); }
+  ~FullPrecision() { fl::fuzzylite::setDecimals(saved); }
+};
+// Each knowledge base written by us and read by fuzzylite's importer, and written by
+// fuzzylite's exporter and read by us, evaluates as fuzzylite evaluates it (1e-5 of each
+// output's range); our write of our read of our write is the same text.
+
+void check_fll(const KnowledgeBase& kb, const std::string& label) {
+  const std::string ours = write_fll(kb);
+  const KnowledgeBase back = read_fll(ours, label + ".fll");
+  EXPECT_EQ(write_fll(back), ours) << label;
+  std::unique_ptr<fl::Engine> imported(fl::FllImporter().fromString(ours));
+  compare_engines(back, imported.get(), label + " (ours -> fuzzylite's FllImporter)", kCases / 4, 500);
+  std::unique_ptr<fl::Engine> from_fcl(fl::FclImporter().fromString(write_fcl(kb)));
+  compare_engines(kb, from_fcl.get(), label + " (FCL)", 1, 1);  // sets fuzzylite's activations as kb's
+  std::string theirs;
+  {
+    FullPrecision full;
+    theirs = fl::FllExporter().toString(from_fcl.get());
+  }
+  compare_engines(read_fll(theirs, label + " (fuzzylite's FllExporter)"), from_fcl.get(),
+                  label + " (fuzzylite's FllExporter -> ours)", kCases / 4, 501);
+}
+
+TEST(FuzzyliteFormats, FllReadsAndWritesAsFuzzylite) {
+  const ChainStyle chained{{"Triangle", "Gaussian", "Bell", "Points"}, {"Triangle", "Trapezoid", "Points"},
+                           {"COG", "COA", "MM"}, {"MAX", "ASUM"}, "MIN", "MAX", "MIN", 16, {"general", "highest 2"}};
+  check_fll(read_fcl(generate_chained(chained, 71), "chained"), "fll_chained");
+  const Style hedges{{"Triangle", "Gaussian", "Trapezoid", "Bell"}, {"Triangle", "Gaussian", "Trapezoid"}, "COG",
+                     "EPROD", "HSUM", "HPROD", "ESUM", 3, 14, true};
+  check_fll(read_fcl(generate(hedges, 72), "hedges"), "fll_hedges");
+  const Style singletons{{"Triangle", "Trapezoid", "Gaussian"}, {"singleton"}, "COGS", "MIN", "MAX", "MIN",
+                         "UnboundedSum", 2, 12, false};
+  check_fll(read_fcl(generate(singletons, 73), "singletons"), "fll_singletons");
+  for (const char* name : {"shadows", "shading", "physics"}) {
+    const std::string file = std::string(FRAMEPLAN_SOURCE_DIR) + "/data/knowledge/" + name + ".fcl";
+    check_fll(read_fcl_file(file), std::string("fll_") + name);
+  }
+}
+
+// FIS says flat AND or OR rules of input terms (with NOT), one set of methods.
+std::string generate_fis_style(unsigned seed, const std::string& method, const std::string& and_norm,
+                               const std::string& or_norm, const std::string& act, const std::string& accu) {
+  std::mt19937 rng(seed);
+  static const char* kShapes[] = {"Triangle", "Trapezoid", "Gaussian", "Bell", "Sigmoid", "PiShape", "SShape", "ZShape",
+                                  "GaussianProduct", "SigmoidProduct"};
+  std::ostringstream f;
+  f.precision(17);
+  f << "FUNCTION_BLOCK fis\nVAR_INPUT\n  x0 : REAL;\n  x1 : REAL;\n  x2 : REAL;\nEND_VAR\nVAR_OUTPUT\n  y0 : REAL;\n  y1 : REAL;\nEND_VAR\n";
+  for (int i = 0; i < 3; ++i) {
+    f << "FUZZIFY x" << i << "\n  RANGE := (0 .. " << 10 * (i + 1) << ");\n";
+    for (int t = 0; t < 3; ++t) f << "  TERM t" << t << " := " << shape_text(rng, kShapes[(t + 3 * i) % 10], 0, 10.0 * (i + 1)) << ";\n";
+    f << "END_FUZZIFY\n";
+  }
+  for (int o = 0; o < 2; ++o) {
+    f << "DEFUZZIFY y" << o << "\n  RANGE := (-2 .. 3);\n";
+    for (int t = 0; t < 3; ++t) f << "  TERM o" << t << " := " << shape_text(rng, t % 2 ? "Triangle" : "Trapezoid", -2, 3) << ";\n";
+    f << "  METHOD : " << method << ";\n  ACCU : " << accu << ";\n  DEFAULT := nan;\nEND_DEFUZZIFY\n";
+  }
+  f << "RULEBLOCK rules\n  AND : " << and_norm << ";\n  OR : " << or_norm << ";\n  ACT : " << act << ";\n";
+  std::uniform_real_distribution<double> weight(0.2, 1.0);
+  for (int r = 0; r < 12; ++r) {
+    f << "  RULE " << r + 1 << " : IF ";
+    const bool use_or = rng() % 3 == 0;
+    int props = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (rng() % 3 == 0 && !(i == 2 && props == 0)) continue;
+      if (props++ > 0) f << (use_or ? " OR " : " AND ");
+      f << 'x' << i << " IS " << (rng() % 5 == 0 ? "NOT " : "") << 't' << rng() % 3;
+    }
+    const unsigned first = rng() % 2;
+    f << " THEN y" << first << " IS o" << rng() % 3;
+    if (first == 0 && rng() % 2) f << ", y1 IS o" << rng() % 3;
+    if (rng() % 2) f << " WITH " << weight(rng);
+    f << ";\n";
+  }
+  f << "END_RULEBLOCK\nEND_FUNCTION_BLOCK\n";
+  return f.str();
+}
+
+void check_fis(const KnowledgeBase& kb, const std::string& label) {
+  const std::string ours = write_fis(kb);
+  const KnowledgeBase back = read_fis(ours, label + ".fis");
+  EXPECT_EQ(write_fis(back), ours) << label;
+  // fuzzylite's FisImporter rounds numbers to its decimals() (3 by default) as it reads.
+  std::unique_ptr<fl::Engine> imported;
+  {
+    FullPrecision full;
+    imported.reset(fl::FisImporter().fromString(ours));
+  }
+  compare_engines(back, imported.get(), label + " (ours -> fuzzylite's FisImporter)", kCases / 4, 600);
+  std::unique_ptr<fl::Engine> from_fcl(fl::FclImporter().fromString(write_fcl(kb)));
+  std::string theirs;
+  {
+    FullPrecision full;
+    theirs = fl::FisExporter().toString(from_fcl.get());
+  }
+  compare_engines(read_fis(theirs, label + " (fuzzylite's FisExporter)"), from_fcl.get(),
+                  label + " (fuzzylite's FisExporter -> ours)", kCases / 4, 601);
+}
+
+TEST(FuzzyliteFormats, FisReadsAndWritesAsFuzzylite) {
+  unsigned seed = 80;
+  for (const auto& [method, a, o, act, accu] :
+       std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string>>{
+           {"COG", "MIN", "MAX", "MIN", "MAX"},
+           {"COA", "PROD", "ASUM", "PROD", "ASUM"},
+           {"MM", "MIN", "MAX", "MIN", "MAX"},
+           {"LM", "MIN", "MAX", "PROD", "MAX"},
+           {"RM", "PROD", "MAX", "MIN", "UnboundedSum"}}) {
+    const std::string fcl = generate_fis_style(++seed, method, a, o, act, accu);
+    check_fis(read_fcl(fcl, "fis"), "fis_" + method + "_" + a);
+  }
+}
+
+TEST(FuzzyliteFormats, WhatAFormatCannotSayIsNamed) {
+  // NOT of a compound condition: fuzzylite's 'not' is a hedge.
+  const KnowledgeBase notted = read_fcl(
+      "FUNCTION_BLOCK n VAR_INPUT x : REAL; y : REAL; END_VAR VAR_OUTPUT z : REAL; END_VAR\n"
+      "FUZZIFY x RANGE := (0 .. 1); TERM a := Ramp 0 1; END_FUZZIFY FUZZIFY y RANGE := (0 .. 1); TERM b := Ramp 0 1; END_FUZZIFY\n"
+      "DEFUZZIFY z RANGE := (0 .. 1); TERM c := Triangle 0 0.5 1; METHOD : COG; END_DEFUZZIFY\n"
+      "RULEBLOCK r RULE 1 : IF NOT (x IS a AND y IS b) THEN z IS c; END_RULEBLOCK END_FUNCTION_BLOCK",
+      "not.fcl");
+  EXPECT_THROW(write_fll(notted), InputError);
+  EXPECT_THROW(write_fis(notted), InputError);
+  // A chained knowledge base is no FIS; a Ramp is no MATLAB membership function.
+  const ChainStyle chained{{"Triangle"}, {"Triangle"}, {"COG"}, {"MAX"}, "MIN", "MAX", "MIN", 8};
+  EXPECT_THROW(write_fis(read_fcl(generate_chained(chained, 90), "c")), InputError);
+  // Bad files name the place.
+  try {
+    read_fll("Engine: e\nInputVariable: x\n  range: 0 1\n  term: a Triangle 0 0.5\n", "bad.fll");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 4) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Triangle takes 3 parameters"), std::string::npos) << e.what();
+  }
+  try {
+    read_fll("Engine: e\nInputVariable: x\n  range: 0 1\n  term: a Triangle 0 0.5 1\n"
+             "OutputVariable: z\n  range: 0 1\n  term: c Triangle 0 0.5 1\nRuleBlock: r\n"
+             "  rule: if x is a then z is c\n  rule: if x is b then z is c\n",
+             "bad.fll");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 10) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown term 'b'"), std::string::npos) << e.what();
+  }
+  try {
+    read_fis("[System]\nName='s'\nType='mamdani'\n[Input1]\nName='x'\nRange=[0 1]\nNumMFs=1\n"
+             "MF1='a':'trimf',[0 0.5]\n", "bad.fis");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 8) << e.what();
+    EXPECT_NE(std::string(e.what()).find("trimf takes 3 parameters"), std::string::npos) << e.what();
+  }
 }
 
 // ---- The thesis knowledge bases ---------------------------------------------------------

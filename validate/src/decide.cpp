@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <set>
 
-#include "frameplan/fuzzy/fcl.h"
+#include "frameplan/fuzzy/fll.h"
 
 #include "frameplan/model/composition.h"
 #include "frameplan/scene/catalog.h"
@@ -88,10 +88,9 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
   std::set<std::string> known;
   for (const auto& [k, v] : scene_facts) known.insert(k);
   for (scene::Subsystem sub : scene::kAllSubsystems) {
-    const std::filesystem::path file =
-        std::filesystem::path(o.kb_dir) / (std::string(scene::subsystem_name(sub)) + ".fcl");
+    const std::string file = fuzzy::knowledge_base_path(o.kb_dir, std::string(scene::subsystem_name(sub)));
     if (!std::filesystem::exists(file)) continue;
-    for (const fuzzy::InputVariable& v : fuzzy::read_fcl_file(file.string()).inputs) known.insert(v.name);
+    for (const fuzzy::InputVariable& v : fuzzy::read_knowledge_base_file(file).inputs) known.insert(v.name);
   }
   for (Auto& a : autos) {
     for (const std::string& term : selector.variants(a.name)) {

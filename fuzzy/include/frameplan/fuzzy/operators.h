@@ -57,6 +57,10 @@ std::string_view fcl_name(TNorm norm);
 std::string_view fcl_name(SNorm norm);
 std::string_view fcl_name(Hedge hedge);  // "not", "very", ...
 std::string_view fcl_name(Defuzzifier method);
+// fuzzylite's class names (Minimum, AlgebraicSum, Centroid, ...), as FLL writes them.
+std::string_view fuzzylite_name(TNorm norm);
+std::string_view fuzzylite_name(SNorm norm);
+std::string_view fuzzylite_name(Defuzzifier method);
 
 // Accept the FCL abbreviation (MIN, PROD, ...), fuzzylite's class name (Minimum,
 // AlgebraicProduct, ...) and the standard's long forms; case-insensitive.

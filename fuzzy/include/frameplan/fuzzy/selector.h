@@ -1,7 +1,8 @@
 // The selector: the thesis's knowledge bases plugged into the inference shell (F1), one per
 // subsystem, evaluated against one fact database.
 //
-// A Selector reads `<dir>/<subsystem>.fcl` for each subsystem it is asked for; each file's
+// A Selector reads `<dir>/<subsystem>.fcl` (or .fll, .fis: fll.h) for each subsystem it is
+// asked for; each file's
 // main output variable is named after its subsystem and its terms are variant ids
 // (data/knowledge/README.md). Facts are plain name -> value pairs: the scene's (lights,
 // caster_distance, ...) and the load facts (gpu_load, ...), so this module still knows
@@ -34,6 +35,10 @@ struct SubsystemSelection {
   std::vector<double> memberships;
   Explanation explanation;  // filled when asked for
 };
+
+// `<dir>/<subsystem>.fcl`, `.fll` or `.fis`, whichever exists (the .fcl name when none
+// does); an InputError when two do.
+std::string knowledge_base_path(const std::string& dir, const std::string& subsystem);
 
 class Selector {
  public:
