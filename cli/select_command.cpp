@@ -14,6 +14,7 @@
 #include "command.h"
 #include "frameplan/fuzzy/selector.h"
 #include "frameplan/model/models_file.h"
+#include "frameplan/render/platform.h"
 #include "frameplan/scene/scene_json.h"
 #include "frameplan/validate/decide.h"
 #include "llvmpipe_env.h"
@@ -31,6 +32,8 @@ struct SelectOptions {
   std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
   bool models_given = false;
   bool no_models = false;
+  bool measure = false;
+  std::string platform = "osmesa";
 };
 
 // "a=1,b=2.5" -> map; throws std::invalid_argument naming the bad item.
@@ -70,8 +73,12 @@ int run_select(const SelectOptions& o) {
   d.given = parse_facts(o.facts);
   d.device = o.device;
   d.explain = o.explain;
+  d.measure = o.measure;
+  d.platform = *render::parse_platform(o.platform);
   model::ModelsFile models;
-  if (o.no_models) {
+  if (o.measure) {
+    d.models_problem = "--measure renders the frames instead";
+  } else if (o.no_models) {
     d.models_problem = "--no-models";
   } else {
     try {
@@ -144,16 +151,20 @@ int run_select(const SelectOptions& o) {
   doc["settled"] = decision.settled;
   if (!decision.note.empty()) doc["note"] = decision.note;
   doc["models"] = d.models != nullptr ? nlohmann::json(o.models) : nlohmann::json(nullptr);
+  doc["measured"] = o.measure;
   if (decision.predicted_frame_ms) doc["predicted_frame_ms"] = *decision.predicted_frame_ms;
   if (o.json) {
     std::cout << doc.dump(2) << "\n";
   } else {
     std::cout << text.str();
     if (decision.subsystems.empty()) std::cout << "(the scene calls for no subsystem)\n";
-    if (d.models != nullptr && decision.evaluations > 1) {
-      std::cout << "decided over the models (" << o.models << ") in " << decision.evaluations
-                << " evaluations";
-      if (decision.predicted_frame_ms) std::cout << "; predicted frame " << number(*decision.predicted_frame_ms) << " ms";
+    if ((d.models != nullptr || o.measure) && decision.evaluations > 1) {
+      std::cout << "decided over " << (o.measure ? "measured frames" : "the models (" + o.models + ")") << " in "
+                << decision.evaluations << " evaluations";
+      if (decision.predicted_frame_ms) {
+        std::cout << (o.measure ? "; measured frame " : "; predicted frame ") << number(*decision.predicted_frame_ms)
+                  << " ms";
+      }
       std::cout << "\n";
     }
     if (!decision.note.empty()) std::cout << "note: " << decision.note << "\n";
@@ -182,7 +193,15 @@ void add_select_command(CLI::App& app, Action& action) {
       ->capture_default_str()
       ->each([o](const std::string&) { o->models_given = true; });
   CLI::Option* models_option = cmd->get_option("--models");
-  cmd->add_flag("--no-models", o->no_models, "Load facts only from --facts")->excludes(models_option);
+  CLI::Option* no_models = cmd->add_flag("--no-models", o->no_models, "Load facts only from --facts")->excludes(models_option);
+  cmd->add_flag("--measure", o->measure,
+                "Load facts from frames rendered (and physics and particles stepped) with each selection "
+                "in place, instead of the models")
+      ->excludes(models_option)
+      ->excludes(no_models);
+  cmd->add_option("--platform", o->platform, "GL platform for --measure: osmesa or egl")
+      ->check(CLI::IsMember({"osmesa", "egl"}))
+      ->capture_default_str();
   cmd->add_option("--device", o->device,
                   "Device for physics and particles (the thesis states no rule for it)")
       ->check(CLI::IsMember({"cpu", "gpu"}))

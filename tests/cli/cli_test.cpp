@@ -439,6 +439,28 @@ TEST(SelectCli, EverySubsystemDecidesWithoutHandTypedFacts) {
   EXPECT_NE(explained.out.find("caster_distance = 15  (scene)"), std::string::npos) << explained.out;
 }
 
+// --measure: the load facts from frames rendered with each selection in place.
+TEST(SelectCli, MeasureReadsTheLoadsFromRenderedFrames) {
+  const std::string scene = ::testing::TempDir() + "/frameplan_select_measure.json";
+  std::ofstream(scene) << R"({"resolution": [96, 54], "mesh": "car", "objects": 1,
+      "lights": {"static": 0, "dynamic": 1}, "caster_distance": 20, "budget_fps": 60,
+      "effects": {"shading": "auto", "post": "auto"}})";
+  const Result r = run("select --json --measure --scene " + scene);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["measured"], true);
+  EXPECT_TRUE(doc["models"].is_null());
+  ASSERT_EQ(doc["selections"].size(), 2u);
+  for (const auto& s : doc["selections"]) {
+    ASSERT_TRUE(s["facts"].contains("gpu_load")) << s.dump();
+    EXPECT_EQ(s["facts"]["gpu_load"]["source"], "measured") << s.dump();
+    EXPECT_NE(s["facts"]["gpu_load"]["detail"].get<std::string>().find("measured for the frame with"), std::string::npos);
+    EXPECT_GT(s["facts"]["gpu_load"]["value"].get<double>(), 0.0);
+  }
+  EXPECT_GT(doc["predicted_frame_ms"].get<double>(), 0.0);
+  EXPECT_EQ(run("select --measure --no-models --scene " + scene).status, 2);  // one source or the other
+}
+
 TEST(SelectCli, AFactNoKnowledgeBaseReadsIsAnError) {
   const Result r = run("select --scene " + kData + "/scenes/every_subsystem.json --facts gpu_lod=3");
   EXPECT_EQ(r.status, 2);

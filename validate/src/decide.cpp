@@ -11,6 +11,7 @@
 #include "frameplan/model/composition.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/scene/features.h"
+#include "frameplan/validate/replay.h"
 
 namespace frameplan::validate {
 namespace {
@@ -111,6 +112,29 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
   }
 
   const double budget_ms = 1000.0 / spec.budget_fps;
+  // The frame with a selection in place: measured in the renderer (--measure) or predicted
+  // from the models. `how` words the facts' details.
+  const bool measured_source = o.measure;
+  const bool have_source = measured_source || o.models != nullptr;
+  const std::string source_name = measured_source ? "measured" : "models";
+  const std::string how = measured_source ? " measured for " : " predicted for ";
+  const std::string from = measured_source ? "" : " (" + o.models_file + ")";
+  std::map<State, Frame> measured_frames;
+  const auto frame_of = [&](const State& state) -> Frame {
+    if (!measured_source) return predict(*o.models, spec, state);
+    if (auto it = measured_frames.find(state); it != measured_frames.end()) return it->second;
+    Frame f;
+    scene::SceneSpec with = spec;
+    for (const auto& [s, v] : state) with.effects[s] = scene::EffectChoice{false, v};
+    try {
+      const MeasuredFrame m = measure_frame(with, o.platform, o.repetition);
+      f.frame_ms = m.frame_ms;
+      f.cpu_ms = m.cpu_side_ms;
+    } catch (const std::invalid_argument& e) {
+      f.unmodelled = e.what();
+    }
+    return measured_frames[state] = f;
+  };
   static const std::set<std::string> kLoadFacts = {"gpu_load", "cpu_load", "cpu_can_help",
                                                    "others_need_resources", "higher_overburdens",
                                                    "smoothness_drop"};
@@ -129,7 +153,7 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
         out[fact] = {s->second, "scene", ""};
         continue;
       }
-      if (kLoadFacts.count(fact) == 0 || o.models == nullptr) {
+      if (kLoadFacts.count(fact) == 0 || !have_source) {
         missing.push_back({fact, a.name,
                            kLoadFacts.count(fact) == 0 ? "no source derives it"
                                                        : "no models: " + o.models_problem});
@@ -137,30 +161,30 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
       }
       if (!predicted) {
         predicted = true;
-        now = predict(*o.models, spec, state);
+        now = frame_of(state);
         State with_top = state;
         with_top[a.subsystem] = a.variants.back();
-        top = predict(*o.models, spec, with_top);
+        top = frame_of(with_top);
       }
       const bool needs_top = fact == "higher_overburdens" || fact == "smoothness_drop";
       const Frame& f = needs_top ? top : now;
       if (!f.unmodelled.empty()) {
-        missing.push_back({fact, a.name, o.models_file + " has no model for " + f.unmodelled});
+        missing.push_back({fact, a.name, measured_source ? "not measurable: " + f.unmodelled
+                                                         : o.models_file + " has no model for " + f.unmodelled});
         continue;
       }
       State top_state = state;
       top_state[a.subsystem] = a.variants.back();
       const std::string frame = "the frame with " + describe(needs_top ? top_state : state);
-      const std::string from = " (" + o.models_file + ")";
       const double gpu = now.frame_ms / budget_ms, cpu = now.cpu_ms / budget_ms;
-      FactValue v{0, "models", ""};
+      FactValue v{0, source_name, ""};
       if (fact == "gpu_load") {
         v.value = gpu;
-        v.detail = ms(now.frame_ms) + " predicted for " + frame + from + " over the " + ms(budget_ms) + " budget";
+        v.detail = ms(now.frame_ms) + how + frame + from + " over the " + ms(budget_ms) + " budget";
       } else if (fact == "cpu_load") {
         v.value = cpu;
-        v.detail = ms(now.cpu_ms) + " of CPU-side parts predicted for " + frame + from + " over the " +
-                   ms(budget_ms) + " budget";
+        v.detail = ms(now.cpu_ms) + " of CPU-side parts" + how + frame + from + " over the " + ms(budget_ms) +
+                   " budget";
       } else if (fact == "cpu_can_help") {
         v.value = cpu < 0.8 ? 1.0 : 0.0;
         v.detail = "cpu_load " + num(cpu) + (cpu < 0.8 ? " < 0.8" : " >= 0.8");
@@ -169,11 +193,11 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
         v.detail = "gpu_load " + num(gpu) + (gpu > 1 ? " > 1" : " <= 1");
       } else if (fact == "higher_overburdens") {
         v.value = top.frame_ms > budget_ms ? 1.0 : 0.0;
-        v.detail = ms(top.frame_ms) + " predicted for " + frame + from +
+        v.detail = ms(top.frame_ms) + how + frame + from +
                    (top.frame_ms > budget_ms ? ", over the " : ", within the ") + ms(budget_ms) + " budget";
       } else {  // smoothness_drop
         v.value = top.frame_ms > 1000.0 / 30.0 ? 1.0 : 0.0;
-        v.detail = ms(top.frame_ms) + " predicted for " + frame + from +
+        v.detail = ms(top.frame_ms) + how + frame + from +
                    (top.frame_ms > 1000.0 / 30.0 ? ", below 30 FPS" : ", 30 FPS or more");
       }
       out[fact] = v;
@@ -187,7 +211,7 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
   std::vector<State> seen = {state};
   std::map<std::string, std::map<std::string, FactValue>> facts_of;
   std::map<std::string, fuzzy::SubsystemSelection> selection_of;
-  const bool loop = o.models != nullptr && !autos.empty();
+  const bool loop = have_source && !autos.empty();
   for (int e = 0; e < std::max(1, o.max_evaluations); ++e) {
     ++d.evaluations;
     std::vector<Missing> missing;
@@ -204,7 +228,7 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
         list += (list.empty() ? "" : ", ") + m.subsystem;
       }
       std::string text = "facts no source gives (tried --facts, the scene and ";
-      text += o.models != nullptr ? "the models file " + o.models_file + "):" : "the models):";
+      text += measured_source ? "a measured run):" : o.models != nullptr ? "the models file " + o.models_file + "):" : "the models):";
       for (const auto& key : order) {
         text += "\n  " + key.first + ", needed by " + needers[key] + " (" + key.second + ")";
       }
@@ -237,7 +261,7 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
       std::string alternatives;
       for (const State& s : cycle) {
         alternatives += (alternatives.empty() ? "" : " / ") + describe(s);
-        const Frame f = predict(*o.models, spec, s);
+        const Frame f = frame_of(s);
         int rank = 0;
         for (const auto& [sub, v] : s) rank += scene::quality_rank(sub, v).value_or(0);
         if (std::isfinite(f.frame_ms) && f.frame_ms <= budget_ms && rank > best_rank) {
@@ -274,8 +298,8 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
                describe(state);
     }
   }
-  if (o.models != nullptr) {
-    const Frame f = predict(*o.models, spec, state);
+  if (have_source) {
+    const Frame f = frame_of(state);
     if (std::isfinite(f.frame_ms)) d.predicted_frame_ms = f.frame_ms;
   }
   for (const scene::ActiveSubsystem& a : features.active) {

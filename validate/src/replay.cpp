@@ -30,23 +30,7 @@ class Measurer {
     if (it != cache_.end()) return it->second;
     double ms = std::numeric_limits<double>::quiet_NaN();
     try {
-      // Physics and particles are stepped, not drawn: the frame is the drawn frame plus one
-      // step of each (a serial sum: on llvmpipe the "GPU" shares the cores with the CPU
-      // work; the models file pins the same composition, DESIGN.md decision 6).
-      scene::SceneSpec drawn = spec;
-      double simulated_ms = 0;
-      for (const scene::Subsystem s : {scene::Subsystem::kPhysics, scene::Subsystem::kParticles}) {
-        const auto it = spec.effects.find(s);
-        if (it == spec.effects.end() || it->second.automatic) continue;
-        simulated_ms += measure::measure_simulation(spec, scene::qualified_name(s, it->second.variant),
-                                                    options_.real_repetition, options_.platform)
-                            .step_ms.median;
-        drawn.effects.erase(s);
-      }
-      measure::HarnessOptions h;
-      h.platform = options_.platform;
-      h.repetition = options_.real_repetition;
-      ms = measure::measure_configuration(drawn, h).frame_ms.median + simulated_ms;
+      ms = measure_frame(spec, options_.platform, options_.real_repetition).frame_ms;
     } catch (const std::invalid_argument&) {
       // Not renderable in this build: stays NaN, reported as not measurable.
     }
@@ -156,6 +140,33 @@ Judgement closed_loop(fuzzy::Selector& selector, const std::string& subsystem,
 }
 
 }  // namespace
+
+MeasuredFrame measure_frame(const scene::SceneSpec& spec, render::PlatformKind platform,
+                            const measure::RepetitionPolicy& repetition) {
+  // Physics and particles are stepped, not drawn: the frame is the drawn frame plus one
+  // step of each (a serial sum: on llvmpipe the "GPU" shares the cores with the CPU work;
+  // the models file pins the same composition, DESIGN.md decision 6).
+  MeasuredFrame out;
+  scene::SceneSpec drawn = spec;
+  for (const scene::Subsystem s : {scene::Subsystem::kPhysics, scene::Subsystem::kParticles}) {
+    const auto it = spec.effects.find(s);
+    if (it == spec.effects.end() || it->second.automatic) continue;
+    const double step = measure::measure_simulation(spec, scene::qualified_name(s, it->second.variant), repetition,
+                                                    platform)
+                            .step_ms.median;
+    out.simulated_ms += step;
+    if (it->second.variant.rfind("cpu.", 0) == 0) out.cpu_side_ms += step;
+    drawn.effects.erase(s);
+  }
+  measure::HarnessOptions h;
+  h.platform = platform;
+  h.repetition = repetition;
+  const measure::ConfigMeasurement m = measure::measure_configuration(drawn, h);
+  out.drawn_ms = m.frame_ms.median;
+  out.frames = static_cast<int>(m.frames.size());
+  out.frame_ms = out.drawn_ms + out.simulated_ms;
+  return out;
+}
 
 std::map<std::string, double> load_facts(double frame_ms, double cpu_ms, double top_ms,
                                          double budget_ms) {

@@ -4,8 +4,9 @@
 // Each fact a knowledge base reads comes from the first source that has it:
 //   1. the facts given (`--facts`), which override everything;
 //   2. the scene: its spec's features (lights, caster_distance, objects, particle_count, ...);
-//   3. the models file: the load facts of the frame as it would run with the current
-//      selection in place (replay.h's definitions, DESIGN.md decision 8):
+//   3. a measured run (`--measure`), or else the models file: the load facts of the frame
+//      as it would run with the current selection in place (replay.h's definitions,
+//      DESIGN.md decision 8):
 //        gpu_load     the predicted frame time over the budget (1 / budget_fps)
 //        cpu_load     its CPU-side parts (physics.cpu.*, particles.cpu.*,
 //                     reflection.medium) over the budget
@@ -30,7 +31,9 @@
 #include <vector>
 
 #include "frameplan/fuzzy/selector.h"
+#include "frameplan/measure/sweep.h"
 #include "frameplan/model/models_file.h"
+#include "frameplan/render/platform.h"
 #include "frameplan/scene/scene_spec.h"
 
 namespace frameplan::validate {
@@ -60,7 +63,7 @@ struct Decision {
   int evaluations = 0;  // rounds of the loop
   bool settled = true;  // false: the rules alternated (see `note`)
   std::string note;
-  std::optional<double> predicted_frame_ms;  // the chosen frame's, when models were used
+  std::optional<double> predicted_frame_ms;  // the chosen frame's, predicted (or measured with --measure)
 };
 
 struct DecideOptions {
@@ -70,6 +73,12 @@ struct DecideOptions {
   std::string models_file;                  // named in the facts' details and errors
   std::string models_problem;               // why there are no models, for the error
   std::string device = "cpu";               // physics and particles variants
+  // Load facts from frames measured in the renderer instead of the models: each frame the
+  // loop considers is rendered (drawn subsystems) and stepped (physics, particles), as
+  // replay.h's measure_frame does.
+  bool measure = false;
+  render::PlatformKind platform = render::PlatformKind::kOsmesa;
+  measure::RepetitionPolicy repetition{2, 10, 30, 0.05, 0.10};
   bool explain = false;
   int max_evaluations = 12;
 };

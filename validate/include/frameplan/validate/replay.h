@@ -50,6 +50,18 @@ struct ReplayOptions {
   int width = 0, height = 0;
 };
 
+// A frame of `spec` measured in the renderer: the drawn frame (the frame harness) plus one
+// step of each simulated subsystem (the simulation harness), in series. cpu_side_ms: the
+// steps on the CPU (physics.cpu.*, particles.cpu.*; reflection.medium's CPU cube map is
+// inside the drawn frame and not told apart). Throws std::invalid_argument for what this
+// build cannot render.
+struct MeasuredFrame {
+  double frame_ms = 0, drawn_ms = 0, simulated_ms = 0, cpu_side_ms = 0;
+  int frames = 0;  // drawn frames measured
+};
+MeasuredFrame measure_frame(const scene::SceneSpec& spec, render::PlatformKind platform,
+                            const measure::RepetitionPolicy& repetition);
+
 struct Alternative {
   std::string variant;  // catalog id without the subsystem prefix
   double predicted_ms = std::numeric_limits<double>::quiet_NaN();
