@@ -119,8 +119,8 @@ TEST(MapSizeSweep, BenchStoresTheShadowIouBesideEachSizesFrameTime) {
     }
     EXPECT_LE(metrics.at("shadow_iou_min"), metrics.at("shadow_iou") + 1e-12);
   }
-  // The size is what was drawn: a 16-texel map or table loses shadow a 512 one finds
-  // (measured here, 320x180, one light: about 0.7-0.8 against 0.98-0.99).
+  // The size is what was drawn: a 16-texel map or table loses shadow edges a 512 one
+  // places (at 320x180 a texel of 16 spans many pixels of the shadow's edge).
   for (const char* v : {"shadows.shadow_map", "shadows.thakur"}) {
     const double small = by[std::make_pair(std::string(v), 16)]["shadow_iou"];
     const double large = by[std::make_pair(std::string(v), 512)]["shadow_iou"];
