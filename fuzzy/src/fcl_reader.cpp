@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "frameplan/fuzzy/fcl.h"
+#include "text_util.h"
 
 namespace frameplan::fuzzy {
 namespace {
@@ -103,11 +104,7 @@ class Lexer {
   // frameplan's extension, in a line comment other tools skip: "// frameplan: chaining
   // crisp" (or "activation"). Any other comment is a comment.
   void directive(std::string_view comment, SourceLocation at) {
-    const auto trim = [](std::string_view v) {
-      while (!v.empty() && std::isspace(static_cast<unsigned char>(v.front()))) v.remove_prefix(1);
-      while (!v.empty() && std::isspace(static_cast<unsigned char>(v.back()))) v.remove_suffix(1);
-      return v;
-    };
+    using internal::trim;
     comment = trim(comment);
     constexpr std::string_view kPrefix = "frameplan:";
     if (comment.substr(0, kPrefix.size()) != kPrefix) return;
@@ -126,64 +123,11 @@ class Lexer {
   }
 
   Activation parse_activation(std::string_view text, SourceLocation at) const {
-    std::istringstream in{std::string(text)};
-    std::vector<std::string> words;
-    for (std::string w; in >> w;) words.push_back(w);
-    const std::string expected =
-        "expected an activation method: general, first N [T], last N [T], highest N, lowest N, proportional "
-        "or threshold OP T (OP one of < <= == != >= >), got '" + std::string(text) + "'";
-    const auto number = [&](std::size_t i, double lo, double hi, bool whole) {
-      if (i >= words.size()) throw InputError(file_, at, expected);
-      double v = 0;
-      const char* b = words[i].data();
-      const auto [end, ec] = std::from_chars(b, b + words[i].size(), v);
-      if (ec != std::errc() || end != b + words[i].size() || !(v >= lo && v <= hi) || (whole && v != std::floor(v))) {
-        throw InputError(file_, at, expected);
-      }
-      return v;
-    };
-    Activation a;
-    if (words.empty()) throw InputError(file_, at, expected);
-    const std::string& m = words[0];
-    std::size_t used = 1;
-    if (m == "general") {
-      a.kind = Activation::Kind::kGeneral;
-    } else if (m == "first" || m == "last") {
-      a.kind = m == "first" ? Activation::Kind::kFirst : Activation::Kind::kLast;
-      a.count = static_cast<int>(number(1, 1, 1e9, true));
-      used = 2;
-      if (words.size() > 2) {
-        a.threshold = number(2, 0, 1, false);
-        used = 3;
-      }
-    } else if (m == "highest" || m == "lowest") {
-      a.kind = m == "highest" ? Activation::Kind::kHighest : Activation::Kind::kLowest;
-      a.count = static_cast<int>(number(1, 1, 1e9, true));
-      used = 2;
-    } else if (m == "proportional") {
-      a.kind = Activation::Kind::kProportional;
-    } else if (m == "threshold") {
-      static const std::pair<const char*, Activation::Comparison> kOps[] = {
-          {"<", Activation::Comparison::kLess},           {"<=", Activation::Comparison::kLessOrEqual},
-          {"==", Activation::Comparison::kEqual},         {"!=", Activation::Comparison::kNotEqual},
-          {">=", Activation::Comparison::kGreaterOrEqual}, {">", Activation::Comparison::kGreater}};
-      if (words.size() < 3) throw InputError(file_, at, expected);
-      bool found = false;
-      for (const auto& [op, c] : kOps) {
-        if (words[1] == op) {
-          a.comparison = c;
-          found = true;
-        }
-      }
-      if (!found) throw InputError(file_, at, expected);
-      a.kind = Activation::Kind::kThreshold;
-      a.threshold = number(2, 0, 1, false);
-      used = 3;
-    } else {
-      throw InputError(file_, at, expected);
-    }
-    if (used != words.size()) throw InputError(file_, at, expected);
-    return a;
+    if (const std::optional<Activation> a = fuzzy::parse_activation(text)) return *a;
+    throw InputError(file_, at,
+                     "expected an activation method: general, first N [T], last N [T], highest N, lowest N, "
+                     "proportional or threshold OP T (OP one of < <= == != >= >, T in [0, 1]), got '" +
+                         std::string(text) + "'");
   }
 
  public:

@@ -10,15 +10,13 @@
 
 #include "frameplan/fuzzy/fcl.h"
 #include "frameplan/fuzzy/fll.h"
+#include "text_util.h"
 
 namespace frameplan::fuzzy {
 namespace {
 
-std::string_view trim(std::string_view v) {
-  while (!v.empty() && std::isspace(static_cast<unsigned char>(v.front()))) v.remove_prefix(1);
-  while (!v.empty() && std::isspace(static_cast<unsigned char>(v.back()))) v.remove_suffix(1);
-  return v;
-}
+using internal::for_each_line;
+using internal::trim;
 
 // MATLAB's membership functions: fuzzylite's shape, and for each of fuzzylite's parameters
 // the index of MATLAB's parameter that goes there.
@@ -91,22 +89,12 @@ class FisReader {
 
   KnowledgeBase run() {
     kb_.source_file = file_;
-    std::size_t pos = 0;
-    int line = 0;
     std::string section;
-    while (pos <= text_.size()) {
-      const std::size_t end = std::min(text_.find('\n', pos), text_.size());
-      ++line;
-      std::string_view raw = text_.substr(pos, end - pos);
-      pos = end + 1;
-      if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
+    for_each_line(text_, [&](int line, std::string_view raw) {
       const std::string_view content = trim(raw);
       const int column = static_cast<int>(content.data() - raw.data()) + 1;
       const SourceLocation at{line, column};
-      if (content.empty() || content.front() == '%' || content.front() == '#') {
-        if (pos > text_.size()) break;
-        continue;
-      }
+      if (content.empty() || content.front() == '%' || content.front() == '#') return;
       if (content.front() == '[') {
         if (content.back() != ']') fail(at, "expected a section [Name]");
         section = std::string(content.substr(1, content.size() - 2));
@@ -118,8 +106,7 @@ class FisReader {
         if (eq == std::string_view::npos) fail(at, "expected Key=Value, found '" + std::string(content) + "'");
         entry(section, std::string(trim(content.substr(0, eq))), trim(content.substr(eq + 1)), at);
       }
-      if (pos > text_.size()) break;
-    }
+    });
     if (kb_.rule_blocks.empty()) kb_.rule_blocks.push_back(block_);
     else kb_.rule_blocks.front() = block_;
     for (OutputVariable& o : kb_.outputs) {

@@ -9,22 +9,14 @@
 
 #include "frameplan/fuzzy/fcl.h"
 #include "frameplan/fuzzy/fll.h"
+#include "text_util.h"
 
 namespace frameplan::fuzzy {
 namespace {
 
-std::string_view trim(std::string_view v) {
-  while (!v.empty() && std::isspace(static_cast<unsigned char>(v.front()))) v.remove_prefix(1);
-  while (!v.empty() && std::isspace(static_cast<unsigned char>(v.back()))) v.remove_suffix(1);
-  return v;
-}
-
-std::vector<std::string> words_of(std::string_view v) {
-  std::istringstream in{std::string(v)};
-  std::vector<std::string> out;
-  for (std::string w; in >> w;) out.push_back(w);
-  return out;
-}
+using internal::for_each_line;
+using internal::trim;
+using internal::words_of;
 
 bool parse_number(const std::string& w, double& out) {
   if (w == "nan" || w == "NaN") {
@@ -60,21 +52,14 @@ class FllReader {
 
   KnowledgeBase run() {
     kb_.source_file = file_;
-    std::size_t pos = 0;
-    int line = 0;
-    while (pos <= text_.size()) {
-      const std::size_t end = std::min(text_.find('\n', pos), text_.size());
-      ++line;
-      std::string_view raw = text_.substr(pos, end - pos);
-      pos = end + 1;
-      if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
+    for_each_line(text_, [&](int line, std::string_view raw) {
       const std::size_t hash = raw.find('#');
       if (hash != std::string_view::npos) {
         directive(raw.substr(hash + 1), {line, static_cast<int>(hash) + 1});
         raw = raw.substr(0, hash);
       }
       const std::string_view content = trim(raw);
-      if (content.empty()) continue;
+      if (content.empty()) return;
       const int column = static_cast<int>(content.data() - raw.data()) + 1;
       const std::size_t colon = content.find(':');
       if (colon == std::string_view::npos) fail({line, column}, "expected \"key: value\", found '" + std::string(content) + "'");
@@ -82,8 +67,7 @@ class FllReader {
       const std::string_view value = trim(content.substr(colon + 1));
       const int value_column = column + static_cast<int>(value.data() - content.data());
       entry(key, value, {line, column}, {line, value_column});
-      if (pos > text_.size()) break;
-    }
+    });
     close_section();
     for (PendingBlock& b : blocks_) {
       parse_rules(b);
@@ -184,49 +168,9 @@ class FllReader {
   }
 
   Activation activation(std::string_view value, SourceLocation at) const {
-    const std::vector<std::string> w = words_of(value);
-    const std::string expected =
-        "expected General, First N T, Last N T, Highest N, Lowest N, Proportional or Threshold OP T, found '" +
-        std::string(value) + "'";
-    if (w.empty()) fail(at, expected);
-    Activation a;
-    const auto count = [&](std::size_t i) {
-      if (i >= w.size()) return 1;
-      const double v = number(w[i], at, "a number of rules");
-      if (!(v >= 1 && v == std::floor(v))) fail(at, expected);
-      return static_cast<int>(v);
-    };
-    if (w[0] == "General") {
-      a.kind = Activation::Kind::kGeneral;
-    } else if (w[0] == "First" || w[0] == "Last") {
-      a.kind = w[0] == "First" ? Activation::Kind::kFirst : Activation::Kind::kLast;
-      a.count = count(1);
-      if (w.size() > 2) a.threshold = number(w[2], at, "a threshold");
-    } else if (w[0] == "Highest" || w[0] == "Lowest") {
-      a.kind = w[0] == "Highest" ? Activation::Kind::kHighest : Activation::Kind::kLowest;
-      a.count = count(1);
-    } else if (w[0] == "Proportional") {
-      a.kind = Activation::Kind::kProportional;
-    } else if (w[0] == "Threshold") {
-      if (w.size() != 3) fail(at, expected);
-      static const std::pair<const char*, Activation::Comparison> kOps[] = {
-          {"<", Activation::Comparison::kLess},           {"<=", Activation::Comparison::kLessOrEqual},
-          {"==", Activation::Comparison::kEqual},         {"!=", Activation::Comparison::kNotEqual},
-          {">=", Activation::Comparison::kGreaterOrEqual}, {">", Activation::Comparison::kGreater}};
-      bool found = false;
-      for (const auto& [op, c] : kOps) {
-        if (w[1] == op) {
-          a.comparison = c;
-          found = true;
-        }
-      }
-      if (!found) fail(at, expected);
-      a.kind = Activation::Kind::kThreshold;
-      a.threshold = number(w[2], at, "a threshold");
-    } else {
-      fail(at, expected);
-    }
-    return a;
+    if (const std::optional<Activation> a = parse_activation(value)) return *a;
+    fail(at, "expected General, First N T, Last N T, Highest N, Lowest N, Proportional or Threshold OP T, found '" +
+                 std::string(value) + "'");
   }
 
   void entry(const std::string& key, std::string_view value, SourceLocation key_at, SourceLocation at) {
@@ -442,19 +386,11 @@ void write_fll_condition(const KnowledgeBase& kb, const RuleBlock& block, const 
   }
 }
 
+// fuzzylite's spelling: the method capitalised ("Highest 2").
 std::string fll_activation(const Activation& a) {
-  static const char* kComparisons[] = {"<", "<=", "==", "!=", ">=", ">"};
-  switch (a.kind) {
-    case Activation::Kind::kGeneral: return "General";
-    case Activation::Kind::kFirst: return "First " + std::to_string(a.count) + ' ' + format_number(a.threshold);
-    case Activation::Kind::kLast: return "Last " + std::to_string(a.count) + ' ' + format_number(a.threshold);
-    case Activation::Kind::kHighest: return "Highest " + std::to_string(a.count);
-    case Activation::Kind::kLowest: return "Lowest " + std::to_string(a.count);
-    case Activation::Kind::kProportional: return "Proportional";
-    case Activation::Kind::kThreshold:
-      return std::string("Threshold ") + kComparisons[static_cast<int>(a.comparison)] + ' ' + format_number(a.threshold);
-  }
-  return "General";
+  std::string text = activation_text(a);
+  text[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(text[0])));
+  return text;
 }
 
 }  // namespace

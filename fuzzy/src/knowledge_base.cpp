@@ -1,5 +1,8 @@
 #include "frameplan/fuzzy/knowledge_base.h"
 
+#include <algorithm>
+#include <charconv>
+#include <iterator>
 #include <sstream>
 
 #include <cmath>
@@ -7,6 +10,8 @@
 #include <set>
 
 #include "dependency_order.h"
+#include "frameplan/fuzzy/fcl.h"
+#include "text_util.h"
 
 namespace frameplan::fuzzy {
 namespace {
@@ -130,22 +135,74 @@ void KnowledgeBase::validate() const {
   if (chaining == Chaining::kCrisp) (void)internal::output_order(*this);  // cycles
 }
 
+namespace {
+constexpr const char* kComparisons[] = {"<", "<=", "==", "!=", ">=", ">"};
+}
+
 std::string activation_text(const Activation& a) {
-  static const char* kComparisons[] = {"<", "<=", "==", "!=", ">=", ">"};
-  std::ostringstream out;
-  out.precision(17);
   switch (a.kind) {
-    case Activation::Kind::kGeneral: out << "general"; break;
-    case Activation::Kind::kFirst: out << "first " << a.count << ' ' << a.threshold; break;
-    case Activation::Kind::kLast: out << "last " << a.count << ' ' << a.threshold; break;
-    case Activation::Kind::kHighest: out << "highest " << a.count; break;
-    case Activation::Kind::kLowest: out << "lowest " << a.count; break;
-    case Activation::Kind::kProportional: out << "proportional"; break;
+    case Activation::Kind::kGeneral: return "general";
+    case Activation::Kind::kFirst: return "first " + std::to_string(a.count) + ' ' + format_number(a.threshold);
+    case Activation::Kind::kLast: return "last " + std::to_string(a.count) + ' ' + format_number(a.threshold);
+    case Activation::Kind::kHighest: return "highest " + std::to_string(a.count);
+    case Activation::Kind::kLowest: return "lowest " + std::to_string(a.count);
+    case Activation::Kind::kProportional: return "proportional";
     case Activation::Kind::kThreshold:
-      out << "threshold " << kComparisons[static_cast<int>(a.comparison)] << ' ' << a.threshold;
-      break;
+      return std::string("threshold ") + kComparisons[static_cast<int>(a.comparison)] + ' ' + format_number(a.threshold);
   }
-  return out.str();
+  return "general";
+}
+
+std::optional<Activation> parse_activation(std::string_view text) {
+  const std::vector<std::string> w = internal::words_of(text);
+  if (w.empty()) return std::nullopt;
+  std::string method = w[0];
+  for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto number = [&](std::size_t i, double lo, double hi, bool whole) -> std::optional<double> {
+    if (i >= w.size()) return std::nullopt;
+    double v = 0;
+    const char* b = w[i].data();
+    const auto [end, ec] = std::from_chars(b, b + w[i].size(), v);
+    if (ec != std::errc() || end != b + w[i].size() || !(v >= lo && v <= hi) || (whole && v != std::floor(v))) {
+      return std::nullopt;
+    }
+    return v;
+  };
+  Activation a;
+  std::size_t used = 1;
+  if (method == "general") {
+    a.kind = Activation::Kind::kGeneral;
+  } else if (method == "first" || method == "last" || method == "highest" || method == "lowest") {
+    a.kind = method == "first"  ? Activation::Kind::kFirst
+             : method == "last" ? Activation::Kind::kLast
+             : method == "highest" ? Activation::Kind::kHighest
+                                   : Activation::Kind::kLowest;
+    const auto count = number(1, 1, 1e9, true);
+    if (!count) return std::nullopt;
+    a.count = static_cast<int>(*count);
+    used = 2;
+    if ((method == "first" || method == "last") && w.size() > 2) {
+      const auto t = number(2, 0, 1, false);
+      if (!t) return std::nullopt;
+      a.threshold = *t;
+      used = 3;
+    }
+  } else if (method == "proportional") {
+    a.kind = Activation::Kind::kProportional;
+  } else if (method == "threshold") {
+    if (w.size() < 3) return std::nullopt;
+    const auto op = std::find(std::begin(kComparisons), std::end(kComparisons), w[1]);
+    const auto t = number(2, 0, 1, false);
+    if (op == std::end(kComparisons) || !t) return std::nullopt;
+    a.kind = Activation::Kind::kThreshold;
+    a.comparison = static_cast<Activation::Comparison>(op - std::begin(kComparisons));
+    a.threshold = *t;
+    used = 3;
+  } else {
+    return std::nullopt;
+  }
+  if (used != w.size()) return std::nullopt;
+  return a;
 }
 
 std::string_view chaining_name(Chaining c) {

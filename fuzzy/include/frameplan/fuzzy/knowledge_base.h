@@ -99,8 +99,12 @@ struct Activation {
   Comparison comparison = Comparison::kGreaterOrEqual;
   bool operator==(const Activation&) const = default;
 };
-// "highest 2", "threshold >= 0.25", "general", ...
+// "highest 2", "threshold >= 0.25", "general", ... (fuzzylite's FLL capitalises the
+// method: "Highest 2").
 std::string activation_text(const Activation& a);
+// The inverse, the method's name in any case; nullopt when it is none of them or its
+// numbers are out of range (a count from 1, a threshold in [0, 1]).
+std::optional<Activation> parse_activation(std::string_view text);
 
 struct RuleBlock {
   std::string name;
