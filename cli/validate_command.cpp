@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "command.h"
 #include "frameplan/measure/heap.h"
 #include "frameplan/scene/catalog.h"
+#include "frameplan/validate/best_fit.h"
 #include "frameplan/validate/report.h"
 #include "frameplan_version.h"
 #include "llvmpipe_env.h"
@@ -42,6 +44,45 @@ nlohmann::json rule_json(const std::vector<validate::RuleAnalysis>& rules) {
                    {"examples", examples}});
   }
   return out;
+}
+
+nlohmann::json best_fit_json(const std::vector<validate::BestFitAgreement>& all) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const validate::BestFitAgreement& b : all) {
+    nlohmann::json misses = nlohmann::json::array();
+    for (const validate::BestFitMiss& m : b.examples) {
+      misses.push_back({{"scene", m.scene}, {"selected", m.selected}, {"best", m.best}});
+    }
+    out.push_back({{"subsystem", b.subsystem},
+                   {"scenes", b.scenes},
+                   {"agree", b.agree},
+                   {"share", b.share()},
+                   {"no_rule_fired", b.no_rule_fired},
+                   {"unsettled", b.unsettled},
+                   {"examples", misses}});
+  }
+  return out;
+}
+
+std::string best_fit_markdown(const std::vector<validate::BestFitAgreement>& all, const std::string& models) {
+  std::ostringstream out;
+  out << "\n## The best quality that meets the budget, over a grid of scenes\n\n"
+      << "Each knowledge base deciding from the fact database over " << models
+      << " (validate/best_fit.h): the share of scenes where it selects the highest-ranked variant whose "
+         "predicted frame meets the budget.\n\n"
+      << "| subsystem | scenes | agree | no rule fired | rules alternate | a miss |\n|---|---|---|---|---|---|\n";
+  for (const validate::BestFitAgreement& b : all) {
+    char share[32];
+    std::snprintf(share, sizeof share, "%.0f%%", 100 * b.share());
+    out << "| " << b.subsystem << " | " << b.scenes << " | " << b.agree << " (" << share << ") | "
+        << b.no_rule_fired << " | " << b.unsettled << " | ";
+    if (!b.examples.empty()) {
+      const validate::BestFitMiss& m = b.examples.front();
+      out << m.scene << ": " << (m.selected.empty() ? "no rule fired" : m.selected) << ", best " << m.best;
+    }
+    out << " |\n";
+  }
+  return out.str();
 }
 
 int run_validate(const ValidateOptions& o) {
@@ -94,6 +135,14 @@ int run_validate(const ValidateOptions& o) {
   for (scene::Subsystem s : scene::kAllSubsystems)
     subsystems.emplace_back(scene::subsystem_name(s));
   const std::vector<validate::RuleAnalysis> rules = validate::analyze_rules(o.kb, subsystems);
+  // Beyond the replay's steps: how often each knowledge base, deciding over the models,
+  // selects the best quality that meets the budget on a grid of scenes.
+  std::vector<validate::BestFitAgreement> best_fit;
+  if (r.models != nullptr) {
+    for (scene::Subsystem s : scene::kAllSubsystems) {
+      best_fit.push_back(validate::best_fit_agreement(o.kb, models, o.models, s, validate::best_fit_grid(s)));
+    }
+  }
   if (!o.report.empty()) {
     // The same report `frameplan report` writes, plus the replay (one writer).
     ReportDataOptions data = o.data;
@@ -137,11 +186,13 @@ int run_validate(const ValidateOptions& o) {
                                 {"real_agrees", report.real_agrees},
                                 {"oscillations", report.oscillations},
                                 {"rule_analysis", rule_json(rules)},
+                                {"best_fit", best_fit_json(best_fit)},
                                 {"details", steps}}
                      .dump(2)
               << "\n";
   } else {
     std::cout << validate::report_markdown(report, rules, context);
+    if (!best_fit.empty()) std::cout << best_fit_markdown(best_fit, o.models);
     if (!o.report.empty()) std::cout << "report written to " << o.report << "/index.html\n";
   }
   return report.failed > 0 ? kExitFailed : kExitOk;

@@ -4,6 +4,7 @@ add_library(frameplan_validate
   src/scenario.cpp
   src/replay.cpp
   src/decide.cpp
+  src/best_fit.cpp
   src/report.cpp
   src/rule_analysis.cpp
   src/crossovers.cpp

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "frameplan/model/composition.h"
+#include "frameplan/validate/best_fit.h"
 #include "frameplan/scene/scene_json.h"
 
 namespace frameplan::validate {
@@ -130,6 +131,31 @@ TEST(Decide, AVariantWithoutAModelIsNamed) {
               std::string::npos)
         << what;
   }
+}
+
+// The best-fit share counts what it says: on each scene, the decision against the best
+// quality that meets the budget, worked out here from the models.
+TEST(BestFit, AgreementCountsTheScenesWhereTheDecisionIsTheBestThatFits) {
+  const std::string file = kData + "/models/84017e46351272e3.json";
+  const model::ModelsFile models = model::read_models_file(file);
+  std::vector<scene::SceneSpec> grid = best_fit_grid(scene::Subsystem::kShading);
+  ASSERT_EQ(grid.size(), 36u);
+  grid.resize(6);
+  const BestFitAgreement b =
+      best_fit_agreement(kData + "/knowledge", models, file, scene::Subsystem::kShading, grid, 10);
+  EXPECT_EQ(b.scenes, 6);
+  int agree = 0;
+  for (const scene::SceneSpec& spec : grid) {
+    std::string best = "low";
+    for (const char* v : {"low", "medium", "high", "very_high"}) {
+      if (model::predict_frame(models, spec, {{scene::Subsystem::kShading, v}}).frame_ms <= 1000.0 / 60) best = v;
+    }
+    DecideOptions o = with_models(models, file);
+    agree += decide(spec, o).subsystems.front().variant == best ? 1 : 0;
+  }
+  EXPECT_EQ(b.agree, agree);
+  EXPECT_EQ(static_cast<int>(b.examples.size()), 6 - agree);
+  EXPECT_EQ(best_fit_grid(scene::Subsystem::kPhysics).size(), 180u);
 }
 
 }  // namespace
