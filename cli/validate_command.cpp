@@ -64,27 +64,6 @@ nlohmann::json best_fit_json(const std::vector<validate::BestFitAgreement>& all)
   return out;
 }
 
-std::string best_fit_markdown(const std::vector<validate::BestFitAgreement>& all, const std::string& models) {
-  std::ostringstream out;
-  out << "\n## The best quality that meets the budget, over a grid of scenes\n\n"
-      << "Each knowledge base deciding from the fact database over " << models
-      << " (validate/best_fit.h): the share of scenes where it selects the highest-ranked variant whose "
-         "predicted frame meets the budget.\n\n"
-      << "| subsystem | scenes | agree | no rule fired | rules alternate | a miss |\n|---|---|---|---|---|---|\n";
-  for (const validate::BestFitAgreement& b : all) {
-    char share[32];
-    std::snprintf(share, sizeof share, "%.0f%%", 100 * b.share());
-    out << "| " << b.subsystem << " | " << b.scenes << " | " << b.agree << " (" << share << ") | "
-        << b.no_rule_fired << " | " << b.unsettled << " | ";
-    if (!b.examples.empty()) {
-      const validate::BestFitMiss& m = b.examples.front();
-      out << m.scene << ": " << (m.selected.empty() ? "no rule fired" : m.selected) << ", best " << m.best;
-    }
-    out << " |\n";
-  }
-  return out.str();
-}
-
 int run_validate(const ValidateOptions& o) {
   // gnuplot draws the report's figures: missing, say so before the (long) replay.
   if (!o.report.empty()) validate::find_gnuplot();
@@ -120,7 +99,8 @@ int run_validate(const ValidateOptions& o) {
                                   r.models ? o.models : "",
                                   FRAMEPLAN_GIT_REVISION,
                                   nullptr,
-                                  ""};
+                                  "",
+                                  {}};
   validate::CrossoverTable crossovers;
   if (r.models != nullptr) {
     // The scenarios' base scene: the thesis's room with the battleship, at their resolution.
@@ -137,7 +117,7 @@ int run_validate(const ValidateOptions& o) {
   const std::vector<validate::RuleAnalysis> rules = validate::analyze_rules(o.kb, subsystems);
   // Beyond the replay's steps: how often each knowledge base, deciding over the models,
   // selects the best quality that meets the budget on a grid of scenes.
-  std::vector<validate::BestFitAgreement> best_fit;
+  std::vector<validate::BestFitAgreement>& best_fit = context.best_fit;
   if (r.models != nullptr) {
     for (scene::Subsystem s : scene::kAllSubsystems) {
       best_fit.push_back(validate::best_fit_agreement(o.kb, models, o.models, s, validate::best_fit_grid(s)));
@@ -192,7 +172,6 @@ int run_validate(const ValidateOptions& o) {
               << "\n";
   } else {
     std::cout << validate::report_markdown(report, rules, context);
-    if (!best_fit.empty()) std::cout << best_fit_markdown(best_fit, o.models);
     if (!o.report.empty()) std::cout << "report written to " << o.report << "/index.html\n";
   }
   return report.failed > 0 ? kExitFailed : kExitOk;

@@ -38,7 +38,7 @@ class ReportFolder : public ::testing::Test {
       rows.push_back({"shadows.octree_sse", 0, l, ms_for_fps(280.0 / l)});
     }
     measurements_ = measurements_of(rows);
-    in_.context = {"Test CPU, 2 cores", "model", "models.json", "rev", nullptr, ""};
+    in_.context = {"Test CPU, 2 cores", "model", "models.json", "rev", nullptr, "", {}};
     in_.measurements = &measurements_;
     in_.accuracy_note = "No accuracy data (test).";
   }
@@ -137,6 +137,12 @@ TEST_F(ReportFolder, EveryLinkAndImageResolves) {
 TEST_F(ReportFolder, ValidateAddsTheReplayWithItsClosedLoopFigure) {
   const ReplayReport replay = small_replay();
   in_.replay = &replay;
+  BestFitAgreement fit;
+  fit.subsystem = "shading";
+  fit.scenes = 4;
+  fit.agree = 3;
+  fit.examples = {{"320x180 lights=2", "low", "high"}};
+  in_.context.best_fit = {fit};
   const fs::path dir = root_ / "out";
   const ReportParts parts = write_report_folder(in_, dir.string());
   ASSERT_EQ(parts.replay_figures.figures.size(), 1u);
@@ -156,6 +162,7 @@ TEST_F(ReportFolder, ValidateAddsTheReplayWithItsClosedLoopFigure) {
   const std::string md = read(dir / "report.md");
   EXPECT_NE(md.find("## Replay of the transition scenarios"), std::string::npos);
   EXPECT_NE(md.find("## X-TEST (shadows)"), std::string::npos);
+  EXPECT_NE(md.find("| shading | 4 | 3 (75%) | 0 | 0 | 320x180 lights=2: low, best high |"), std::string::npos) << md;
   // The same claims section as `frameplan report` (one writer).
   EXPECT_NE(md.find("## The thesis's claims on this machine"), std::string::npos);
 }

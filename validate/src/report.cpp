@@ -236,6 +236,28 @@ void replay_sections(std::ostream& md, const ReplayReport& report,
     }
     md << "\n";
   }
+  if (!c.best_fit.empty()) {
+    md << "## The best quality that meets the budget, over a grid of scenes\n\n"
+       << "Each knowledge base deciding as `frameplan select` does, from the fact database over "
+       << (c.models_file.empty() ? std::string("the models") : c.models_file)
+       << " (the loads of the frame with the selection in place): the share of scenes where it selects "
+          "the highest-ranked of its variants whose predicted frame meets the budget (the lowest where "
+          "none does).\n\n"
+       << "| knowledge base | scenes | best fit | no rule fired | rules alternate | a miss |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const BestFitAgreement& b : c.best_fit) {
+      char share[32];
+      std::snprintf(share, sizeof share, "%.0f%%", 100 * b.share());
+      md << "| " << b.subsystem << " | " << b.scenes << " | " << b.agree << " (" << share << ") | "
+         << b.no_rule_fired << " | " << b.unsettled << " | ";
+      if (!b.examples.empty()) {
+        const BestFitMiss& m = b.examples.front();
+        md << m.scene << ": " << (m.selected.empty() ? "no rule fired" : m.selected) << ", best " << m.best;
+      }
+      md << " |\n";
+    }
+    md << "\n";
+  }
 }
 
 

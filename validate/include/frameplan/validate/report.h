@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "frameplan/model/models_file.h"
+#include "frameplan/validate/best_fit.h"
 #include "frameplan/validate/claims.h"
 #include "frameplan/validate/crossovers.h"
 #include "frameplan/validate/figures.h"
@@ -39,6 +40,9 @@ struct ReportContext {
   // Where shadow variants overtake each other on this machine (models); may be null.
   const CrossoverTable* crossovers = nullptr;
   std::string crossover_scene;  // what the table was computed for
+  // How often each knowledge base selects the best quality that meets the budget on a
+  // grid of scenes (best_fit.h); empty: no such section.
+  std::vector<BestFitAgreement> best_fit;
 };
 
 struct ReportInputs {
