@@ -425,7 +425,8 @@ TEST(SelectCli, EverySubsystemDecidesWithoutHandTypedFacts) {
   // A given fact wins over the models, and says so.
   const Result given = run("select --json --scene " + kData + "/scenes/every_subsystem.json --facts gpu_load=0.3");
   ASSERT_EQ(given.status, 0) << given.err;
-  for (const auto& s : nlohmann::json::parse(given.out)["selections"]) {
+  const auto given_doc = nlohmann::json::parse(given.out);  // kept alive for the loop
+  for (const auto& s : given_doc["selections"]) {
     if (s["facts"].contains("gpu_load")) {
       EXPECT_EQ(s["facts"]["gpu_load"]["source"], "given");
       EXPECT_EQ(s["facts"]["gpu_load"]["value"], 0.3);
