@@ -186,8 +186,7 @@ int run_accuracy(const AccuracyCommandOptions& opt) {
   std::vector<int> sizes;  // per result: the map size measured at, 0 for the default
   std::vector<std::string> skipped;
   for (const std::string& v : variants) {
-    render::ShadowSettings probe = options.settings;
-    if (map_sizes.empty() || !render::set_map_size(v, 512, probe)) {
+    if (map_sizes.empty() || !render::has_map_size(v)) {
       results.push_back(render::measure_shadow_accuracy(spec, v, options));
       sizes.push_back(0);
       continue;

@@ -333,7 +333,6 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
   // Rules to postfix code.
   std::size_t max_depth = 1;
   std::vector<std::vector<RuleAct>> per_output(outputs.size());
-  std::vector<std::optional<SNorm>> block_accu(outputs.size());
   for (std::size_t b = 0; b < kb.rule_blocks.size(); ++b) {
     const RuleBlock& block = kb.rule_blocks[b];
     for (std::size_t r = 0; r < block.rules.size(); ++r) {
@@ -442,7 +441,6 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
         for (std::size_t o = 0; o < kb.outputs.size(); ++o) {
           if (kb.outputs[o].name != c.variable) continue;
           per_output[o].push_back({rule_index, global_term(c.variable, c.term), block.implication});
-          if (block.accumulation && !block_accu[o]) block_accu[o] = block.accumulation;
         }
       }
     }
@@ -450,7 +448,7 @@ void Engine::Impl::build(const KnowledgeBase& source, const EngineSettings& s) {
   std::size_t max_acts = 1, max_events = 4, max_terms = 1;
   for (std::size_t o = 0; o < outputs.size(); ++o) {
     CompiledOutput& co = outputs[o];
-    co.aggregation = kb.outputs[o].accumulation.value_or(block_accu[o].value_or(SNorm::kMaximum));
+    co.aggregation = kb.accumulation_of(kb.outputs[o]);
     co.act_begin = static_cast<std::uint32_t>(acts.size());
     co.act_count = static_cast<std::uint32_t>(per_output[o].size());
     acts.insert(acts.end(), per_output[o].begin(), per_output[o].end());

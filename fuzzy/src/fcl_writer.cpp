@@ -108,17 +108,7 @@ std::string write_fcl(const KnowledgeBase& kb) {
     write_range(v.minimum, v.maximum, out);
     for (const Term& t : v.terms) write_term(t, out);
     out << "  METHOD : " << fcl_name(v.method) << ";\n";
-    // The accumulation the engine uses: the output's, else the first concluding block's.
-    std::optional<SNorm> accu = v.accumulation;
-    for (const RuleBlock& b : kb.rule_blocks) {
-      if (accu) break;
-      for (const Rule& r : b.rules) {
-        for (const Conclusion& c : r.conclusions) {
-          if (c.variable == v.name && b.accumulation && !accu) accu = b.accumulation;
-        }
-      }
-    }
-    out << "  ACCU : " << snorm_text(accu.value_or(SNorm::kMaximum)) << ";\n";
+    out << "  ACCU : " << snorm_text(kb.accumulation_of(v)) << ";\n";
     out << "  DEFAULT := " << format_number(v.default_value) << (v.lock_previous ? " | NC" : "") << ";\n";
     if (v.lock_range) out << "  LOCK : RANGE;\n";
     out << "END_DEFUZZIFY\n\n";

@@ -349,17 +349,14 @@ std::string write_fis(const KnowledgeBase& kb) {
   std::optional<Defuzzifier> method;
   std::optional<SNorm> aggregation;
   for (const OutputVariable& o : kb.outputs) {
-    std::optional<SNorm> accu = o.accumulation;
-    for (const RuleBlock& b : kb.rule_blocks) {
-      if (!accu && b.accumulation) accu = b.accumulation;
-    }
+    const SNorm accu = kb.accumulation_of(o);
     if (fis_name(o.method).empty()) cannot(kb, o.location, "defuzzifier " + std::string(fcl_name(o.method)) + " (Mamdani only)");
     if (method && *method != o.method) cannot(kb, o.location, "outputs with different defuzzifiers (one DefuzzMethod)");
-    if (aggregation && *aggregation != accu.value_or(SNorm::kMaximum)) {
+    if (aggregation && *aggregation != accu) {
       cannot(kb, o.location, "outputs with different aggregations (one AggMethod)");
     }
     method = o.method;
-    aggregation = accu.value_or(SNorm::kMaximum);
+    aggregation = accu;
     if (o.lock_previous || !std::isnan(o.default_value)) {
       // FIS has no DEFAULT: an output no rule fires on is left at the middle of its range.
       cannot(kb, o.location, "an output DEFAULT or PREVIOUS lock (output " + o.name + ")");

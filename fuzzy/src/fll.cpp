@@ -408,19 +408,9 @@ std::string write_fll(const KnowledgeBase& kb) {
     for (const Term& t : v.terms) write_fll_term(t, out);
   }
   for (const OutputVariable& v : kb.outputs) {
-    // The aggregation the engine uses: the variable's ACCU, else the first block's that
-    // concludes on it, else MAX.
-    std::optional<SNorm> accu = v.accumulation;
-    for (const RuleBlock& b : kb.rule_blocks) {
-      for (const Rule& r : b.rules) {
-        for (const Conclusion& c : r.conclusions) {
-          if (!accu && c.variable == v.name && b.accumulation) accu = b.accumulation;
-        }
-      }
-    }
     out << "OutputVariable: " << v.name << "\n  enabled: true\n  range: " << format_number(v.minimum) << ' '
         << format_number(v.maximum) << "\n  lock-range: " << (v.lock_range ? "true" : "false")
-        << "\n  aggregation: " << fuzzylite_name(accu.value_or(SNorm::kMaximum)) << "\n  defuzzifier: "
+        << "\n  aggregation: " << fuzzylite_name(kb.accumulation_of(v)) << "\n  defuzzifier: "
         << fuzzylite_name(v.method)
         << (v.method == Defuzzifier::kWeightedAverage || v.method == Defuzzifier::kWeightedSum ? " Automatic" : "")
         << "\n  default: " << format_number(v.default_value)

@@ -205,6 +205,19 @@ std::optional<Activation> parse_activation(std::string_view text) {
   return a;
 }
 
+SNorm KnowledgeBase::accumulation_of(const OutputVariable& output) const {
+  if (output.accumulation) return *output.accumulation;
+  for (const RuleBlock& b : rule_blocks) {
+    if (!b.accumulation) continue;
+    for (const Rule& r : b.rules) {
+      for (const Conclusion& c : r.conclusions) {
+        if (c.variable == output.name) return *b.accumulation;
+      }
+    }
+  }
+  return SNorm::kMaximum;
+}
+
 std::string_view chaining_name(Chaining c) {
   return c == Chaining::kCrisp ? "crisp" : "activation";
 }

@@ -44,13 +44,7 @@ BestFitAgreement best_fit_agreement(const std::string& kb_dir, const model::Mode
   BestFitAgreement out;
   out.subsystem = std::string(scene::subsystem_name(subsystem));
   const fuzzy::Selector selector = fuzzy::Selector::load(kb_dir, {out.subsystem});
-  std::vector<std::string> variants;
-  for (const std::string& t : selector.variants(out.subsystem)) {
-    variants.push_back(scene::has_device(subsystem) ? "cpu." + t : t);
-  }
-  std::stable_sort(variants.begin(), variants.end(), [&](const std::string& a, const std::string& b) {
-    return scene::quality_rank(subsystem, a).value_or(0) < scene::quality_rank(subsystem, b).value_or(0);
-  });
+  const std::vector<std::string> variants = ranked_variants(selector, subsystem);
   DecideOptions o;
   o.kb_dir = kb_dir;
   o.models = &models;

@@ -73,6 +73,18 @@ Frame predict(const model::ModelsFile& models, const scene::SceneSpec& spec, con
 
 }  // namespace
 
+std::vector<std::string> ranked_variants(const fuzzy::Selector& selector, scene::Subsystem subsystem,
+                                         const std::string& device) {
+  std::vector<std::string> out;
+  for (const std::string& term : selector.variants(std::string(scene::subsystem_name(subsystem)))) {
+    out.push_back(scene::has_device(subsystem) ? device + "." + term : term);
+  }
+  std::stable_sort(out.begin(), out.end(), [&](const std::string& x, const std::string& y) {
+    return scene::quality_rank(subsystem, x).value_or(0) < scene::quality_rank(subsystem, y).value_or(0);
+  });
+  return out;
+}
+
 Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
   const scene::Features features = scene::features(spec);
   const std::map<std::string, double> scene_facts = features.facts();
@@ -84,24 +96,21 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
     names.push_back(autos.back().name);
   }
   fuzzy::Selector selector = fuzzy::Selector::load(o.kb_dir, names);
-  // The facts a user may give: the scene's and those any knowledge base in the folder
-  // reads (a name outside them is a typo, not a fact to ignore).
-  std::set<std::string> known;
-  for (const auto& [k, v] : scene_facts) known.insert(k);
-  for (scene::Subsystem sub : scene::kAllSubsystems) {
-    const std::string file = fuzzy::knowledge_base_path(o.kb_dir, std::string(scene::subsystem_name(sub)));
-    if (!std::filesystem::exists(file)) continue;
-    for (const fuzzy::InputVariable& v : fuzzy::read_knowledge_base_file(file).inputs) known.insert(v.name);
-  }
   for (Auto& a : autos) {
-    for (const std::string& term : selector.variants(a.name)) {
-      a.variants.push_back(scene::has_device(a.subsystem) ? o.device + "." + term : term);
-    }
-    std::stable_sort(a.variants.begin(), a.variants.end(), [&](const std::string& x, const std::string& y) {
-      return scene::quality_rank(a.subsystem, x).value_or(0) < scene::quality_rank(a.subsystem, y).value_or(0);
-    });
+    a.variants = ranked_variants(selector, a.subsystem, o.device);
     a.needed = selector.facts_needed(a.name);
-    known.insert(a.needed.begin(), a.needed.end());
+  }
+  // The facts a user may give: the scene's and those any knowledge base in the folder
+  // reads (a name outside them is a typo, not a fact to ignore). Read only to check given
+  // facts.
+  std::set<std::string> known;
+  if (!o.given.empty()) {
+    for (const auto& [k, v] : scene_facts) known.insert(k);
+    for (scene::Subsystem sub : scene::kAllSubsystems) {
+      const std::string file = fuzzy::knowledge_base_path(o.kb_dir, std::string(scene::subsystem_name(sub)));
+      if (!std::filesystem::exists(file)) continue;
+      for (const fuzzy::InputVariable& v : fuzzy::read_knowledge_base_file(file).inputs) known.insert(v.name);
+    }
   }
   for (const auto& [name, value] : o.given) {
     if (known.count(name) != 0) continue;

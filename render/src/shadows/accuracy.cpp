@@ -301,10 +301,8 @@ ShadowAccuracy measure_shadow_accuracy(const scene::SceneSpec& spec, std::string
   ShadowAccuracy result;
   result.variant = std::string(variant);
   // The spec's map size sizes a variant that has a map; the others are measured as they are.
-  ShadowSettings probe_settings = options.settings;
-  const ShadowSettings settings = set_map_size(variant, 512, probe_settings)
-                                      ? shadow_settings_for(variant, spec, options.settings)
-                                      : options.settings;
+  const ShadowSettings settings =
+      has_map_size(variant) ? shadow_settings_for(variant, spec, options.settings) : options.settings;
   {
     std::unique_ptr<ShadowTechnique> technique = make_shadow_technique(variant, settings);
     Probe probe(technique.get());

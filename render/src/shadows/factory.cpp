@@ -35,15 +35,19 @@ constexpr std::array<std::string_view, 6> kImplemented = {"depth_fail", "shadow_
                                                           "chan_durand", "octree_sse", "thakur"};
 }
 
+bool has_map_size(std::string_view variant_id) {
+  return variant_id == "shadow_map" || variant_id == "chan_durand" || variant_id == "mccool" ||
+         variant_id == "thakur";
+}
+
 bool set_map_size(std::string_view variant_id, int texels, ShadowSettings& settings) {
-  if (variant_id == "shadow_map" || variant_id == "chan_durand") {
-    settings.shadow_map_size = texels;
-  } else if (variant_id == "mccool") {
+  if (!has_map_size(variant_id)) return false;
+  if (variant_id == "mccool") {
     settings.mccool_map_size = texels;
   } else if (variant_id == "thakur") {
     settings.thakur_table_size = texels;
-  } else {
-    return false;
+  } else {  // shadow_map, chan_durand
+    settings.shadow_map_size = texels;
   }
   return true;
 }

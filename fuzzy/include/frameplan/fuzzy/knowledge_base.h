@@ -146,6 +146,10 @@ struct KnowledgeBase {
   // (with Chaining::kCrisp).
   void validate() const;
 
+  // The s-norm output `output` aggregates with: its ACCU, else the ACCU of the first rule
+  // block with one that concludes on it, else MAX.
+  SNorm accumulation_of(const OutputVariable& output) const;
+
   const InputVariable* find_input(std::string_view name) const;
   const OutputVariable* find_output(std::string_view name) const;
 };

@@ -90,6 +90,11 @@ class MissingFacts : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// The variants `subsystem`'s knowledge base in `selector` can select, as catalog ids
+// (`device`.level for physics and particles), lowest quality first.
+std::vector<std::string> ranked_variants(const fuzzy::Selector& selector, scene::Subsystem subsystem,
+                                         const std::string& device = "cpu");
+
 // Throws MissingFacts; std::invalid_argument for a given fact no knowledge base (and no
 // scene feature) has, naming the known facts; fuzzy::InputError for a bad knowledge base.
 Decision decide(const scene::SceneSpec& spec, const DecideOptions& options);

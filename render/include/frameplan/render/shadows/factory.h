@@ -33,6 +33,8 @@ std::span<const std::string_view> implemented_shadow_variants();
 // False, settings untouched, for a variant without one. The result may not validate
 // (each has its own range: ShadowSettings).
 bool set_map_size(std::string_view variant_id, int texels, ShadowSettings& settings);
+// Whether `variant_id` has a map (or table) that set_map_size sizes.
+bool has_map_size(std::string_view variant_id);
 
 // `base` with what `spec` asks of `variant_id`'s parameters: its shadow_map_size as the
 // variant's map (or table) edge. Throws std::invalid_argument naming the variant and the
