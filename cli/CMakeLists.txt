@@ -17,6 +17,7 @@ add_executable(frameplan
   bench_command.cpp
   timeline_command.cpp
   validate_command.cpp
+  tune_command.cpp
   accuracy_command.cpp
   accuracy_sim.cpp
   report_command.cpp

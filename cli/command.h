@@ -32,6 +32,7 @@ void add_select_command(CLI::App& app, Action& action);
 void add_run_command(CLI::App& app, Action& action);
 void add_model_commands(CLI::App& app, Action& action);
 void add_validate_command(CLI::App& app, Action& action);
+void add_tune_command(CLI::App& app, Action& action);
 void add_accuracy_command(CLI::App& app, Action& action);
 void add_report_command(CLI::App& app, Action& action);
 // `command_line` is recorded with each run in the performance database.

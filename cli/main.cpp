@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   add_select_command(app, action);
   add_model_commands(app, action);
   add_validate_command(app, action);
+  add_tune_command(app, action);
   add_run_command(app, action);
   add_accuracy_command(app, action);
   add_report_command(app, action);

@@ -40,6 +40,12 @@ struct ReportData {
 // Reads (or measures) what the options name. Throws std::invalid_argument for bad input.
 ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile* models);
 
+// The frames best fit is judged by (validate/best_fit.h): the database and CSV exports
+// given, else this machine's shipped ones beside the models (data/perf/<the models'
+// machine>/reference.csv and held_out.csv, those that exist). `sources` lists what was read.
+validate::MeasuredFrames load_measured_frames(const std::string& db, const std::vector<std::string>& csvs,
+                                              const model::ModelsFile& models, std::vector<std::string>& sources);
+
 // Fills the inputs' measurement, accuracy and screenshot fields from `data`.
 void attach_report_data(const ReportData& data, validate::ReportInputs& inputs);
 

@@ -4,6 +4,7 @@
 // measured loads, and writes the report.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/best_fit.h"
 #include "frameplan/validate/report.h"
+#include "frameplan/validate/tune.h"
 #include "frameplan_version.h"
 #include "llvmpipe_env.h"
 #include "report_data.h"
@@ -25,6 +27,7 @@ struct ValidateOptions {
   std::string kb = FRAMEPLAN_DATA_DIR "/knowledge";
   std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
   std::string mode = "model", report, platform = "osmesa", resolution;
+  std::string compare_kb;  // a second folder replayed and judged beside --kb
   bool json = false;
   ReportDataOptions data;  // the report's measurements, accuracy and screenshots
 };
@@ -59,7 +62,31 @@ nlohmann::json best_fit_json(const std::vector<validate::BestFitAgreement>& all)
                    {"share", b.share()},
                    {"no_rule_fired", b.no_rule_fired},
                    {"unsettled", b.unsettled},
+                   {"measured", b.measured},
                    {"examples", misses}});
+  }
+  return out;
+}
+
+// "thesis" for the shipped folder, else the folder's name.
+std::string kb_label(const std::string& dir) {
+  std::error_code ec;
+  if (std::filesystem::equivalent(dir, FRAMEPLAN_DATA_DIR "/knowledge", ec)) return "thesis";
+  std::filesystem::path p(dir);
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
+nlohmann::json comparison_json(const validate::KbComparison& k) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const validate::KbColumn& c : k.columns) {
+    out.push_back({{"label", c.label},
+                   {"kb", c.kb_dir},
+                   {"rule_analysis", rule_json(c.rules)},
+                   {"tuning_grid", best_fit_json(c.grid)},
+                   {"held_out_grid", best_fit_json(c.held_out)},
+                   {"replay_model_best_fit", c.replay_model_best_fit},
+                   {"replay_real_best_fit", c.replay_real_best_fit}});
   }
   return out;
 }
@@ -72,6 +99,7 @@ int run_validate(const ValidateOptions& o) {
            : o.mode == "both" ? validate::Mode::kBoth
                               : validate::Mode::kModel;
   r.kb_dir = o.kb;
+  r.compare_kb_dir = o.compare_kb;
   r.platform = *render::parse_platform(o.platform);
   if (!o.resolution.empty()) {
     if (std::sscanf(o.resolution.c_str(), "%dx%d", &r.width, &r.height) != 2 || r.width < 1 ||
@@ -100,7 +128,9 @@ int run_validate(const ValidateOptions& o) {
                                   FRAMEPLAN_GIT_REVISION,
                                   nullptr,
                                   "",
-                                  {}};
+                                  {},
+                                  "",
+                                  nullptr};
   validate::CrossoverTable crossovers;
   if (r.models != nullptr) {
     // The scenarios' base scene: the thesis's room with the battleship, at their resolution.
@@ -117,11 +147,45 @@ int run_validate(const ValidateOptions& o) {
   const std::vector<validate::RuleAnalysis> rules = validate::analyze_rules(o.kb, subsystems);
   // Beyond the replay's steps: how often each knowledge base, deciding over the models,
   // selects the best quality that meets the budget on a grid of scenes.
+  // The best fit is judged on measured frames where this machine's measurements have the
+  // scene, else on the predicted ones.
   std::vector<validate::BestFitAgreement>& best_fit = context.best_fit;
+  validate::MeasuredFrames measured;
+  std::vector<std::string> measured_from;
+  validate::KbComparison comparison;
   if (r.models != nullptr) {
-    for (scene::Subsystem s : scene::kAllSubsystems) {
-      best_fit.push_back(validate::best_fit_agreement(o.kb, models, o.models, s, validate::best_fit_grid(s)));
+    measured = load_measured_frames(o.data.db, o.data.perf.empty() ? std::vector<std::string>{}
+                                                                    : std::vector<std::string>{o.data.perf},
+                                    models, measured_from);
+    for (const std::string& m : measured_from) {
+      context.measured_frames_from += (context.measured_frames_from.empty() ? "" : " and ") + m;
     }
+    for (scene::Subsystem s : scene::kAllSubsystems) {
+      best_fit.push_back(validate::best_fit_agreement(o.kb, models, o.models, s, validate::best_fit_grid(s), 3,
+                                                      &measured));
+    }
+  }
+  if (!o.compare_kb.empty()) {
+    if (r.models == nullptr) {
+      throw std::invalid_argument("--compare-kb needs the models (--mode model or both): the grids of scenes are "
+                                  "judged on them");
+    }
+    const std::vector<scene::Subsystem> all(scene::kAllSubsystems.begin(), scene::kAllSubsystems.end());
+    comparison.models_file = o.models;
+    comparison.replay_steps = report.steps;
+    comparison.columns.push_back(
+        validate::judge_knowledge_bases(kb_label(o.kb), o.kb, models, o.models, &measured, all));
+    comparison.columns.push_back(
+        validate::judge_knowledge_bases(kb_label(o.compare_kb), o.compare_kb, models, o.models, &measured, all));
+    if (r.mode != validate::Mode::kReal) {
+      comparison.columns[0].replay_model_best_fit = report.model_best_fit;
+      comparison.columns[1].replay_model_best_fit = report.compare_model_best_fit;
+    }
+    if (r.mode != validate::Mode::kModel) {
+      comparison.columns[0].replay_real_best_fit = report.real_best_fit;
+      comparison.columns[1].replay_real_best_fit = report.compare_real_best_fit;
+    }
+    context.comparison = &comparison;
   }
   if (!o.report.empty()) {
     // The same report `frameplan report` writes, plus the replay (one writer).
@@ -149,6 +213,7 @@ int run_validate(const ValidateOptions& o) {
                          {"expected", st.expected},
                          {"thesis_selection", st.thesis_selection},
                          {"verified", st.thesis_match},
+                         {"thesis_applicable", st.thesis_applicable},
                          {"model_selection", st.model.selection},
                          {"real_selection", st.real.selection},
                          {"model_switches", st.model.switches},
@@ -162,11 +227,15 @@ int run_validate(const ValidateOptions& o) {
     std::cout << nlohmann::json{{"steps", report.steps},
                                 {"verified", report.verified},
                                 {"failed", report.failed},
+                                {"not_applicable", report.not_applicable},
+                                {"model_best_fit", report.model_best_fit},
+                                {"real_best_fit", report.real_best_fit},
                                 {"model_agrees", report.model_agrees},
                                 {"real_agrees", report.real_agrees},
                                 {"oscillations", report.oscillations},
                                 {"rule_analysis", rule_json(rules)},
                                 {"best_fit", best_fit_json(best_fit)},
+                                {"comparison", comparison_json(comparison)},
                                 {"details", steps}}
                      .dump(2)
               << "\n";
@@ -189,6 +258,9 @@ void add_validate_command(CLI::App& app, Action& action) {
   cmd->add_option("--kb", o->kb, "Folder of <subsystem>.fcl knowledge bases")
       ->capture_default_str();
   cmd->add_option("--models", o->models, "Models file for the model mode")->capture_default_str();
+  cmd->add_option("--compare-kb", o->compare_kb,
+                  "A second folder of knowledge bases (e.g. `frameplan tune --out`), replayed on the same frames "
+                  "and judged beside --kb in the text, --json and the report");
   cmd->add_option("--mode", o->mode, "Load facts from the models, real runs, or both")
       ->check(CLI::IsMember({"model", "real", "both"}))
       ->capture_default_str();

@@ -5,6 +5,7 @@ add_library(frameplan_validate
   src/replay.cpp
   src/decide.cpp
   src/best_fit.cpp
+  src/tune.cpp
   src/report.cpp
   src/rule_analysis.cpp
   src/crossovers.cpp

@@ -1063,3 +1063,92 @@ TEST(RunCli, GroupingsBuildOnlyWhatTheSpecNames) {
   EXPECT_EQ(gb["cube_maps_allocated"].get<int>(), 0) << gb.dump();
   EXPECT_EQ(gb["programs"].get<int>(), 0) << gb.dump();
 }
+
+namespace {
+
+// `frameplan tune`: a knowledge base per subsystem re-tuned to this machine, judged beside
+// the thesis's on the tuning grid, a held-out grid and the replay.
+class TuneCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("frameplan_tune_cli_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+  const std::string models_ = kData + "/models/6aec72d885c7b916.json";
+};
+
+TEST_F(TuneCli, WritesEveryKnowledgeBaseAndJudgesItBesideTheThesiss) {
+  const Result r = run("tune --json --models " + models_ + " --out " + dir_.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["subsystems"].size(), 7u);
+  int agree = 0, scenes = 0, thesis_agree = 0;
+  for (const auto& s : doc["subsystems"]) {
+    EXPECT_TRUE(std::filesystem::exists(s["file"].get<std::string>())) << s["file"];
+    EXPECT_EQ(s["tuned"]["gaps"], 0) << s["subsystem"];
+    EXPECT_EQ(s["tuned"]["monotonicity"], 0) << s["subsystem"];
+    agree += s["tuned"]["held_out_grid"]["agree"].get<int>();
+    thesis_agree += s["thesis"]["held_out_grid"]["agree"].get<int>();
+    scenes += s["tuned"]["held_out_grid"]["scenes"].get<int>();
+    EXPECT_FALSE(s["levels"].empty());
+  }
+  EXPECT_GE(agree, 0.95 * scenes);
+  EXPECT_LT(thesis_agree, agree);
+  EXPECT_EQ(doc["replay_steps"], 68);
+  EXPECT_NE(doc["measurements"].get<std::string>().find("held_out.csv"), std::string::npos);
+}
+
+// The shipped tuned folder is what `tune` writes today from the shipped models and
+// measurements: regenerate it (`frameplan tune --models data/models/6aec72d885c7b916.json
+// --out data/tuned/6aec72d885c7b916`) when either changes.
+TEST_F(TuneCli, TheShippedTunedKnowledgeBasesAreUpToDate) {
+  const Result r = run("tune --models " + models_ + " --out " + dir_.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* s : {"shadows", "shading", "illumination", "reflection", "physics", "particles", "post"}) {
+    std::ifstream a(dir_ / (std::string(s) + ".fcl")), b(kData + "/tuned/6aec72d885c7b916/" + s + ".fcl");
+    const std::string written((std::istreambuf_iterator<char>(a)), {}), shipped((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_FALSE(written.empty()) << s;
+    EXPECT_EQ(written, shipped) << s;
+  }
+}
+
+TEST_F(TuneCli, BadSubsystemExitsTwoAndWritesNothing) {
+  const Result r = run("tune --models " + models_ + " --out " + dir_.string() + " --subsystem lighting");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--subsystem \"lighting\""), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_));
+}
+
+TEST_F(TuneCli, BadMeasurementsExitTwoAndWriteNothing) {
+  std::filesystem::create_directories(dir_.parent_path());
+  const std::string bad = (dir_.parent_path() / ("frameplan_tune_bad_" + std::to_string(::getpid()) + ".csv")).string();
+  std::ofstream(bad) << "not,a,performance,csv\n";
+  const Result r = run("tune --models " + models_ + " --out " + dir_.string() + " --perf " + bad);
+  std::filesystem::remove(bad);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(bad), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_));
+}
+
+// validate --compare-kb: the tuned folder replayed beside the thesis's on the same frames;
+// the thesis's facts cannot feed the tuned rules, so their verification does not apply.
+TEST(ValidateCli, ComparesTwoKnowledgeBaseFolders) {
+  const Result r = run("validate --json --models " + kData + "/models/6aec72d885c7b916.json --kb " + kData +
+                       "/tuned/6aec72d885c7b916 --compare-kb " + kData + "/knowledge");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["failed"], 0);
+  EXPECT_EQ(doc["not_applicable"], doc["steps"]);
+  const auto& cmp = doc["comparison"];
+  ASSERT_EQ(cmp.size(), 2u);
+  EXPECT_EQ(cmp[1]["label"], "thesis");
+  EXPECT_GT(cmp[0]["replay_model_best_fit"].get<int>(), cmp[1]["replay_model_best_fit"].get<int>());
+  EXPECT_EQ(cmp[0]["held_out_grid"].size(), 7u);
+  const Result text = run("validate --models " + kData + "/models/6aec72d885c7b916.json --kb " + kData +
+                          "/tuned/6aec72d885c7b916 --compare-kb " + kData + "/knowledge");
+  EXPECT_NE(text.out.find("## Knowledge bases side by side: 6aec72d885c7b916 and thesis"), std::string::npos);
+}
+
+}  // namespace

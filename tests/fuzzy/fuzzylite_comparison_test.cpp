@@ -9,6 +9,7 @@
 // unbounded sum, so for singleton outputs the comparison uses that.
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -510,6 +511,22 @@ TEST(FuzzyliteComparison, EveryThesisKnowledgeBase) {
   for (const auto& file : files) {
     const KnowledgeBase kb = read_fcl_file(file.string());
     compare_with_fuzzylite(write_fcl(kb), file.string(), kCases, 200);
+  }
+}
+
+// The knowledge bases `frameplan tune` wrote, as written: fuzzylite reads the files unchanged.
+TEST(FuzzyliteComparison, EveryShippedTunedKnowledgeBase) {
+  const std::filesystem::path root = std::filesystem::path(FRAMEPLAN_SOURCE_DIR) / "data" / "tuned";
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.path().extension() == ".fcl") files.push_back(entry.path());
+  }
+  ASSERT_FALSE(files.empty()) << root;
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files) {
+    std::ifstream in(file);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    compare_with_fuzzylite(text, file.string(), kCases, 300);
   }
 }
 

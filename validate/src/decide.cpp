@@ -147,6 +147,7 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
   static const std::set<std::string> kLoadFacts = {"gpu_load", "cpu_load", "cpu_can_help",
                                                    "others_need_resources", "higher_overburdens",
                                                    "smoothness_drop"};
+  static const std::string kLoadAt = "load_at_";
   // Each subsystem's facts for the frame with `state` in place; `missing` collects what no
   // source gives.
   const auto facts_for = [&](const Auto& a, const State& state, std::vector<Missing>& missing) {
@@ -162,10 +163,33 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
         out[fact] = {s->second, "scene", ""};
         continue;
       }
-      if (kLoadFacts.count(fact) == 0 || !have_source) {
+      // load_at_<term>: the frame with this subsystem at that variant, over the budget.
+      const std::string at_term = fact.rfind(kLoadAt, 0) == 0 ? fact.substr(kLoadAt.size()) : "";
+      std::string at_variant;
+      if (!at_term.empty()) {
+        const std::string id = scene::has_device(a.subsystem) ? o.device + "." + at_term : at_term;
+        if (std::find(a.variants.begin(), a.variants.end(), id) != a.variants.end()) at_variant = id;
+      }
+      const bool derivable = kLoadFacts.count(fact) != 0 || !at_variant.empty();
+      if (!derivable || !have_source) {
         missing.push_back({fact, a.name,
-                           kLoadFacts.count(fact) == 0 ? "no source derives it"
-                                                       : "no models: " + o.models_problem});
+                           !derivable ? (at_term.empty() ? "no source derives it"
+                                                         : "\"" + at_term + "\" is no variant its knowledge base selects")
+                                      : "no models: " + o.models_problem});
+        continue;
+      }
+      if (!at_variant.empty()) {
+        State at = state;
+        at[a.subsystem] = at_variant;
+        const Frame f = frame_of(at);
+        if (!f.unmodelled.empty()) {
+          missing.push_back({fact, a.name, measured_source ? "not measurable: " + f.unmodelled
+                                                           : o.models_file + " has no model for " + f.unmodelled});
+          continue;
+        }
+        out[fact] = {f.frame_ms / budget_ms, source_name,
+                     ms(f.frame_ms) + how + "the frame with " + describe(at) + from + " over the " +
+                         ms(budget_ms) + " budget"};
         continue;
       }
       if (!predicted) {

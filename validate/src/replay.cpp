@@ -1,6 +1,8 @@
 #include "frameplan/validate/replay.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "frameplan/fuzzy/selector.h"
@@ -74,6 +76,18 @@ std::string best_that_fits(const std::vector<Alternative>& alts, scene::Subsyste
   return best;
 }
 
+// load_at_<term> of a level with no frame time: beyond every knowledge base's range.
+constexpr double kNoFrame = 1e9;
+
+// Whether the facts a knowledge base reads are all in `facts`.
+bool has_all(const fuzzy::Selector& selector, const std::string& subsystem,
+             const std::map<std::string, double>& facts) {
+  for (const std::string& f : selector.facts_needed(subsystem)) {
+    if (facts.count(f) == 0) return false;
+  }
+  return true;
+}
+
 // Closed loop over one step: start from `start`, evaluate, let the selection set the next
 // load. `time_of(variant)` gives the frame time with that variant in place.
 template <typename TimeOf>
@@ -113,6 +127,12 @@ Judgement closed_loop(fuzzy::Selector& selector, const std::string& subsystem,
          load_facts(now, cpu_ms, std::isfinite(top_ms) ? top_ms : now, budget)) {
       facts[k] = v;
     }
+    // Each level's own load (what a re-tuned knowledge base reads); a level without a
+    // frame time cannot be run, so it reads as far over the budget.
+    for (const Alternative& a : alts) {
+      const double t = time_of(a.variant);
+      facts["load_at_" + a.variant] = std::isfinite(t) ? t / budget : kNoFrame;
+    }
     const fuzzy::SubsystemSelection sel = selector.select(subsystem, facts);
     j.facts = facts;
     const int held = hysteresis.update(sel.memberships.data(), sel.memberships.size());
@@ -140,6 +160,12 @@ Judgement closed_loop(fuzzy::Selector& selector, const std::string& subsystem,
 }
 
 }  // namespace
+
+bool selects_best_fit(const Judgement& j, const std::vector<Alternative>& alternatives) {
+  if (!j.available || j.selection.empty()) return false;
+  if (!j.best_that_fits.empty()) return j.selection == j.best_that_fits;
+  return !alternatives.empty() && j.selection == alternatives.front().variant;
+}
 
 MeasuredFrame measure_frame(const scene::SceneSpec& spec, render::PlatformKind platform,
                             const measure::RepetitionPolicy& repetition) {
@@ -193,10 +219,24 @@ ReplayReport replay(const std::vector<Scenario>& scenarios, const ReplayOptions&
   for (const Scenario& sc : scenarios) {
     const scene::Subsystem s = *scene::parse_subsystem(sc.subsystem);
     fuzzy::Selector selector = fuzzy::Selector::load(options.kb_dir, {sc.subsystem});
+    std::optional<fuzzy::Selector> compared;
+    if (!options.compare_kb_dir.empty()) {
+      compared = fuzzy::Selector::load(options.compare_kb_dir, {sc.subsystem});
+      std::vector<std::string> mine = selector.variants(sc.subsystem), theirs = compared->variants(sc.subsystem);
+      std::sort(mine.begin(), mine.end());
+      std::sort(theirs.begin(), theirs.end());
+      if (mine != theirs) {
+        throw std::invalid_argument(fuzzy::knowledge_base_path(options.compare_kb_dir, sc.subsystem) +
+                                    ": selects other variants than " +
+                                    fuzzy::knowledge_base_path(options.kb_dir, sc.subsystem) +
+                                    "; the two can be compared only on the same alternatives");
+      }
+    }
+    fuzzy::Selector* compare = compared ? &*compared : nullptr;
     ScenarioResult result{sc.id, sc.subsystem, sc.file, {}};
     for (int pass = 0; pass < 2; ++pass) {
       const bool reverse = pass == 1;
-      std::string model_current, real_current;
+      std::string model_current, real_current, compare_model_current, compare_real_current;
       for (std::size_t n = 0; n < sc.steps.size(); ++n) {
         const ScenarioStep& step = sc.steps[reverse ? sc.steps.size() - 1 - n : n];
         StepResult r;
@@ -216,14 +256,19 @@ ReplayReport replay(const std::vector<Scenario>& scenarios, const ReplayOptions&
         // Thesis facts: the rule verification.
         std::map<std::string, double> facts = scene_facts;
         for (const auto& [k, v] : step.thesis_facts) facts[k] = v;
-        const fuzzy::SubsystemSelection thesis = selector.select(sc.subsystem, facts);
-        r.thesis_selection = thesis.variant;
-        r.thesis_match = thesis.variant == step.expected;
         ++report.steps;
-        (r.thesis_match ? report.verified : report.failed) += 1;
+        r.thesis_applicable = has_all(selector, sc.subsystem, facts);
+        if (r.thesis_applicable) {
+          const fuzzy::SubsystemSelection thesis = selector.select(sc.subsystem, facts);
+          r.thesis_selection = thesis.variant;
+          r.thesis_match = thesis.variant == step.expected;
+          (r.thesis_match ? report.verified : report.failed) += 1;
+        } else {
+          ++report.not_applicable;
+        }
 
         // Alternatives: the knowledge base's terms, lowest quality first.
-        for (const std::string& term : thesis.terms) r.alternatives.push_back({term});
+        for (const std::string& term : selector.variants(sc.subsystem)) r.alternatives.push_back({term});
         std::stable_sort(r.alternatives.begin(), r.alternatives.end(),
                          [&](const Alternative& a, const Alternative& b) {
                            return *scene::quality_rank(s, variant_id(s, a.variant)) <
@@ -247,6 +292,16 @@ ReplayReport replay(const std::vector<Scenario>& scenarios, const ReplayOptions&
                                 r.budget_ms, options, predicted);
           r.model.best_that_fits = best_that_fits(
               r.alternatives, s, r.budget_ms, [](const Alternative& a) { return a.predicted_ms; });
+          report.model_best_fit += selects_best_fit(r.model, r.alternatives) ? 1 : 0;
+          if (compare) {
+            const std::string cstart = compare_model_current.empty() ? r.alternatives.front().variant
+                                                                     : compare_model_current;
+            r.compare_model = closed_loop(*compare, sc.subsystem, scene_facts, r.alternatives, cstart, 0.0,
+                                          r.budget_ms, options, predicted);
+            r.compare_model.best_that_fits = r.model.best_that_fits;
+            if (!r.compare_model.selection.empty()) compare_model_current = r.compare_model.selection;
+            report.compare_model_best_fit += selects_best_fit(r.compare_model, r.alternatives) ? 1 : 0;
+          }
           if (!r.model.selection.empty()) model_current = r.model.selection;
           report.model_agrees += r.model.selection == step.expected ? 1 : 0;
           report.oscillations += r.model.oscillations;
@@ -263,6 +318,16 @@ ReplayReport replay(const std::vector<Scenario>& scenarios, const ReplayOptions&
                                r.budget_ms, options, measured);
           r.real.best_that_fits = best_that_fits(
               r.alternatives, s, r.budget_ms, [](const Alternative& a) { return a.measured_ms; });
+          report.real_best_fit += selects_best_fit(r.real, r.alternatives) ? 1 : 0;
+          if (compare) {
+            const std::string cstart = compare_real_current.empty() ? r.alternatives.front().variant
+                                                                    : compare_real_current;
+            r.compare_real = closed_loop(*compare, sc.subsystem, scene_facts, r.alternatives, cstart, 0.0,
+                                         r.budget_ms, options, measured);
+            r.compare_real.best_that_fits = r.real.best_that_fits;
+            if (!r.compare_real.selection.empty()) compare_real_current = r.compare_real.selection;
+            report.compare_real_best_fit += selects_best_fit(r.compare_real, r.alternatives) ? 1 : 0;
+          }
           if (!r.real.selection.empty()) real_current = r.real.selection;
           report.real_agrees += r.real.selection == step.expected ? 1 : 0;
           report.oscillations += r.real.oscillations;

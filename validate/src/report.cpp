@@ -1,4 +1,6 @@
 #include "frameplan/validate/report.h"
+
+#include "frameplan/validate/tune.h"
 #include "frameplan/validate/thresholds.h"
 
 #include <cmath>
@@ -149,6 +151,10 @@ void replay_sections(std::ostream& md, const ReplayReport& report,
   md << "Rule verification (thesis facts give the thesis's selection): " << report.verified
      << " of " << report.steps << " steps";
   if (report.failed > 0) md << ", " << report.failed << " FAILED";
+  if (report.not_applicable > 0) {
+    md << ", " << report.not_applicable
+       << " not applicable (the knowledge base reads facts the thesis's steps do not give)";
+  }
   md << ". Selections with this machine's loads agree with the thesis: model "
      << report.model_agrees << ", real " << report.real_agrees << " of " << report.steps
      << " steps. Oscillations with hysteresis: " << report.oscillations << ".\n\n";
@@ -170,7 +176,7 @@ void replay_sections(std::ostream& md, const ReplayReport& report,
       }
       md << "| " << r.claim << " | " << (r.reverse ? "reverse" : "forward") << " | " << r.condition
          << " | " << r.expected << " | " << or_none(r.thesis_selection) << " | "
-         << (r.thesis_match ? "yes" : "**NO**") << " | "
+         << (!r.thesis_applicable ? "n/a" : r.thesis_match ? "yes" : "**NO**") << " | "
          << (r.model.available ? or_none(r.model.selection) : "-") << " | "
          << (r.model.available ? or_nothing_fits(r.model.best_that_fits) : "-") << " | "
          << (r.real.available ? or_none(r.real.selection) : "-") << " | "
@@ -241,8 +247,11 @@ void replay_sections(std::ostream& md, const ReplayReport& report,
        << "Each knowledge base deciding as `frameplan select` does, from the fact database over "
        << (c.models_file.empty() ? std::string("the models") : c.models_file)
        << " (the loads of the frame with the selection in place): the share of scenes where it selects "
-          "the highest-ranked of its variants whose predicted frame meets the budget (the lowest where "
-          "none does).\n\n"
+          "the highest-ranked of its variants whose frame meets the budget (the lowest where none does); "
+       << (c.measured_frames_from.empty() ? std::string("the frames predicted")
+                                          : "the frames measured in " + c.measured_frames_from +
+                                                " where they have the scene, else predicted")
+       << ".\n\n"
        << "| knowledge base | scenes | best fit | no rule fired | rules alternate | a miss |\n"
           "|---|---|---|---|---|---|\n";
     for (const BestFitAgreement& b : c.best_fit) {
@@ -257,6 +266,11 @@ void replay_sections(std::ostream& md, const ReplayReport& report,
       md << " |\n";
     }
     md << "\n";
+  }
+  if (c.comparison != nullptr && c.comparison->columns.size() == 2) {
+    md << "## Knowledge bases side by side: " << c.comparison->columns[0].label << " and "
+       << c.comparison->columns[1].label << "\n\n"
+       << comparison_markdown(*c.comparison) << "\n";
   }
 }
 

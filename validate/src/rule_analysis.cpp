@@ -1,5 +1,6 @@
 #include "frameplan/validate/rule_analysis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -7,14 +8,19 @@
 #include "frameplan/fuzzy/engine.h"
 #include "frameplan/fuzzy/explanation.h"
 #include "frameplan/fuzzy/fcl.h"
+#include "frameplan/fuzzy/fll.h"
+#include "frameplan/fuzzy/selector.h"
 #include "frameplan/scene/catalog.h"
 
 namespace frameplan::validate {
 namespace {
 
+// A level's own load (load_at_<term>, a re-tuned knowledge base's fact).
+bool is_level_load(const std::string& name) { return name.rfind("load_at_", 0) == 0; }
+
 bool is_demand_axis(const std::string& name) {
   return name == "lights" || name == "dynamic_lights" || name == "objects" ||
-         name == "particle_count" || name == "gpu_load" || name == "cpu_load";
+         name == "particle_count" || name == "gpu_load" || name == "cpu_load" || is_level_load(name);
 }
 
 // "... then shadows is chan_durand ..." -> "chan_durand" (the first conclusion).
@@ -46,7 +52,7 @@ std::vector<RuleAnalysis> analyze_rules(const std::string& kb_dir,
                                         const RuleAnalysisOptions& options) {
   std::vector<RuleAnalysis> out;
   for (const std::string& name : subsystems) {
-    const fuzzy::KnowledgeBase kb = fuzzy::read_fcl_file(kb_dir + "/" + name + ".fcl");
+    const fuzzy::KnowledgeBase kb = fuzzy::read_knowledge_base_file(fuzzy::knowledge_base_path(kb_dir, name));
     fuzzy::Engine engine = fuzzy::Engine::compile(kb);
     const int output = engine.output_index(name);
     const auto subsystem = scene::parse_subsystem(name);
@@ -68,6 +74,18 @@ std::vector<RuleAnalysis> analyze_rules(const std::string& kb_dir,
         for (int k = 0; k < options.points_per_axis; ++k) {
           values.push_back(v->minimum +
                            (v->maximum - v->minimum) * k / (options.points_per_axis - 1));
+        }
+        if (is_level_load(input)) {
+          // The level's decision sits at its terms' break points, which an even spacing
+          // would step over: sample them too.
+          for (const fuzzy::Term& t : v->terms) {
+            const std::vector<double> xy = fuzzy::term_vertices(t);
+            for (std::size_t p = 0; p + 1 < xy.size(); p += 2) {
+              if (xy[p] >= v->minimum && xy[p] <= v->maximum) values.push_back(xy[p]);
+            }
+          }
+          std::sort(values.begin(), values.end());
+          values.erase(std::unique(values.begin(), values.end()), values.end());
         }
       }
       axes.push_back(values);

@@ -15,6 +15,9 @@
 //        higher_overburdens     the frame with this subsystem at its top variant is over
 //                               the budget
 //        smoothness_drop        that frame is below 30 FPS (C13)
+//        load_at_<term>         the frame with this subsystem at the variant <term> (one of
+//                               its knowledge base's output terms) over the budget: what a
+//                               re-tuned knowledge base (tune.h) reads per quality level
 // The loads depend on the selection and the selection on the loads, so the decision is a
 // loop over the models: every `auto` subsystem starts at its lowest variant, all are
 // selected on the loads of the frame as it stands, and the frame takes the new selection,

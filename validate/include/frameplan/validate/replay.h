@@ -48,6 +48,9 @@ struct ReplayOptions {
   fuzzy::HysteresisSettings hysteresis;
   // Overrides each scenario's resolution for real runs (0: keep the scenario's).
   int width = 0, height = 0;
+  // A second folder of knowledge bases replayed beside `kb_dir` on the same frames (the
+  // thesis's beside a re-tuned one); "" for none.
+  std::string compare_kb_dir;
 };
 
 // A frame of `spec` measured in the renderer: the drawn frame (the frame harness) plus one
@@ -87,9 +90,17 @@ struct StepResult {
   double budget_ms = 0;
   std::string thesis_selection;
   bool thesis_match = false;
+  // false: the knowledge base reads facts the thesis's step does not give (a re-tuned one's
+  // load_at_<term>), so the rule verification does not apply to it.
+  bool thesis_applicable = true;
   Judgement model, real;
+  Judgement compare_model, compare_real;  // with ReplayOptions::compare_kb_dir
   std::vector<Alternative> alternatives;  // lowest quality first
 };
+
+// Whether a judgement selected the best quality that meets the budget (the lowest
+// alternative where none does, as best_fit.h counts).
+bool selects_best_fit(const Judgement& j, const std::vector<Alternative>& alternatives);
 
 struct ScenarioResult {
   std::string id, subsystem, file;
@@ -101,8 +112,13 @@ struct ReplayReport {
   int steps = 0;
   int verified = 0;  // thesis facts gave the thesis's selection
   int failed = 0;
+  int not_applicable = 0;  // steps whose knowledge base the thesis's facts cannot feed
   int model_agrees = 0, real_agrees = 0;  // with the thesis, where available
   int oscillations = 0;
+  // Steps (forward and reverse) whose selection is the best quality that meets the budget,
+  // with the models' and the measured frames; and the same for compare_kb_dir.
+  int model_best_fit = 0, real_best_fit = 0;
+  int compare_model_best_fit = 0, compare_real_best_fit = 0;
 };
 
 ReplayReport replay(const std::vector<Scenario>& scenarios, const ReplayOptions& options);

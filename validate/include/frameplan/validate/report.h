@@ -32,6 +32,8 @@
 
 namespace frameplan::validate {
 
+struct KbComparison;  // tune.h
+
 struct ReportContext {
   std::string machine;      // description of the machine the numbers come from
   std::string mode;         // "model", "real", "both"; "" without a replay
@@ -43,6 +45,9 @@ struct ReportContext {
   // How often each knowledge base selects the best quality that meets the budget on a
   // grid of scenes (best_fit.h); empty: no such section.
   std::vector<BestFitAgreement> best_fit;
+  std::string measured_frames_from;  // the measurements best fit was judged on ("": the models alone)
+  // Two folders of knowledge bases side by side (validate --compare-kb); may be null.
+  const KbComparison* comparison = nullptr;
 };
 
 struct ReportInputs {
