@@ -252,6 +252,17 @@ ReplayReport replay(const std::vector<Scenario>& scenarios, const ReplayOptions&
           spec.height = options.height;
         }
         const std::map<std::string, double> scene_facts = scene::features(spec).facts();
+        // The compared knowledge base's closed loop on the same frames, carrying its own
+        // selection from step to step in `current`.
+        const auto judge_compared = [&](const StepResult& step_result, std::string& current,
+                                        const std::string& best, auto time_of) {
+          const std::string from = current.empty() ? step_result.alternatives.front().variant : current;
+          Judgement j = closed_loop(*compare, sc.subsystem, scene_facts, step_result.alternatives, from, 0.0,
+                                    step_result.budget_ms, options, time_of);
+          j.best_that_fits = best;
+          if (!j.selection.empty()) current = j.selection;
+          return j;
+        };
 
         // Thesis facts: the rule verification.
         std::map<std::string, double> facts = scene_facts;
@@ -294,12 +305,7 @@ ReplayReport replay(const std::vector<Scenario>& scenarios, const ReplayOptions&
               r.alternatives, s, r.budget_ms, [](const Alternative& a) { return a.predicted_ms; });
           report.model_best_fit += selects_best_fit(r.model, r.alternatives) ? 1 : 0;
           if (compare) {
-            const std::string cstart = compare_model_current.empty() ? r.alternatives.front().variant
-                                                                     : compare_model_current;
-            r.compare_model = closed_loop(*compare, sc.subsystem, scene_facts, r.alternatives, cstart, 0.0,
-                                          r.budget_ms, options, predicted);
-            r.compare_model.best_that_fits = r.model.best_that_fits;
-            if (!r.compare_model.selection.empty()) compare_model_current = r.compare_model.selection;
+            r.compare_model = judge_compared(r, compare_model_current, r.model.best_that_fits, predicted);
             report.compare_model_best_fit += selects_best_fit(r.compare_model, r.alternatives) ? 1 : 0;
           }
           if (!r.model.selection.empty()) model_current = r.model.selection;
@@ -320,12 +326,7 @@ ReplayReport replay(const std::vector<Scenario>& scenarios, const ReplayOptions&
               r.alternatives, s, r.budget_ms, [](const Alternative& a) { return a.measured_ms; });
           report.real_best_fit += selects_best_fit(r.real, r.alternatives) ? 1 : 0;
           if (compare) {
-            const std::string cstart = compare_real_current.empty() ? r.alternatives.front().variant
-                                                                    : compare_real_current;
-            r.compare_real = closed_loop(*compare, sc.subsystem, scene_facts, r.alternatives, cstart, 0.0,
-                                         r.budget_ms, options, measured);
-            r.compare_real.best_that_fits = r.real.best_that_fits;
-            if (!r.compare_real.selection.empty()) compare_real_current = r.compare_real.selection;
+            r.compare_real = judge_compared(r, compare_real_current, r.real.best_that_fits, measured);
             report.compare_real_best_fit += selects_best_fit(r.compare_real, r.alternatives) ? 1 : 0;
           }
           if (!r.real.selection.empty()) real_current = r.real.selection;
