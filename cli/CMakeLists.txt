@@ -21,7 +21,8 @@ add_executable(frameplan
   accuracy_command.cpp
   accuracy_sim.cpp
   report_command.cpp
-  llvmpipe_env.cpp)
+  llvmpipe_env.cpp
+  default_models.cpp)
 add_dependencies(frameplan frameplan_version)
 target_include_directories(frameplan PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
                                              "${CMAKE_CURRENT_BINARY_DIR}/generated")

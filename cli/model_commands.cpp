@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "default_models.h"
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/model/composition.h"
 #include "frameplan/model/models_file.h"
@@ -27,7 +28,7 @@ constexpr const char* kAnchors =
     "mean error; random forest over rasterizer counters 14% out of sample";
 
 struct ModelOptions {
-  std::string db, out, models = FRAMEPLAN_DATA_DIR "/models/default.json", scene;
+  std::string db, out, models, scene;  // models "": the file fitted on this machine (default_models.h)
   std::string residuals;  // fit: where to write every held-out prediction (CSV)
   std::string machine_key, composition = "sum";
   double target_fps = 60, gpu_speed = 1, cpu_speed = 1;
@@ -305,7 +306,7 @@ void note_mesh_order(const scene::SceneSpec& spec, std::ostream& log) {
 }
 
 int run_predict(const ModelOptions& o) {
-  const model::ModelsFile models = model::read_models_file(o.models);
+  const model::ModelsFile models = model::read_models_file(models_file_or_default(o.models, std::cerr));
   const scene::SceneSpec spec = scene::load_scene_file(o.scene);
   note_models_machine(models, std::cerr);
   note_mesh_order(spec, std::cerr);
@@ -327,7 +328,7 @@ int run_predict(const ModelOptions& o) {
 
 int run_plan(const ModelOptions& o) {
   if (!(o.target_fps > 0)) throw std::invalid_argument("--target-fps must be positive");
-  const model::ModelsFile models = model::read_models_file(o.models);
+  const model::ModelsFile models = model::read_models_file(models_file_or_default(o.models, std::cerr));
   const scene::SceneSpec spec = scene::load_scene_file(o.scene);
   note_models_machine(models, std::cerr);
   note_mesh_order(spec, std::cerr);
@@ -381,8 +382,7 @@ int run_plan(const ModelOptions& o) {
 }
 
 void add_common(CLI::App* cmd, ModelOptions& o) {
-  cmd->add_option("--models", o.models, "Models file (default: the shipped one)")
-      ->capture_default_str();
+  cmd->add_option("--models", o.models, "Models file (default: the one fitted on this machine, else data/models/default.json)");
   cmd->add_option("--scene", o.scene, "Scene spec JSON")->required();
   cmd->add_option("--composition", o.composition,
                   "How parts combine: sum (serialized) or pipelined (max of CPU and GPU)")

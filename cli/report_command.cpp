@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "command.h"
+#include "default_models.h"
 #include "frameplan/render/shadows/accuracy.h"
 #include "frameplan/render/shadows/factory.h"
 #include "frameplan/scene/scene_json.h"
@@ -93,12 +94,14 @@ std::vector<validate::AccuracySubsystem> measure_accuracy(render::PlatformKind p
 
 struct ReportOptions {
   std::string out;
-  std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
+  std::string models;  // "": the file fitted on this machine (default_models.h)
   bool models_given = false;
   ReportDataOptions data;
 };
 
-int run_report(const ReportOptions& o) {
+int run_report(const ReportOptions& given) {
+  ReportOptions o = given;
+  o.models = models_file_or_default(o.models, std::cerr);
   model::ModelsFile models;
   bool have_models = false;
   std::string models_note;
@@ -246,8 +249,7 @@ void add_report_command(CLI::App& app, Action& action) {
       "as SVG (gnuplot), and a verdict on each claim C1-C13 (index.html, report.md)");
   cmd->add_option("--out", o->out, "Report folder (written as OUT.tmp, then renamed)")
       ->required();
-  cmd->add_option("--models", o->models, "Models file for the tables' predicted columns")
-      ->capture_default_str()
+  cmd->add_option("--models", o->models, "Models file for the tables' predicted columns (default: the one fitted on this machine, else data/models/default.json)")
       ->each([o](const std::string&) { o->models_given = true; });
   add_report_data_options(cmd, o->data);
   cmd->add_option("--platform", o->data.platform, "GL platform for screenshots and accuracy")

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "default_models.h"
 #include "frameplan/fuzzy/selector.h"
 #include "frameplan/model/models_file.h"
 #include "frameplan/render/platform.h"
@@ -29,7 +30,7 @@ struct SelectOptions {
   bool explain = false;
   bool json = false;
   std::string device = "cpu";
-  std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
+  std::string models;  // "": the file fitted on this machine (default_models.h)
   bool models_given = false;
   bool no_models = false;
   bool measure = false;
@@ -66,7 +67,9 @@ std::string number(double v) {
   return out.str();
 }
 
-int run_select(const SelectOptions& o) {
+int run_select(const SelectOptions& given) {
+  SelectOptions o = given;
+  if (!o.measure && !o.no_models) o.models = models_file_or_default(o.models, std::cerr);
   const scene::SceneSpec spec = scene::load_scene_file(o.scene);
   validate::DecideOptions d;
   d.kb_dir = o.kb_dir;
@@ -189,8 +192,7 @@ void add_select_command(CLI::App& app, Action& action) {
                   "smoothness_drop; data/knowledge/README.md)");
   cmd->add_option("--models", o->models,
                   "Models file the load facts are predicted from (the frame with the selection "
-                  "in place, settled over the models)")
-      ->capture_default_str()
+                  "in place, settled over the models) (default: the one fitted on this machine, else data/models/default.json)")
       ->each([o](const std::string&) { o->models_given = true; });
   CLI::Option* models_option = cmd->get_option("--models");
   CLI::Option* no_models = cmd->add_flag("--no-models", o->no_models, "Load facts only from --facts")->excludes(models_option);

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "command.h"
+#include "default_models.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/replay.h"
 #include "frameplan/validate/scenario.h"
@@ -25,7 +26,7 @@ namespace {
 struct TuneCliOptions {
   std::string out;
   std::string kb = FRAMEPLAN_DATA_DIR "/knowledge";
-  std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
+  std::string models;  // "": the file fitted on this machine (default_models.h)
   std::vector<std::string> perf;
   std::string db;
   bool no_measurements = false;
@@ -66,7 +67,8 @@ std::string in_tree(const std::string& path) {
   return rel.string();
 }
 
-int run_tune(const TuneCliOptions& o) {
+int run_tune(const TuneCliOptions& given) {
+  TuneCliOptions o = given;
   if (o.no_measurements && (!o.perf.empty() || !o.db.empty())) {
     throw std::invalid_argument("--no-measurements with --perf or --db: give one or the other");
   }
@@ -78,6 +80,7 @@ int run_tune(const TuneCliOptions& o) {
     subsystems.push_back(*s);
   }
   if (subsystems.empty()) subsystems.assign(scene::kAllSubsystems.begin(), scene::kAllSubsystems.end());
+  o.models = models_file_or_default(o.models, std::cerr);
   const model::ModelsFile models = model::read_models_file(o.models);
   note_models_machine(models, std::cerr);
 
@@ -229,7 +232,7 @@ void add_tune_command(CLI::App& app, Action& action) {
   cmd->add_option("--out", o->out, "Folder for the tuned <subsystem>.fcl files (created when missing)")->required();
   cmd->add_option("--kb", o->kb, "The thesis's knowledge bases: output terms and the comparison")
       ->capture_default_str();
-  cmd->add_option("--models", o->models, "Models file of this machine")->capture_default_str();
+  cmd->add_option("--models", o->models, "Models file (default: the one fitted on this machine, else data/models/default.json)");
   cmd->add_option("--perf", o->perf,
                   "Measurements as CSV exports (repeatable; default: data/perf/<the models' machine>/"
                   "reference.csv and held_out.csv)");

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "default_models.h"
 #include "frameplan/measure/heap.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/best_fit.h"
@@ -25,7 +26,7 @@ namespace {
 struct ValidateOptions {
   std::string scenarios = FRAMEPLAN_DATA_DIR "/scenarios";
   std::string kb = FRAMEPLAN_DATA_DIR "/knowledge";
-  std::string models = FRAMEPLAN_DATA_DIR "/models/default.json";
+  std::string models;  // "": the file fitted on this machine (default_models.h)
   std::string mode = "model", report, platform = "osmesa", resolution;
   std::string compare_kb;  // a second folder replayed and judged beside --kb
   bool json = false;
@@ -91,7 +92,8 @@ nlohmann::json comparison_json(const validate::KbComparison& k) {
   return out;
 }
 
-int run_validate(const ValidateOptions& o) {
+int run_validate(const ValidateOptions& given) {
+  ValidateOptions o = given;
   // gnuplot draws the report's figures: missing, say so before the (long) replay.
   if (!o.report.empty()) validate::find_gnuplot();
   validate::ReplayOptions r;
@@ -110,6 +112,7 @@ int run_validate(const ValidateOptions& o) {
   }
   model::ModelsFile models;
   if (r.mode != validate::Mode::kReal) {
+    o.models = models_file_or_default(o.models, std::cerr);
     models = model::read_models_file(o.models);
     r.models = &models;
     note_models_machine(models, std::cerr);
@@ -257,7 +260,7 @@ void add_validate_command(CLI::App& app, Action& action) {
   cmd->add_option("--scenarios", o->scenarios, "Folder of scenario files")->capture_default_str();
   cmd->add_option("--kb", o->kb, "Folder of <subsystem>.fcl knowledge bases")
       ->capture_default_str();
-  cmd->add_option("--models", o->models, "Models file for the model mode")->capture_default_str();
+  cmd->add_option("--models", o->models, "Models file for the model mode (default: the one fitted on this machine, else data/models/default.json)");
   cmd->add_option("--compare-kb", o->compare_kb,
                   "A second folder of knowledge bases (e.g. `frameplan tune --out`), replayed on the same frames "
                   "and judged beside --kb in the text, --json and the report");

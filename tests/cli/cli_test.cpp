@@ -1152,3 +1152,66 @@ TEST(ValidateCli, ComparesTwoKnowledgeBaseFolders) {
 }
 
 }  // namespace
+
+namespace {
+
+// Without --models, predict (like plan, select, validate, report and tune) reads the models
+// file fitted on this machine's CPU: the user's models folder first, then the shipped ones;
+// and says which and why.
+class DefaultModelsCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("frameplan_models_dir_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string env() const { return "FRAMEPLAN_MODELS_DIR=" + dir_.string(); }
+  std::filesystem::path dir_;
+  const std::string scene_ = " --scene " + kData + "/scenes/reference_room.json";
+};
+
+TEST_F(DefaultModelsCli, ReadsTheFileFittedOnThisMachineAndSaysWhy) {
+  // This machine's CPU, as the choice names it.
+  const Result first = run("predict --json" + scene_, env());
+  ASSERT_EQ(first.status, 0) << first.err;
+  const std::size_t open = first.err.find("CPU (\"");
+  ASSERT_NE(open, std::string::npos) << first.err;
+  const std::size_t close = first.err.find("\", ", open + 6);
+  const std::string cpu = first.err.substr(open + 6, close - open - 6);
+  const int cores = std::atoi(first.err.c_str() + close + 3);
+  ASSERT_GT(cores, 0) << first.err;
+
+  // A file in the user's folder fitted on this CPU wins over the shipped ones; one fitted on
+  // another CPU is passed over.
+  std::ifstream xeon(kData + "/models/84017e46351272e3.json");
+  nlohmann::json mine = nlohmann::json::parse(xeon);
+  mine["cpu_model"] = cpu;
+  mine["cores"] = cores;
+  mine["machine_key"] = "mine";
+  std::ofstream(dir_ / "mine.json") << mine.dump();
+  nlohmann::json foreign = mine;
+  foreign["cpu_model"] = "Some Other CPU";
+  foreign["machine_key"] = "foreign";
+  std::ofstream(dir_ / "foreign.json") << foreign.dump();
+  const Result chosen = run("predict --json" + scene_, env());
+  ASSERT_EQ(chosen.status, 0) << chosen.err;
+  EXPECT_NE(chosen.err.find("models: " + (dir_ / "mine.json").string() + " (fitted on this machine's CPU"),
+            std::string::npos)
+      << chosen.err;
+  EXPECT_NE(chosen.err.find("from the user's models folder"), std::string::npos) << chosen.err;
+  EXPECT_EQ(chosen.err.find("note: the models"), std::string::npos) << chosen.err;  // no CPU mismatch
+  // Its numbers are that file's: the same as naming it.
+  const Result named = run("predict --json --models " + (dir_ / "mine.json").string() + scene_, env());
+  ASSERT_EQ(named.status, 0) << named.err;
+  EXPECT_EQ(nlohmann::json::parse(chosen.out), nlohmann::json::parse(named.out));
+  EXPECT_EQ(named.err.find("models: "), std::string::npos) << named.err;  // named: nothing to say
+  // plan, select and validate choose the same way.
+  for (const std::string& cmd : {"plan --target-fps 30 --json" + scene_, "select --json" + scene_,
+                                 "validate --json --scenarios " + kData + "/scenarios"}) {
+    const Result r = run(cmd, env());
+    EXPECT_NE(r.err.find("models: " + (dir_ / "mine.json").string()), std::string::npos) << cmd << "\n" << r.err;
+  }
+}
+
+}  // namespace
