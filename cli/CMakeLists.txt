@@ -18,6 +18,7 @@ add_executable(frameplan
   timeline_command.cpp
   validate_command.cpp
   tune_command.cpp
+  calibrate_command.cpp
   accuracy_command.cpp
   accuracy_sim.cpp
   report_command.cpp

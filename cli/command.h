@@ -37,5 +37,6 @@ void add_accuracy_command(CLI::App& app, Action& action);
 void add_report_command(CLI::App& app, Action& action);
 // `command_line` is recorded with each run in the performance database.
 void add_bench_command(CLI::App& app, Action& action, const std::string& command_line);
+void add_calibrate_command(CLI::App& app, Action& action, const std::string& command_line);
 
 }  // namespace frameplan::cli

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
     std::string command_line;
     for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
     add_bench_command(app, action, command_line);
+    add_calibrate_command(app, action, command_line);
   }
 
   try {

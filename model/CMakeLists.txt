@@ -16,7 +16,8 @@ add_library(frameplan_model
   src/composition.cpp
   src/models_file.cpp
   src/student_t.cpp
-  src/work_features.cpp)
+  src/work_features.cpp
+  src/calibrate.cpp)
 target_include_directories(frameplan_model PUBLIC include)
 target_link_libraries(frameplan_model
   PUBLIC frameplan_scene frameplan_measure

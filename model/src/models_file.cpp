@@ -765,6 +765,8 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
                     {"heap", models.heap},
                     {"source", models.source},
                     {"source_rows", models.source_rows},
+                    {"calibrated_from", models.calibrated_from},
+                    {"calibration", models.calibration},
                     {"created_at", models.created_at},
                     {"git_revision", models.git_revision},
                     {"targets",
@@ -825,6 +827,9 @@ ModelsFile read_models_file(const std::string& path) {
     }
     m.source = doc.value("source", "");
     m.source_rows = doc.value("source_rows", 0);
+    where = "calibration";
+    m.calibrated_from = doc.value("calibrated_from", "");
+    m.calibration = doc.value("calibration", std::vector<std::string>{});
     m.created_at = doc.value("created_at", "");
     m.git_revision = doc.value("git_revision", "");
     where = "variants";

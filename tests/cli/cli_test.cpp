@@ -1215,3 +1215,74 @@ TEST_F(DefaultModelsCli, ReadsTheFileFittedOnThisMachineAndSaysWhy) {
 }
 
 }  // namespace
+
+namespace {
+
+// frameplan calibrate: the offline evaluation on the shipped datasets, the score of a
+// models file on a dataset, and a real calibration that resumes and installs itself.
+TEST(CalibrateCli, EvaluatesTheTransferBetweenTheShippedMachines) {
+  const Result r = run("calibrate --json --evaluate " + kData + "/models/84017e46351272e3.json " + kData +
+                       "/perf/6aec72d885c7b916/reference.csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  bool forty = false;
+  for (const auto& p : doc["points"]) {
+    EXPECT_LT(p["method"]["median"].get<double>(), p["unchanged"]["median"].get<double>());
+    if (p["k"] == 40) {
+      forty = true;
+      EXPECT_LE(p["method"]["median"].get<double>(), 0.06);
+      EXPECT_LE(p["method"]["p95"].get<double>(), 0.20);
+    }
+  }
+  EXPECT_TRUE(forty);
+}
+
+TEST(CalibrateCli, BadInputExitsTwo) {
+  EXPECT_EQ(run("calibrate").status, 2);  // neither --out nor --evaluate
+  const Result missing = run("calibrate --evaluate /nonexistent/models.json " + kData + "/perf/6aec72d885c7b916/reference.csv");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("/nonexistent/models.json"), std::string::npos) << missing.err;
+  EXPECT_EQ(run("calibrate --out /tmp/x.json --minutes -1").status, 2);
+}
+
+class CalibrateRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("frameplan_calibrate_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_ / "models");
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+};
+
+TEST_F(CalibrateRun, MeasuresResumesAndBecomesThisMachinesDefault) {
+  const std::string env = "FRAMEPLAN_MODELS_DIR=" + (dir_ / "models").string();
+  const std::string args = "calibrate --json --max-configurations 3 --out " + (dir_ / "cal.json").string();
+  const Result first = run(args, env);
+  ASSERT_EQ(first.status, 0) << first.err;
+  const auto a = nlohmann::json::parse(first.out);
+  EXPECT_EQ(a["measured"], 3);
+  // A row the sweep flags noisy is measured but not calibrated on.
+  const int used = a["configurations"].get<int>();
+  EXPECT_GE(used, 1);
+  EXPECT_LE(used, 3);
+  EXPECT_NE(first.err.find("[3/3]"), std::string::npos) << first.err;  // progress with the ETA
+  // Run again: the measurements are kept in the database, nothing is measured twice.
+  const Result again = run(args, env);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["resumed"], 3);
+  EXPECT_EQ(nlohmann::json::parse(again.out)["measured"], 0);
+  // The file records its source and its rows, and predict now reads it by default.
+  std::ifstream in(dir_ / "cal.json");
+  const auto models = nlohmann::json::parse(in);
+  EXPECT_NE(models["calibrated_from"].get<std::string>().find("default.json"), std::string::npos);
+  EXPECT_EQ(models["calibration"].size(), static_cast<std::size_t>(used) + 1);  // how, then one line per row
+  const std::string installed = a["installed"].get<std::string>();
+  EXPECT_EQ(std::filesystem::path(installed).parent_path(), dir_ / "models");
+  const Result p = run("predict --scene " + kData + "/scenes/reference_room.json", env);
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_NE(p.err.find("models: " + installed), std::string::npos) << p.err;
+}
+
+}  // namespace

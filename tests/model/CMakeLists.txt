@@ -1,5 +1,6 @@
 add_executable(frameplan_model_tests
   calibration_test.cpp
+  transfer_test.cpp
   fit_test.cpp
   mesh_features_test.cpp
   models_file_test.cpp

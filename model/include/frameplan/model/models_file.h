@@ -142,6 +142,11 @@ struct ModelsFile {
   std::string heap;
   std::string source;   // database path or dataset name
   int source_rows = 0;
+  // A calibrated file (calibrate.h): the models file it was adapted from, and one line per
+  // calibration row (its configuration, measured and predicted before and after) and how
+  // the adaptation was made. Empty for a file fitted from its own rows.
+  std::string calibrated_from;
+  std::vector<std::string> calibration;
   std::string created_at;
   std::string git_revision;
   std::map<std::string, VariantModel> variants;  // by "subsystem.variant" and "frame.base"
