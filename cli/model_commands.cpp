@@ -1,8 +1,10 @@
 // frameplan fit / predict / plan: cost models from the performance database, frame-time
 // predictions with intervals, and what-if capacity planning.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <array>
 #include <cstdio>
+#include <set>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -33,6 +35,7 @@ struct ModelOptions {
   std::string machine_key, composition = "sum";
   double target_fps = 60, gpu_speed = 1, cpu_speed = 1;
   bool json = false;
+  bool all = false;  // plan: count limits for every variant, not only the planned ones
 };
 
 std::string percent(double v) {
@@ -341,8 +344,21 @@ int run_plan(const ModelOptions& o) {
                           {"fits", s.fits},
                           {"fixed_by_spec", s.fixed_by_spec}});
   }
-  Json limits = Json::array();
+  // Count limits for the variants the plan chose (and the fixed ones), all with --all.
+  std::set<std::string> planned = {"frame.base"};
+  for (const auto& s : plan.subsystems) {
+    if (!s.variant.empty()) planned.insert(scene::qualified_name(s.subsystem, s.variant));
+  }
+  std::vector<model::CapacityLimit> shown;
   for (const auto& l : plan.limits) {
+    if (o.all || planned.count(l.variant) != 0) shown.push_back(l);
+  }
+  Json remedies = Json::array();
+  for (const auto& r : plan.remedies) {
+    remedies.push_back({{"kind", r.kind}, {"change", r.change}, {"frame", prediction_json(r.frame)}});
+  }
+  Json limits = Json::array();
+  for (const auto& l : shown) {
     limits.push_back({{"variant", l.variant},
                       {"quantity", l.quantity},
                       {"largest", l.largest},
@@ -355,6 +371,8 @@ int run_plan(const ModelOptions& o) {
                       {"cpu_speed", o.cpu_speed},
                       {"subsystems", subsystems},
                       {"frame", prediction_json(plan.frame)},
+                      {"meets_target", plan.frame.frame_ms <= plan.budget_ms},
+                      {"what_would_fit", remedies},
                       {"limits", limits}}
                      .dump(2)
               << "\n";
@@ -370,8 +388,25 @@ int run_plan(const ModelOptions& o) {
                                 : "nothing fits: lowest");
   }
   print_prediction(plan.frame);
-  std::cout << "largest counts that still meet the target:\n";
-  for (const auto& l : plan.limits) {
+  if (!plan.remedies.empty()) {
+    std::printf("nothing fits %.1f FPS as the scene stands; each of these would (predicted, 90%% interval):\n",
+                plan.target_fps);
+    for (const auto& r : plan.remedies) {
+      std::printf("  %-15s %-34s %.3f ms [%.3f, %.3f], %.1f FPS\n", r.kind.c_str(), r.change.c_str(), r.frame.frame_ms,
+                  r.frame.low_ms, r.frame.high_ms, r.frame.fps);
+    }
+  } else if (plan.frame.frame_ms > plan.budget_ms) {
+    std::printf("nothing fits %.1f FPS, and no single change of resolution, subsystems, counts or speed does\n",
+                plan.target_fps);
+  }
+  const bool none_fits = std::all_of(shown.begin(), shown.end(), [](const auto& l) { return l.largest < 0; });
+  if (none_fits && !shown.empty()) {
+    std::cout << "no light, object or particle count alone meets the target with these variants, not even 0\n";
+    return kExitOk;
+  }
+  std::cout << "largest counts that still meet the target" << (o.all ? "" : " (the planned variants; --all for every one)")
+            << ":\n";
+  for (const auto& l : shown) {
     const std::string value = l.largest < 0 ? "none (even 0 misses)"
                               : l.at_maximum ? "no limit (fits at the spec's maximum, " +
                                                    std::to_string(l.largest) + ")"
@@ -417,6 +452,7 @@ void add_model_commands(CLI::App& app, Action& action) {
       "plan", "The best quality per subsystem that meets a frame rate, and capacity limits");
   add_common(plan, *o);
   plan->add_option("--target-fps", o->target_fps, "Frame rate to meet")->required();
+  plan->add_flag("--all", o->all, "Count limits for every variant of every subsystem, not only the planned ones");
   plan->callback([o, &action] { action = [o] { return run_plan(*o); }; });
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "frameplan/model/work_features.h"
 #include "frameplan/scene/catalog.h"
@@ -131,6 +133,125 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
   return out;
 }
 
+namespace {
+
+std::vector<Remedy> remedies(const ModelsFile& models, const scene::SceneSpec& spec,
+                             const std::map<scene::Subsystem, std::string>& chosen, const Plan& plan,
+                             Composition composition, const Scaling& scaling) {
+  std::vector<Remedy> out;
+  if (plan.frame.frame_ms <= plan.budget_ms || !plan.frame.unmodelled.empty()) return out;
+  const auto frame_of = [&](const scene::SceneSpec& s, const std::map<scene::Subsystem, std::string>& v,
+                            const Scaling& sc) { return predict_frame(models, s, v, composition, sc); };
+  const auto fits = [&](const FramePrediction& p) { return p.unmodelled.empty() && p.frame_ms <= plan.budget_ms; };
+  // The largest resolution of the same aspect: the frame grows with the pixels.
+  {
+    const auto at = [&](double f) {
+      scene::SceneSpec s = spec;
+      s.width = std::max(1, static_cast<int>(std::lround(spec.width * f)));
+      s.height = std::max(1, static_cast<int>(std::lround(spec.height * f)));
+      return s;
+    };
+    if (fits(frame_of(at(0.02), chosen, scaling))) {
+      double yes = 0.02, no = 1.0;
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (yes + no);
+        (fits(frame_of(at(mid), chosen, scaling)) ? yes : no) = mid;
+      }
+      const scene::SceneSpec s = at(yes);
+      out.push_back({"resolution", std::to_string(s.width) + "x" + std::to_string(s.height), frame_of(s, chosen, scaling)});
+    }
+  }
+  // Subsystems off, the costliest part first, until the frame fits.
+  {
+    std::vector<std::pair<double, scene::Subsystem>> parts;
+    for (const PartPrediction& p : plan.frame.parts) {
+      if (p.variant == "frame.base") continue;
+      for (const auto& [s, c] : spec.effects) {
+        (void)c;
+        if (p.variant.rfind(std::string(scene::subsystem_name(s)) + ".", 0) == 0) parts.push_back({p.cost.frame_ms, s});
+      }
+    }
+    std::sort(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    scene::SceneSpec s = spec;
+    std::map<scene::Subsystem, std::string> v = chosen;
+    std::string off;
+    bool found = false;
+    for (const auto& [ms, sub] : parts) {
+      s.effects.erase(sub);
+      v.erase(sub);
+      off += (off.empty() ? "" : ", ") + std::string(scene::subsystem_name(sub)) + " off";
+      const FramePrediction p = frame_of(s, v, scaling);
+      if (fits(p)) {
+        out.push_back({"subsystems off", off, p});
+        found = true;
+        break;
+      }
+    }
+    // Every subsystem off and the bare frame still misses: with fewer lights too.
+    int& lights = spec.dynamic_lights == 0 && spec.static_lights > 0 ? s.static_lights : s.dynamic_lights;
+    const int now = lights;
+    if (!found && !parts.empty() && now > 0) {
+      lights = 0;
+      if (fits(frame_of(s, v, scaling))) {
+        int yes = 0, no = now;
+        while (no - yes > 1) {
+          const int mid = yes + (no - yes) / 2;
+          lights = mid;
+          (fits(frame_of(s, v, scaling)) ? yes : no) = mid;
+        }
+        lights = yes;
+        out.push_back({"subsystems off", off + " and at most " + std::to_string(yes) + " lights",
+                       frame_of(s, v, scaling)});
+      }
+    }
+  }
+  // The most lights, objects or particles that fit.
+  const bool static_only = spec.dynamic_lights == 0 && spec.static_lights > 0;
+  const auto count = [&](const char* kind, int now, auto set) {
+    if (now <= 0) return;
+    scene::SceneSpec s = spec;
+    set(s, 0);
+    if (!fits(frame_of(s, chosen, scaling))) return;
+    int yes = 0, no = now;
+    while (no - yes > 1) {
+      const int mid = yes + (no - yes) / 2;
+      set(s, mid);
+      (fits(frame_of(s, chosen, scaling)) ? yes : no) = mid;
+    }
+    set(s, yes);
+    out.push_back({kind, "at most " + std::to_string(yes) + " (now " + std::to_string(now) + ")", frame_of(s, chosen, scaling)});
+  };
+  count("lights", static_only ? spec.static_lights : spec.dynamic_lights, [&](scene::SceneSpec& s, int n) {
+    (static_only ? s.static_lights : s.dynamic_lights) = n;
+  });
+  count("objects", spec.objects, [](scene::SceneSpec& s, int n) { s.objects = n; });
+  count("particles", spec.particles, [](scene::SceneSpec& s, int n) { s.particles = n; });
+  // A faster GPU side or CPU side: the frame is the sum (or the larger) of the two.
+  for (const bool gpu : {true, false}) {
+    double lo = 1, hi = 1;
+    const auto with = [&](double f) {
+      Scaling sc = scaling;
+      (gpu ? sc.gpu_speed : sc.cpu_speed) *= f;
+      return sc;
+    };
+    while (hi < 1e4 && !fits(frame_of(spec, chosen, with(hi)))) {
+      lo = hi;
+      hi *= 2;
+    }
+    if (!fits(frame_of(spec, chosen, with(hi)))) continue;
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (fits(frame_of(spec, chosen, with(mid))) ? hi : lo) = mid;
+    }
+    char text[64];
+    std::snprintf(text, sizeof text, "%.2fx faster", hi);
+    out.push_back({gpu ? "gpu speed" : "cpu speed", text, frame_of(spec, chosen, with(hi))});
+  }
+  return out;
+}
+
+}  // namespace
+
 Plan plan_frame(const ModelsFile& models, const scene::SceneSpec& spec, double target_fps,
                 Composition composition, const Scaling& scaling) {
   Plan plan;
@@ -230,6 +351,7 @@ Plan plan_frame(const ModelsFile& models, const scene::SceneSpec& spec, double t
               scene::kMaxParticles),
           scene::kMaxParticles);
   };
+  plan.remedies = remedies(models, spec, chosen, plan, composition, scaling);
   if (spec.effects.empty()) add_limits("frame.base", chosen);
   for (const auto& [s, choice] : spec.effects) {
     std::vector<std::string> options =

@@ -1286,3 +1286,33 @@ TEST_F(CalibrateRun, MeasuresResumesAndBecomesThisMachinesDefault) {
 }
 
 }  // namespace
+
+namespace {
+
+// plan where nothing fits says what would: each change with its predicted frame; count
+// limits only for the planned variants unless --all.
+TEST(PlanCli, WhereNothingFitsItNamesWhatWould) {
+  const std::string scene = ::testing::TempDir() + "/frameplan_plan_heavy.json";
+  std::ofstream(scene) << R"({"resolution": [1280, 720], "mesh": "car", "objects": 10, "particles": 3000,
+      "lights": {"static": 0, "dynamic": 5}, "caster_distance": 20, "budget_fps": 30,
+      "effects": {"shadows": "auto", "shading": "auto", "reflection": "auto", "post": "auto", "particles": "auto"}})";
+  const std::string models = " --models " + kData + "/models/6aec72d885c7b916.json";
+  const Result j = run("plan --json --target-fps 30 --scene " + scene + models);
+  ASSERT_EQ(j.status, 0) << j.err;
+  const auto doc = nlohmann::json::parse(j.out);
+  EXPECT_FALSE(doc["meets_target"].get<bool>());
+  ASSERT_FALSE(doc["what_would_fit"].empty());
+  for (const auto& r : doc["what_would_fit"]) {
+    EXPECT_LE(r["frame"]["frame_ms"].get<double>(), doc["budget_ms"].get<double>()) << r["change"];
+  }
+  const Result text = run("plan --target-fps 30 --scene " + scene + models);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("each of these would"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("resolution"), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find("none (even 0 misses)"), std::string::npos) << text.out;
+  const Result all = run("plan --json --all --target-fps 30 --scene " + scene + models);
+  EXPECT_GT(nlohmann::json::parse(all.out)["limits"].size(), doc["limits"].size());
+  std::filesystem::remove(scene);
+}
+
+}  // namespace

@@ -1,6 +1,7 @@
 add_executable(frameplan_model_tests
   calibration_test.cpp
   transfer_test.cpp
+  plan_test.cpp
   fit_test.cpp
   mesh_features_test.cpp
   models_file_test.cpp

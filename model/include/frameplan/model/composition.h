@@ -71,12 +71,25 @@ struct CapacityLimit {
   bool at_maximum = false;
 };
 
+// One change to the scene or the machine that the models predict meets the target, where
+// the planned frame does not: the frame with it, and its interval.
+struct Remedy {
+  std::string kind;    // "resolution", "subsystems off", "lights", "objects", "particles", "gpu speed", "cpu speed"
+  std::string change;  // what to do, in words: "640x360", "shading off, post off", "at most 3 lights", "2.1x"
+  FramePrediction frame;
+};
+
 struct Plan {
   double target_fps = 0;
   double budget_ms = 0;
   std::vector<SubsystemPlan> subsystems;
   FramePrediction frame;  // with the planned variants
   std::vector<CapacityLimit> limits;
+  // Where the planned frame misses the target: each single change that would meet it with
+  // the planned variants (the largest resolution of the same aspect; the fewest subsystems
+  // off, costliest first; the most lights, objects or particles; the GPU-side or CPU-side
+  // speed-up). Empty when the frame meets the target.
+  std::vector<Remedy> remedies;
 };
 
 // Greedy in catalog order: each `auto` subsystem, in turn, takes the highest-quality

@@ -1,0 +1,84 @@
+// plan_frame where nothing fits (composition.h Remedy): each change it names meets the
+// target by the models, and is the largest (or smallest) such change.
+#include <gtest/gtest.h>
+
+#include "frameplan/model/composition.h"
+#include "frameplan/model/models_file.h"
+#include "frameplan/scene/scene_json.h"
+
+namespace frameplan::model {
+namespace {
+
+const std::string kData = std::string(FRAMEPLAN_SOURCE_DIR) + "/data";
+
+// A 1280x720 frame with ten cars, five lights, particles and five subsystems on auto.
+scene::SceneSpec heavy() {
+  return scene::parse_scene(R"({"resolution": [1280, 720], "mesh": "car", "objects": 10, "particles": 3000,
+      "lights": {"static": 0, "dynamic": 5}, "caster_distance": 20, "budget_fps": 30,
+      "effects": {"shadows": "auto", "shading": "auto", "reflection": "auto", "post": "auto",
+                  "particles": "auto"}})",
+                            "heavy.json");
+}
+
+std::map<scene::Subsystem, std::string> planned(const Plan& p) {
+  std::map<scene::Subsystem, std::string> out;
+  for (const SubsystemPlan& s : p.subsystems) out[s.subsystem] = s.variant;
+  return out;
+}
+
+TEST(PlanRemedies, EachChangeMeetsTheTargetAndIsTheLargestThatDoes) {
+  for (const char* machine : {"84017e46351272e3", "6aec72d885c7b916"}) {
+    SCOPED_TRACE(machine);
+    const ModelsFile models = read_models_file(kData + "/models/" + machine + ".json");
+    const scene::SceneSpec spec = heavy();
+    const Plan p = plan_frame(models, spec, 30);
+    ASSERT_GT(p.frame.frame_ms, p.budget_ms);
+    ASSERT_FALSE(p.remedies.empty());
+    const auto chosen = planned(p);
+    bool resolution = false, speed = false;
+    for (const Remedy& r : p.remedies) {
+      SCOPED_TRACE(r.kind + ": " + r.change);
+      EXPECT_LE(r.frame.frame_ms, p.budget_ms);
+      if (r.kind == "resolution") {
+        resolution = true;
+        int w = 0, h = 0;
+        ASSERT_EQ(std::sscanf(r.change.c_str(), "%dx%d", &w, &h), 2);
+        scene::SceneSpec s = spec;
+        s.width = w;
+        s.height = h;
+        EXPECT_LE(predict_frame(models, s, chosen).frame_ms, p.budget_ms);
+        // Noticeably larger misses: the change is no smaller than it needs to be.
+        s.width = w * 21 / 20;
+        s.height = h * 21 / 20;
+        EXPECT_GT(predict_frame(models, s, chosen).frame_ms, p.budget_ms);
+        EXPECT_NEAR(static_cast<double>(w) / h, 1280.0 / 720, 0.02);
+      }
+      if (r.kind == "gpu speed") {
+        speed = true;
+        double f = 0;
+        ASSERT_EQ(std::sscanf(r.change.c_str(), "%lf", &f), 1);
+        EXPECT_GT(f, 1.0);
+        Scaling slower;
+        slower.gpu_speed = f * 0.95;
+        EXPECT_GT(predict_frame(models, spec, chosen, Composition::kSum, slower).frame_ms, p.budget_ms);
+      }
+    }
+    EXPECT_TRUE(resolution);
+    EXPECT_TRUE(speed);
+  }
+}
+
+TEST(PlanRemedies, NoneWhereThePlanMeetsTheTarget) {
+  const ModelsFile models = read_models_file(kData + "/models/6aec72d885c7b916.json");
+  scene::SceneSpec spec = heavy();
+  spec.width = 160;
+  spec.height = 90;
+  spec.objects = 1;
+  spec.dynamic_lights = 1;
+  const Plan p = plan_frame(models, spec, 30);
+  ASSERT_LE(p.frame.frame_ms, p.budget_ms);
+  EXPECT_TRUE(p.remedies.empty());
+}
+
+}  // namespace
+}  // namespace frameplan::model
