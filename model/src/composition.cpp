@@ -105,6 +105,24 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
     Prediction p = v == "frame.base" && !replaced.empty()
                        ? predict(without_terms(it->second.fit, replaced), part_x)
                        : predict(it->second.fit, part_x);
+    // No part is surer than its fit was on configurations it had not seen: its half-width
+    // is at least the 90th percentile of its held-out relative errors (0.84 of the larger
+    // p95 of the two hold-outs, as for normal errors) times the frame those errors are
+    // relative to (for an increment, the composed frame). The calibrated covariance
+    // interval can be narrower, even zero, for an increment whose base's interval already
+    // covered its held-out frames.
+    {
+      const VariantModel& m = it->second;
+      double p95 = 0;
+      if (m.cv_lights.predictions > 0) p95 = std::max(p95, m.cv_lights.p95_abs_rel_error);
+      if (m.cv_meshes.predictions > 0) p95 = std::max(p95, m.cv_meshes.p95_abs_rel_error);
+      const double relative_to = p.frame_ms + (m.on_base ? part_x.offset_ms : 0.0);
+      const double floor_half = 0.84 * p95 * relative_to;
+      if (p.high_ms - p.frame_ms < floor_half) {
+        p.high_ms = p.frame_ms + floor_half;
+        p.low_ms = std::max(0.0, p.frame_ms - floor_half);
+      }
+    }
     const double speed = part.cpu_side ? scaling.cpu_speed : scaling.gpu_speed;
     p.frame_ms /= speed;
     p.low_ms /= speed;

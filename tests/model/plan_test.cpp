@@ -82,3 +82,41 @@ TEST(PlanRemedies, NoneWhereThePlanMeetsTheTarget) {
 
 }  // namespace
 }  // namespace frameplan::model
+
+namespace frameplan::model {
+namespace {
+
+// No part's interval is narrower than its fit was wrong on configurations it had not seen
+// (0.84 of its held-out p95, relative to the frame those errors are of), off the measured
+// grid too: a grouping at 1366x768 with 5 lights, which no sweep measured.
+TEST(PartIntervals, NoNarrowerThanTheFitsHeldOutSpread) {
+  for (const char* machine : {"84017e46351272e3", "6aec72d885c7b916"}) {
+    SCOPED_TRACE(machine);
+    const ModelsFile models = read_models_file(kData + "/models/" + machine + ".json");
+    int checked = 0;
+    for (const auto& [name, m] : models.variants) {
+      if (name.rfind("physics.", 0) == 0 || name.rfind("particles.", 0) == 0 || name == "frame.base") continue;
+      const std::size_t dot = name.find('.');
+      scene::SceneSpec spec = heavy();
+      spec.width = 1366;
+      spec.height = 768;
+      spec.objects = 1;
+      spec.particles = 0;
+      spec.effects.clear();
+      spec.effects[*scene::parse_subsystem(name.substr(0, dot))] = scene::EffectChoice{false, name.substr(dot + 1)};
+      const FramePrediction p = predict_frame(models, spec);
+      ASSERT_EQ(p.parts.size(), 2u) << name;
+      const PartPrediction& part = p.parts[1];
+      const double p95 = std::max(m.cv_lights.predictions > 0 ? m.cv_lights.p95_abs_rel_error : 0.0,
+                                  m.cv_meshes.predictions > 0 ? m.cv_meshes.p95_abs_rel_error : 0.0);
+      const double relative_to = part.cost.frame_ms + (m.on_base ? p.parts[0].cost.frame_ms : 0.0);
+      EXPECT_GE(part.cost.high_ms - part.cost.frame_ms, 0.84 * p95 * relative_to * (1 - 1e-9)) << name;
+      EXPECT_GT(part.cost.high_ms - part.cost.frame_ms, 0.0) << name;
+      ++checked;
+    }
+    EXPECT_GE(checked, 15);
+  }
+}
+
+}  // namespace
+}  // namespace frameplan::model
