@@ -77,6 +77,13 @@ ModelsChoice choose_models_file() {
   return {c.path, why};
 }
 
+std::string this_machine_unless(const std::string& rows_machine) {
+  if (rows_machine.empty() || rows_machine == "this machine") return "";
+  const measure::MachineInfo here = measure::probe_machine();
+  const std::string me = here.cpu_model + ", " + std::to_string(here.cores) + " cores";
+  return rows_machine.rfind(me, 0) == 0 ? "" : me;
+}
+
 std::string models_file_or_default(const std::string& given, std::ostream& log) {
   if (!given.empty()) return given;
   const ModelsChoice c = choose_models_file();

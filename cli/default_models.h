@@ -25,6 +25,11 @@ struct ModelsChoice {
 
 ModelsChoice choose_models_file();
 
+// The description of this machine ("CPU, N cores") when `rows_machine` (a description
+// that starts with the rows' CPU and core count) is another one's; "" when it is this one's
+// or says nothing.
+std::string this_machine_unless(const std::string& rows_machine);
+
 // `given` when not empty, else choose_models_file(), saying on `log` which file and why.
 std::string models_file_or_default(const std::string& given, std::ostream& log);
 

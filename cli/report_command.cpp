@@ -122,6 +122,7 @@ int run_report(const ReportOptions& given) {
   in.context.machine = data.have_measurements && !data.measurements.machine.empty()
                            ? data.measurements.machine
                            : (have_models ? models.machine : "this machine");
+  in.context.written_on = this_machine_unless(in.context.machine);
   in.context.models_file = have_models ? o.models : "";
   in.context.git_revision = FRAMEPLAN_GIT_REVISION;
   in.models = have_models ? &models : nullptr;

@@ -133,7 +133,9 @@ int run_validate(const ValidateOptions& given) {
                                   "",
                                   {},
                                   "",
-                                  nullptr};
+                                  nullptr,
+                                  ""};
+  context.written_on = this_machine_unless(context.machine);
   validate::CrossoverTable crossovers;
   if (r.models != nullptr) {
     // The scenarios' base scene: the thesis's room with the battleship, at their resolution.
@@ -200,6 +202,7 @@ int run_validate(const ValidateOptions& given) {
     if (loaded.have_measurements && !loaded.measurements.machine.empty()) {
       in.context.machine = loaded.measurements.machine;
     }
+    in.context.written_on = this_machine_unless(in.context.machine);
     in.replay = &report;
     in.rules = rules;
     in.models = r.models;

@@ -1316,3 +1316,27 @@ TEST(PlanCli, WhereNothingFitsItNamesWhatWould) {
 }
 
 }  // namespace
+
+namespace {
+
+// The report and validate call the rows' machine "this machine" only when it is: rows (or
+// models) from another CPU are named, and the text says "the measured machine".
+TEST(ValidateCli, NamesTheMeasuredMachineWhenItIsAnotherOne) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("frameplan_elsewhere_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream xeon(kData + "/models/84017e46351272e3.json");
+  nlohmann::json other = nlohmann::json::parse(xeon);
+  other["cpu_model"] = "Some Other CPU";
+  other["machine"] = "Some Other CPU, 64 cores, llvmpipe";
+  std::ofstream((dir / "other.json").string()) << other.dump();
+  const Result r = run("validate --models " + (dir / "other.json").string());
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("not on the machine the rows were measured on (Some Other CPU, 64 cores, llvmpipe)"),
+            std::string::npos)
+      << r.out.substr(0, 600);
+  EXPECT_EQ(r.out.find("this machine"), std::string::npos);
+  EXPECT_NE(r.out.find("the measured machine"), std::string::npos);
+}
+
+}  // namespace

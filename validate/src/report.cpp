@@ -336,6 +336,23 @@ std::string clean_dir(const std::string& dir) {
 
 }  // namespace
 
+// The text says "this machine" for the machine the rows were measured on: where that is
+// another machine than the one writing it, it says so at the top and "the measured
+// machine" throughout.
+std::string for_the_reader(std::string md, const ReportContext& c) {
+  if (c.written_on.empty()) return md;
+  const std::string from = "this machine", to = "the measured machine";
+  for (std::size_t at = md.find(from); at != std::string::npos; at = md.find(from, at + to.size())) {
+    md.replace(at, from.size(), to);
+  }
+  const std::size_t header = md.find("\n\n");
+  if (header != std::string::npos) {
+    md.insert(header + 2, "Written on " + c.written_on + ", not on the machine the rows were measured on (" +
+                              c.machine + "): every figure below is that machine's.\n\n");
+  }
+  return md;
+}
+
 std::string report_markdown(const ReportInputs& in, const ReportParts& parts) {
   const ReportContext& c = in.context;
   std::ostringstream md;
@@ -382,7 +399,7 @@ std::string report_markdown(const ReportInputs& in, const ReportParts& parts) {
     }
   }
   if (in.replay != nullptr) replay_sections(md, *in.replay, in.rules, c);
-  return md.str();
+  return for_the_reader(md.str(), c);
 }
 
 std::string markdown_to_html(const std::string& md) {
@@ -477,7 +494,7 @@ std::string report_markdown(const ReplayReport& report, const std::vector<RuleAn
      << ". Models: " << (c.models_file.empty() ? "none" : c.models_file)
      << ". Revision: " << c.git_revision << ".\n\n";
   replay_sections(md, report, rules, c);
-  return md.str();
+  return for_the_reader(md.str(), c);
 }
 
 ReportParts write_report_folder(const ReportInputs& in, const std::string& dir_in) {

@@ -48,6 +48,9 @@ struct ReportContext {
   std::string measured_frames_from;  // the measurements best fit was judged on ("": the models alone)
   // Two folders of knowledge bases side by side (validate --compare-kb); may be null.
   const KbComparison* comparison = nullptr;
+  // Where the rows were measured on another machine than the one writing the report: this
+  // machine's description, and "this machine" in the text reads "the measured machine".
+  std::string written_on;
 };
 
 struct ReportInputs {
