@@ -8,6 +8,7 @@
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/model/calibrate.h"
 #include "frameplan/model/composition.h"
+#include "../skip_under_sanitizers.h"
 
 namespace frameplan::model {
 namespace {
@@ -44,6 +45,7 @@ const Direction kDirections[] = {{kXeon, kEpyc}, {kEpyc, kXeon}};
 // error of 6% and a p95 of 20% on every other drawn frame of the target, in both
 // directions, where the models unchanged are 11-13% / 22-36% off.
 TEST(Transfer, FortyRowsMeetTheTargetsInBothDirections) {
+  SKIP_UNDER_SANITIZERS();
   for (const Direction& d : kDirections) {
     const std::vector<TransferPoint> p = evaluate_transfer(models_of(d.source), rows_of(d.target), {40}, true);
     ASSERT_EQ(p.size(), 1u);
@@ -65,6 +67,7 @@ TEST(Transfer, FortyRowsMeetTheTargetsInBothDirections) {
 // better than one global scale from 20 rows on, and within a point of it below (where
 // the cross-validation over 5-10 rows cannot yet tell one scale from several).
 TEST(Transfer, BeatsTheBaselinesFromTwentyRowsAndMatchesOneScaleBelow) {
+  SKIP_UNDER_SANITIZERS();
   for (const Direction& d : kDirections) {
     SCOPED_TRACE(std::string(d.source) + " -> " + d.target);
     for (const TransferPoint& t : evaluate_transfer(models_of(d.source), rows_of(d.target), {5, 10, 20, 80, 200}, false)) {
@@ -85,7 +88,12 @@ TEST(Transfer, BeatsTheBaselinesFromTwentyRowsAndMatchesOneScaleBelow) {
 // The models file the calibration writes predicts exactly what the calibration computed,
 // and its intervals are wider than the same scales without the scales' own uncertainty.
 TEST(Calibration, AppliedModelsPredictTheCalibratedFramesWithWiderIntervals) {
-  const std::vector<CalibrationRow> rows = calibration_rows(rows_of(kEpyc));
+  std::vector<CalibrationRow> rows = calibration_rows(rows_of(kEpyc));
+  if (kUnderSanitizers) {  // every 8th row: the same code on fewer rows
+    std::vector<CalibrationRow> some;
+    for (std::size_t i = 0; i < rows.size(); i += 8) some.push_back(rows[i]);
+    rows = some;
+  }
   const ModelsFile& source = models_of(kXeon);
   const Contributions c = contributions(source, rows);
   std::vector<double> measured;
@@ -116,6 +124,7 @@ TEST(Calibration, AppliedModelsPredictTheCalibratedFramesWithWiderIntervals) {
 // The design earns its keep: 40 rows it chooses predict the rest better than 40 drawn at
 // random (the mean over five draws).
 TEST(Calibration, TheDesignBeatsRandomRows) {
+  SKIP_UNDER_SANITIZERS();
   const std::vector<CalibrationRow> rows = calibration_rows(rows_of(kEpyc));
   const Contributions c = contributions(models_of(kXeon), rows);
   std::vector<double> measured;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <set>
 
 #include "frameplan/fuzzy/selector.h"
 #include "frameplan/model/composition.h"
@@ -17,6 +18,7 @@
 #include "frameplan/validate/replay.h"
 #include "frameplan/validate/scenario.h"
 #include "frameplan/validate/tables_data.h"
+#include "../skip_under_sanitizers.h"
 
 namespace frameplan::validate {
 namespace {
@@ -26,7 +28,18 @@ const std::string kMachine = "6aec72d885c7b916";  // the machine with shipped he
 
 class Tune : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  // Under the sanitizers only the tests that exercise the fact database, the replay and
+  // the rule analysis on the tuned files run (the suite's set-up tunes every subsystem).
+  void SetUp() override {
+    static const std::set<std::string> kept = {"TunedKnowledgeBasesHaveNoGapsAndNoMonotonicityViolations",
+                                               "DecideGivesEachLevelsLoadFromTheModels",
+                                               "ReplayJudgesTheTunedBesideTheThesissOnTheSameFrames"};
+    if (kUnderSanitizers && kept.count(::testing::UnitTest::GetInstance()->current_test_info()->name()) == 0) {
+      GTEST_SKIP() << "release build only: the kept tests cover this code under the sanitizers";
+    }
+    if (tuned_ == nullptr) Prepare();
+  }
+  static void Prepare() {
     models_file_ = kData + "/models/" + kMachine + ".json";
     models_ = new model::ModelsFile(model::read_models_file(models_file_));
     measured_ = new MeasuredFrames();
@@ -46,6 +59,7 @@ class Tune : public ::testing::Test {
     write_tuned(*tuned_, *dir_);
   }
   static void TearDownTestSuite() {
+    if (dir_ == nullptr) return;
     std::filesystem::remove_all(*dir_);
     delete tuned_;
     delete dir_;
@@ -171,6 +185,7 @@ TEST_F(Tune, ThresholdsMisjudgeNoMoreMeasuredScenesThanTheBudgetLine) {
 // Without measurements every threshold is the budget line and the tuned knowledge base
 // selects exactly what the models say fits, on every held-out scene.
 TEST(TuneWithoutMeasurements, SelectsTheModelsBestFitEverywhere) {
+  SKIP_UNDER_SANITIZERS();
   const std::string file = kData + "/models/84017e46351272e3.json";
   const model::ModelsFile models = model::read_models_file(file);
   TuneOptions o;
@@ -248,6 +263,23 @@ TEST_F(Tune, ReplayJudgesTheTunedBesideTheThesissOnTheSameFrames) {
       EXPECT_EQ(st.compare_model.best_that_fits, st.model.best_that_fits);
     }
   }
+}
+
+// The side-by-side table (tune's output and the report's section): a row per subsystem
+// with both folders' shares, and the replay line.
+TEST_F(Tune, TheComparisonTableHasBothColumns) {
+  KbComparison k;
+  k.models_file = models_file_;
+  k.columns.push_back(judge_knowledge_bases("tuned", *dir_, *models_, models_file_, measured_, {scene::Subsystem::kShading}));
+  k.columns.push_back(
+      judge_knowledge_bases("thesis", kData + "/knowledge", *models_, models_file_, measured_, {scene::Subsystem::kShading}));
+  k.columns[0].replay_model_best_fit = 10;
+  k.columns[1].replay_model_best_fit = 5;
+  k.replay_steps = 12;
+  const std::string md = comparison_markdown(k);
+  EXPECT_NE(md.find("| subsystem | tuning grid: tuned | thesis | held-out grid: tuned | thesis |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| shading | " + std::to_string(k.columns[0].grid[0].agree) + "/"), std::string::npos) << md;
+  EXPECT_NE(md.find("with the models' loads tuned 10, thesis 5."), std::string::npos) << md;
 }
 
 // The tuned files carry their evidence: each level's threshold with the measured scenes it
