@@ -145,7 +145,7 @@ std::vector<int> choose_design(const Contributions& c, int k, const CalibrationO
   for (std::size_t g = 0; g < G; ++g) inv[g * G + g] = o.prior_sd * o.prior_sd;
   std::vector<bool> taken(c.by_row.size(), false);
   std::vector<int> out;
-  std::vector<double> mw(G), amw(G);
+  std::vector<double> mw(G);
   for (int step = 0; step < k; ++step) {
     int best = -1;
     double best_gain = -1;
@@ -186,7 +186,6 @@ std::vector<int> choose_design(const Contributions& c, int k, const CalibrationO
       for (std::size_t b = 0; b < G; ++b) inv[a * G + b] -= mw[a] * mw[b] / denom;
     }
   }
-  (void)amw;
   return out;
 }
 

@@ -7,13 +7,16 @@
 // name g gets one scale s_g, shared by every variant whose model has that term. A frame's
 // prediction is linear in them: predicted_i = sum_g s_g c_ig, where c_ig is what the terms
 // named g contribute to row i under the source models. The scales are fitted (Ceres) to
-// minimise the target rows' relative errors (Huber) plus a prior that keeps each log s_g
-// near one shared log s_0 with standard deviation `prior_sd`: with few rows the machine
-// is one speed-up, with more each kind of work finds its own.
+// minimise the target rows' squared relative errors, each in units of how closely the
+// source predicts such a row at home (Contributions::row_sd), plus a prior that keeps each
+// log s_g near one shared log s_0 with a standard deviation chosen by cross-validation
+// over the calibration rows (CalibrationOptions): with few rows the machine is one
+// speed-up, with more each kind of work finds its own.
 //
-// The design: which rows to measure. Greedy D-optimal over the scales' information matrix:
-// each step adds the candidate whose relative sensitivities (s_g c_ig / predicted_i) the
-// rows chosen so far pin least, starting from the prior's precision.
+// The design: which rows to measure. Greedy I-optimal over the scales: each step adds the
+// candidate that most reduces the mean prediction variance over all the candidates (their
+// relative sensitivities c_ig / predicted_i, in units of their row scatter), starting from
+// the prior's precision.
 //
 // Intervals: each term's coefficient and covariance scale with its s_g, and the scales'
 // own uncertainty (Ceres' covariance at the solution) adds theta_t theta_u Cov(s_t, s_u)
@@ -80,7 +83,7 @@ struct Calibration {
   int rows = 0;
 };
 
-// Greedy D-optimal choice of `k` of the predictable rows (indices into the rows).
+// Greedy I-optimal choice of `k` of the predictable rows (indices into the rows).
 std::vector<int> choose_design(const Contributions& c, int k, const CalibrationOptions& options = {});
 
 Calibration fit_calibration(const Contributions& c, const std::vector<double>& measured_ms,
