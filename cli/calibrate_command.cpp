@@ -29,6 +29,7 @@
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/model/calibrate.h"
 #include "frameplan/model/composition.h"
+#include "frameplan/model/cross_validation.h"
 #include "frameplan_version.h"
 #include "llvmpipe_env.h"
 
@@ -125,10 +126,7 @@ int run_score(const CalibrateOptions& o) {
     }
     errors.push_back(std::abs(c.predicted[i] - rows[i].measured_ms) / rows[i].measured_ms);
   }
-  std::sort(errors.begin(), errors.end());
-  const auto q = [&](double p) {
-    return errors.empty() ? 0.0 : errors[std::min(errors.size() - 1, static_cast<std::size_t>(p * errors.size()))];
-  };
+  const auto q = [&](double p) { return errors.empty() ? 0.0 : model::quantile(errors, p); };
   if (o.json) {
     std::cout << nlohmann::json{{"models", o.score[0]}, {"dataset", o.score[1]}, {"rows", errors.size()},
                                 {"left_out_calibration_rows", left_out}, {"unpredictable", unpredictable},
@@ -244,15 +242,8 @@ int run_calibrate(const CalibrateOptions& given) {
   out.calibrated_from = o.models;
   const measure::FlatSummary& first = measured.front();
   out.machine_key = first.machine_key;
-  out.cpu_model = first.machine.cpu_model;
-  out.cores = first.machine.cores;
-  out.lp_num_threads = first.machine.lp_num_threads;
-  out.core_pinning = first.machine.core_pinning;
-  out.heap = first.machine.heap;
-  out.machine = first.machine.cpu_model + ", " + std::to_string(first.machine.cores) + " cores, " +
-                (first.machine.renderer.empty() ? "no GL" : first.machine.renderer) +
-                (first.machine.lp_num_threads.empty() ? std::string() : ", LP_NUM_THREADS=" + first.machine.lp_num_threads) +
-                (first.machine.heap.empty() ? std::string() : ", heap " + first.machine.heap) + " (calibrated)";
+  model::record_machine(out, first.machine);
+  out.machine += " (calibrated)";
   out.source_rows = static_cast<int>(idx.size());
   out.created_at = measure::utc_now_iso8601();
   out.git_revision = FRAMEPLAN_GIT_REVISION;
@@ -277,11 +268,7 @@ int run_calibrate(const CalibrateOptions& given) {
     installed = user_models_dir() + "/" + out.machine_key + "-calibrated.json";
     model::write_models_file(out, installed);
   }
-  const auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
+  const auto median = [](const std::vector<double>& v) { return v.empty() ? 0.0 : model::quantile(v, 0.5); };
   if (o.json) {
     std::cout << nlohmann::json{{"out", o.out},
                                 {"installed", installed},

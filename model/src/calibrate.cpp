@@ -378,13 +378,7 @@ std::vector<TransferPoint> evaluate_transfer(const ModelsFile& source,
     const Calibration cal = fit_calibration(c, measured, design, options);
     std::set<int> chosen(design.begin(), design.end());
     // One global scale: least squares on the relative errors of the same rows.
-    double num = 0, den = 0;
-    for (int i : design) {
-      const double q = c.predicted[static_cast<std::size_t>(i)] / measured[static_cast<std::size_t>(i)];
-      num += q;
-      den += q * q;
-    }
-    const double global = den > 0 ? num / den : 1.0;
+    const double global = fit_with_prior(c, measured, design, 0).shared_scale;
     ModelsFile fresh;
     bool have_fresh = false;
     if (with_fresh_fit) {

@@ -340,17 +340,7 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& all_rows, const s
       continue;  // a slower repeat of a configuration
     }
     if (out.machine.empty()) {
-      out.machine = r.machine.cpu_model + ", " + std::to_string(r.machine.cores) + " cores, " +
-                    (r.machine.renderer.empty() ? "no GL" : r.machine.renderer) +
-                    (r.machine.lp_num_threads.empty()
-                         ? std::string()
-                         : ", LP_NUM_THREADS=" + r.machine.lp_num_threads) +
-                    (r.machine.heap.empty() ? std::string() : ", heap " + r.machine.heap);
-      out.lp_num_threads = r.machine.lp_num_threads;
-      out.heap = r.machine.heap;
-      out.cpu_model = r.machine.cpu_model;
-      out.cores = r.machine.cores;
-      out.core_pinning = r.machine.core_pinning;
+      record_machine(out, r.machine);
       out.git_revision = r.run.git_revision;
       renderer = r.machine.renderer;
       cores = r.machine.cores;
@@ -900,6 +890,18 @@ ModelsFile read_models_file(const std::string& path) {
     throw std::invalid_argument(path + ": " + where + ": " + e.what());
   }
   return m;
+}
+
+void record_machine(ModelsFile& models, const measure::MachineInfo& m) {
+  models.machine = m.cpu_model + ", " + std::to_string(m.cores) + " cores, " +
+                   (m.renderer.empty() ? "no GL" : m.renderer) +
+                   (m.lp_num_threads.empty() ? std::string() : ", LP_NUM_THREADS=" + m.lp_num_threads) +
+                   (m.heap.empty() ? std::string() : ", heap " + m.heap);
+  models.lp_num_threads = m.lp_num_threads;
+  models.heap = m.heap;
+  models.cpu_model = m.cpu_model;
+  models.cores = m.cores;
+  models.core_pinning = m.core_pinning;
 }
 
 std::vector<std::string> machine_differences(const ModelsFile& models,

@@ -43,7 +43,7 @@ const Direction kDirections[] = {{kXeon, kEpyc}, {kEpyc, kXeon}};
 
 // The figure: 40 calibration rows bring the other machine's models to a median
 // error of 6% and a p95 of 20% on every other drawn frame of the target, in both
-// directions, where the models unchanged are 11-13% / 22-36% off.
+// directions, and beat every baseline there.
 TEST(Transfer, FortyRowsMeetTheTargetsInBothDirections) {
   SKIP_UNDER_SANITIZERS();
   for (const Direction& d : kDirections) {

@@ -175,6 +175,10 @@ ModelsFile read_models_file(const std::string& path);
 std::vector<std::string> machine_differences(const ModelsFile& models,
                                              const measure::MachineInfo& here);
 
+// Records the machine the rows were measured on: CPU, cores, LP_NUM_THREADS, pinning and
+// heap, and `machine`, their one-line description ("CPU, N cores, renderer, ...").
+void record_machine(ModelsFile& models, const measure::MachineInfo& machine);
+
 // The observation a configuration's features make (frame_ms and sigma left 0), for the
 // variant it measured (work_features.h).
 Observation observation_of(const measure::ConfigurationRow& c);
