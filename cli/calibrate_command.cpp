@@ -25,13 +25,16 @@
 
 #include "command.h"
 #include "default_models.h"
+#include "drift_json.h"
 #include "frameplan/measure/bench.h"
 #include "frameplan/measure/perf_db.h"
+#include "frameplan/measure/ruler.h"
 #include "frameplan/model/calibrate.h"
 #include "frameplan/model/composition.h"
 #include "frameplan/model/cross_validation.h"
 #include "frameplan_version.h"
 #include "llvmpipe_env.h"
+#include "report_data.h"
 
 namespace frameplan::cli {
 namespace {
@@ -50,14 +53,6 @@ struct CalibrateOptions {
   bool json = false;
   std::string command_line;
 };
-
-std::vector<measure::FlatSummary> read_dataset(const std::string& path) {
-  const bool csv = std::filesystem::path(path).extension() == ".csv";
-  measure::PerfDb db = csv ? measure::PerfDb::open(":memory:", measure::PerfDb::Mode::kCreate)
-                           : measure::PerfDb::open(path, measure::PerfDb::Mode::kReadOnly);
-  if (csv) db.import_csv(path);
-  return db.summaries();
-}
 
 int run_evaluate(const CalibrateOptions& o) {
   const std::string& source_path = o.evaluate.at(0);
@@ -207,7 +202,13 @@ int run_calibrate(const CalibrateOptions& given) {
   b.git_revision = FRAMEPLAN_GIT_REVISION;
   b.command_line = o.command_line;
   b.harness.pin_fastest_cpu = o.pin_fastest;
+  // The rows carry the machine's drift while they were measured: a ruler read before and
+  // after them says how much (recorded in the file's calibration lines).
+  measure::Drift drift;
+  drift.before = measure::read_ruler(b.harness);
   const measure::BenchReport report = measure::run_bench(sweep, b, std::cerr);
+  drift.after = measure::read_ruler(b.harness);
+  std::cerr << "calibrate: " << drift.line() << "\n";
 
   // The rows this machine measured for the design.
   std::set<std::string> wanted;
@@ -251,6 +252,7 @@ int run_calibrate(const CalibrateOptions& given) {
   std::snprintf(line, sizeof line, "shared scale %.3f; prior sd of each term's log scale %g, %s", cal.shared_scale,
                 cal.prior_sd, cal.prior_sd_choice.c_str());
   out.calibration.push_back(line);
+  out.calibration.push_back("drift while measuring: " + drift.line());
   std::vector<double> before, after;
   for (int i : idx) {
     const auto u = static_cast<std::size_t>(i);
@@ -279,6 +281,7 @@ int run_calibrate(const CalibrateOptions& given) {
                                 {"resumed", report.skipped},
                                 {"failed", report.failed},
                                 {"wall_seconds", report.wall_seconds},
+                                {"drift", drift_json(drift)},
                                 {"shared_scale", cal.shared_scale},
                                 {"prior_sd", cal.prior_sd},
                                 {"calibration_rows_median_error_before", median(before)},
@@ -290,6 +293,7 @@ int run_calibrate(const CalibrateOptions& given) {
                 "shared scale %.3f, the rows' median error %.1f%% before, %.1f%% after\nwrote %s\n",
                 out.machine.c_str(), o.models.c_str(), idx.size(), report.measured, report.skipped,
                 report.wall_seconds, cal.shared_scale, 100 * median(before), 100 * median(after), o.out.c_str());
+    std::printf("%s\n", drift.line().c_str());
     if (!installed.empty()) std::printf("installed %s: this machine's default models from now on\n", installed.c_str());
   }
   return report.failed > 0 ? kExitFailed : kExitOk;

@@ -1,20 +1,33 @@
 // frameplan report --out DIR [--db D | --perf CSV] [--models M] [--accuracy FILE ... |
 //                  --no-accuracy] [--screenshots] [--screenshot-resolution WxH]
 //                  [--platform osmesa|egl]
+// frameplan report --out DIR --measure [--minutes M] [--db D] ...
 // Writes the report (validate/report.h): index.html, report.md, figures/ (gnuplot SVG) and,
 // with --screenshots, screenshots/; atomically (DIR.tmp, renamed at the end). The claims,
 // tables and figures come from the measurements: the database, the CSV, or by default this
 // machine's reference CSV beside the models (data/perf/<machine>/reference.csv).
+//
+// --measure measures on this machine exactly the configurations the report reads: the
+// reference sweeps' configurations, traced through the claims, tables, figures and
+// thresholds (validate::configurations_read) on a stand-in dataset of the models'
+// predictions, into the database (default OUT.sqlite; rerun to resume), and writes the
+// report from those rows.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include "command.h"
 #include "default_models.h"
+#include "frameplan/measure/bench.h"
+#include "frameplan/model/calibrate.h"
+#include "frameplan/measure/ruler.h"
+#include "frameplan/validate/report_plan.h"
 #include "frameplan/render/shadows/accuracy.h"
 #include "frameplan/render/shadows/factory.h"
 #include "frameplan/scene/scene_json.h"
@@ -97,7 +110,42 @@ struct ReportOptions {
   std::string models;  // "": the file fitted on this machine (default_models.h)
   bool models_given = false;
   ReportDataOptions data;
+  bool measure = false;
+  double minutes = 20;
+  bool no_transfer = false;
+  std::string command_line;
 };
+
+// Measures the plan into `db` (resuming); returns the ruler's drift over the measuring.
+measure::Drift measure_for_report(const ReportOptions& o, const validate::MeasurementPlan& plan,
+                                  const std::string& db) {
+  std::fprintf(stderr,
+               "report --measure: %d of the %d configurations of the report's sweeps are read by its claims, "
+               "tables, figures and thresholds; about %.0f min at the models' predictions, into %s (rerun to "
+               "resume)\n",
+               plan.configurations, plan.candidates, plan.estimate_s / 60, db.c_str());
+  for (const std::string& line : plan.lines) std::fprintf(stderr, "  %s\n", line.c_str());
+  if (plan.estimate_s > 60 * o.minutes) {
+    std::fprintf(stderr, "report --measure: the estimate is over --minutes %g; measuring all of it anyway (a "
+                 "report of fewer rows would leave claims unjudged)\n", o.minutes);
+  }
+  int failed = 0;
+  measure::Drift drift;
+  drift.before = measure::read_ruler({});
+  for (const measure::Sweep& s : plan.sweeps) {
+    measure::BenchOptions b;
+    b.db_path = db;
+    b.resume = true;
+    b.git_revision = FRAMEPLAN_GIT_REVISION;
+    b.command_line = o.command_line;
+    std::fprintf(stderr, "report --measure: %s, %zu configurations\n", s.name.c_str(), s.configurations.size());
+    failed += measure::run_bench(s, b, std::cerr).failed;
+  }
+  if (failed > 0) std::fprintf(stderr, "report --measure: %d configurations failed (named above)\n", failed);
+  drift.after = measure::read_ruler({});
+  std::fprintf(stderr, "report --measure: %s\n", drift.line().c_str());
+  return drift;
+}
 
 int run_report(const ReportOptions& given) {
   ReportOptions o = given;
@@ -117,16 +165,29 @@ int run_report(const ReportOptions& given) {
     if (o.models_given) throw;
     models_note = e.what();
   }
+  measure::Drift drift;
+  if (o.measure) {
+    if (!o.data.perf.empty()) throw std::invalid_argument("--measure and --perf: --measure writes a database (--db)");
+    if (!(o.minutes > 0)) throw std::invalid_argument("--minutes: expected a positive number of minutes");
+    if (o.data.db.empty()) {
+      std::string dir = std::filesystem::path(o.out).lexically_normal().string();
+      while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+      o.data.db = dir + ".sqlite";
+    }
+    drift = measure_for_report(o, validate::plan_report_measurement(std::string(FRAMEPLAN_DATA_DIR) + "/sweeps", have_models ? &models : nullptr), o.data.db);
+  }
   const ReportData data = load_report_data(o.data, have_models ? &models : nullptr);
   validate::ReportInputs in;
   in.context.machine = data.have_measurements && !data.measurements.machine.empty()
                            ? data.measurements.machine
                            : (have_models ? models.machine : "this machine");
   in.context.written_on = this_machine_unless(in.context.machine);
+  if (o.measure) in.context.drift = drift.line();
   in.context.models_file = have_models ? o.models : "";
   in.context.git_revision = FRAMEPLAN_GIT_REVISION;
   in.models = have_models ? &models : nullptr;
   attach_report_data(data, in);
+  if (!o.no_transfer) in.transfer = shipped_transfer_curves(std::cerr);
   if (!models_note.empty()) std::cerr << "frameplan report: models not used: " << models_note << "\n";
   const validate::ReportParts parts = validate::write_report_folder(in, o.out);
   int holds = 0, fails = 0, na = 0;
@@ -235,6 +296,58 @@ ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile*
   return d;
 }
 
+std::vector<measure::FlatSummary> read_dataset(const std::string& path) {
+  const bool csv = std::filesystem::path(path).extension() == ".csv";
+  measure::PerfDb db = csv ? measure::PerfDb::open(":memory:", measure::PerfDb::Mode::kCreate)
+                           : measure::PerfDb::open(path, measure::PerfDb::Mode::kReadOnly);
+  if (csv) db.import_csv(path);
+  return db.summaries();
+}
+
+std::vector<validate::TransferCurve> shipped_transfer_curves(std::ostream& log) {
+  struct Dataset {
+    std::string key, path, machine;
+    std::vector<measure::FlatSummary> rows;
+  };
+  std::vector<Dataset> sets;
+  const std::filesystem::path perf = std::filesystem::path(FRAMEPLAN_DATA_DIR) / "perf";
+  std::error_code ec;
+  std::vector<std::filesystem::path> dirs;
+  for (const auto& e : std::filesystem::directory_iterator(perf, ec)) {
+    if (e.is_directory() && std::filesystem::exists(e.path() / "reference.csv")) dirs.push_back(e.path());
+  }
+  std::sort(dirs.begin(), dirs.end());
+  for (const std::filesystem::path& d : dirs) {
+    Dataset s;
+    s.key = d.filename().string();
+    s.path = "data/perf/" + s.key + "/reference.csv";
+    s.rows = read_dataset((d / "reference.csv").string());
+    if (s.rows.empty()) continue;
+    const measure::MachineInfo& m = s.rows.front().machine;
+    s.machine = m.cpu_model + ", " + std::to_string(m.cores) + " cores";
+    sets.push_back(std::move(s));
+  }
+  std::vector<validate::TransferCurve> out;
+  for (const Dataset& source : sets) {
+    if (sets.size() < 2) break;
+    // The source machine's shipped models (fitted from these rows), else a fit of them.
+    const std::string shipped = std::string(FRAMEPLAN_DATA_DIR) + "/models/" + source.key + ".json";
+    model::ModelsFile models;
+    if (std::filesystem::exists(shipped)) {
+      models = model::read_models_file(shipped);
+    } else {
+      log << "report: fitting " << source.path << " for the transfer evaluation\n";
+      models = model::fit_models(source.rows, source.path);
+    }
+    for (const Dataset& target : sets) {
+      if (&target == &source) continue;
+      out.push_back({source.path, target.path, source.machine, target.machine,
+                     model::evaluate_transfer(models, target.rows, {5, 10, 20, 40, 80, 120, 200}, false)});
+    }
+  }
+  return out;
+}
+
 void attach_report_data(const ReportData& data, validate::ReportInputs& in) {
   in.measurements = data.have_measurements ? &data.measurements : nullptr;
   in.accuracy = data.accuracy;
@@ -253,6 +366,15 @@ void add_report_command(CLI::App& app, Action& action) {
   cmd->add_option("--models", o->models, "Models file for the tables' predicted columns (default: the one fitted on this machine, else data/models/default.json)")
       ->each([o](const std::string&) { o->models_given = true; });
   add_report_data_options(cmd, o->data);
+  cmd->add_flag("--measure", o->measure,
+                "Measure on this machine the configurations the report reads, into --db (default OUT.sqlite; "
+                "rerun to resume), and report from them");
+  cmd->add_option("--minutes", o->minutes, "With --measure: the time it is expected to take (warns when over)")
+      ->capture_default_str();
+  o->command_line = "frameplan report --measure";
+  cmd->add_flag("--no-transfer", o->no_transfer,
+                "Leave out moving the models between the shipped datasets' machines (the calibration's "
+                "evaluation, computed in this run)");
   cmd->add_option("--platform", o->data.platform, "GL platform for screenshots and accuracy")
       ->check(CLI::IsMember({"osmesa", "egl"}))
       ->capture_default_str();

@@ -3,9 +3,11 @@
 // screenshots.
 #pragma once
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
+#include "frameplan/measure/perf_db.h"
 #include "frameplan/model/models_file.h"
 #include "frameplan/validate/report.h"
 
@@ -45,6 +47,14 @@ ReportData load_report_data(const ReportDataOptions& o, const model::ModelsFile*
 // machine>/reference.csv and held_out.csv, those that exist). `sources` lists what was read.
 validate::MeasuredFrames load_measured_frames(const std::string& db, const std::vector<std::string>& csvs,
                                               const model::ModelsFile& models, std::vector<std::string>& sources);
+
+// The summaries of a performance database, or of its CSV export (a path ending .csv, read
+// through an in-memory database, checked as `db import` checks it).
+std::vector<measure::FlatSummary> read_dataset(const std::string& path);
+
+// The calibration's transfer evaluation between every two shipped datasets
+// (data/perf/<machine>/reference.csv), both ways: the report's section on moving the models.
+std::vector<validate::TransferCurve> shipped_transfer_curves(std::ostream& log);
 
 // Fills the inputs' measurement, accuracy and screenshot fields from `data`.
 void attach_report_data(const ReportData& data, validate::ReportInputs& inputs);

@@ -13,6 +13,7 @@
 
 #include "command.h"
 #include "default_models.h"
+#include "drift_json.h"
 #include "frameplan/fuzzy/selector.h"
 #include "frameplan/model/models_file.h"
 #include "frameplan/render/platform.h"
@@ -94,7 +95,14 @@ int run_select(const SelectOptions& given) {
       d.models_problem = e.what();
     }
   }
+  // Measured frames carry the machine's drift while they were measured: a ruler read before
+  // and after them says how much.
+  measure::HarnessOptions ruler_harness;
+  ruler_harness.platform = d.platform;
+  measure::Drift drift;
+  if (o.measure) drift.before = measure::read_ruler(ruler_harness);
   const validate::Decision decision = validate::decide(spec, d);
+  if (o.measure) drift.after = measure::read_ruler(ruler_harness);
 
   nlohmann::json doc = {{"scene", o.scene}, {"selections", nlohmann::json::array()}};
   std::ostringstream text;
@@ -155,6 +163,7 @@ int run_select(const SelectOptions& given) {
   if (!decision.note.empty()) doc["note"] = decision.note;
   doc["models"] = d.models != nullptr ? nlohmann::json(o.models) : nlohmann::json(nullptr);
   doc["measured"] = o.measure;
+  if (o.measure) doc["drift"] = drift_json(drift);
   if (decision.predicted_frame_ms) doc["predicted_frame_ms"] = *decision.predicted_frame_ms;
   if (o.json) {
     std::cout << doc.dump(2) << "\n";
@@ -171,6 +180,7 @@ int run_select(const SelectOptions& given) {
       std::cout << "\n";
     }
     if (!decision.note.empty()) std::cout << "note: " << decision.note << "\n";
+    if (o.measure) std::cout << drift.line() << "\n";
   }
   return kExitOk;
 }

@@ -12,6 +12,8 @@
 #include "command.h"
 #include "default_models.h"
 #include "frameplan/measure/heap.h"
+#include "frameplan/measure/ruler.h"
+#include "drift_json.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/best_fit.h"
 #include "frameplan/validate/report.h"
@@ -124,7 +126,17 @@ int run_validate(const ValidateOptions& given) {
     apply_heap_option(measure::kHeapResident);  // real runs alone: as `frameplan run` renders
   }
   const auto scenarios = validate::load_scenarios(o.scenarios);
+  // The real runs' frames carry the machine's drift while they were measured: a ruler read
+  // before and after them says how much.
+  measure::HarnessOptions ruler_harness;
+  ruler_harness.platform = r.platform;
+  measure::Drift drift;
+  if (r.mode != validate::Mode::kModel) drift.before = measure::read_ruler(ruler_harness);
   const validate::ReplayReport report = validate::replay(scenarios, r);
+  if (r.mode != validate::Mode::kModel) {
+    drift.after = measure::read_ruler(ruler_harness);
+    std::cerr << "validate: " << drift.line() << "\n";
+  }
   validate::ReportContext context{models.machine.empty() ? "this machine" : models.machine,
                                   o.mode,
                                   r.models ? o.models : "",
@@ -134,8 +146,10 @@ int run_validate(const ValidateOptions& given) {
                                   {},
                                   "",
                                   nullptr,
+                                  "",
                                   ""};
   context.written_on = this_machine_unless(context.machine);
+  if (r.mode != validate::Mode::kModel) context.drift = drift.line();
   validate::CrossoverTable crossovers;
   if (r.models != nullptr) {
     // The scenarios' base scene: the thesis's room with the battleship, at their resolution.
@@ -242,6 +256,7 @@ int run_validate(const ValidateOptions& given) {
                                 {"rule_analysis", rule_json(rules)},
                                 {"best_fit", best_fit_json(best_fit)},
                                 {"comparison", comparison_json(comparison)},
+                                {"drift", r.mode != validate::Mode::kModel ? drift_json(drift) : nlohmann::json()},
                                 {"details", steps}}
                      .dump(2)
               << "\n";

@@ -15,7 +15,8 @@ add_library(frameplan_validate
   src/claims.cpp
   src/figures.cpp
   src/figures_accuracy.cpp
-  src/report_screenshots.cpp)
+  src/report_screenshots.cpp
+  src/report_plan.cpp)
 target_include_directories(frameplan_validate PUBLIC include)
 target_link_libraries(frameplan_validate
   PUBLIC frameplan_scene frameplan_fuzzy frameplan_model frameplan_harness

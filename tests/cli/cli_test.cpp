@@ -804,7 +804,27 @@ TEST(ReportCli, C4ReadsTheShippedMapSizeSeries) {
   EXPECT_NE(row.find("(IoU 0.9"), std::string::npos) << row;
   EXPECT_NE(md.find("shadow_map_size.csv (car, 640x360, 1 dynamic light)"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out + "/figures/accuracy_shadows_map_size.svg"));
+  // The calibration's transfer between the two shipped datasets, both ways, charted.
+  EXPECT_NE(md.find("## Moving the models to another machine"), std::string::npos);
+  EXPECT_NE(md.find("| 40 | "), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out + "/figures/fig_calibration_transfer_1.svg"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/figures/fig_calibration_transfer_2.svg"));
   std::filesystem::remove_all(out);
+}
+
+// --measure writes its own database: a CSV alongside it, or no time to spend, is a usage
+// error before anything is measured.
+TEST(ReportCli, MeasureRefusesACsvAndAZeroBudget) {
+  const std::string out = ::testing::TempDir() + "/frameplan_report_measure";
+  const Result csv = run("report --measure --no-accuracy --perf " + kData +
+                         "/perf/6aec72d885c7b916/reference.csv --out " + out);
+  EXPECT_EQ(csv.status, 2);
+  EXPECT_NE(csv.err.find("--measure and --perf"), std::string::npos) << csv.err;
+  const Result zero = run("report --measure --no-accuracy --minutes 0 --out " + out);
+  EXPECT_EQ(zero.status, 2);
+  EXPECT_NE(zero.err.find("--minutes"), std::string::npos) << zero.err;
+  EXPECT_FALSE(std::filesystem::exists(out + ".sqlite"));
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST_F(DbCli, BenchRecordsTheCoreSplit) {

@@ -4,7 +4,8 @@
 # Included from tests/measure/CMakeLists.txt.
 add_executable(frameplan_timeline_tests "${CMAKE_CURRENT_LIST_DIR}/timeline_test.cpp"
   "${CMAKE_CURRENT_LIST_DIR}/frame_harness_test.cpp"
-  "${CMAKE_CURRENT_LIST_DIR}/map_size_bench_test.cpp")
+  "${CMAKE_CURRENT_LIST_DIR}/map_size_bench_test.cpp"
+  "${CMAKE_CURRENT_LIST_DIR}/ruler_test.cpp")
 target_link_libraries(frameplan_timeline_tests PRIVATE
   frameplan_harness frameplan_render GTest::gtest_main nlohmann_json::nlohmann_json frameplan_options)
 target_compile_definitions(frameplan_timeline_tests PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -10,9 +10,11 @@ add_executable(frameplan_report_tests
   thresholds_test.cpp
   tables_regenerated_test.cpp
   figures_gnuplot_test.cpp
-  report_folder_test.cpp)
+  report_folder_test.cpp
+  report_plan_test.cpp)
 target_link_libraries(frameplan_report_tests PRIVATE
   frameplan_validate GTest::gtest_main frameplan_options)
+target_compile_definitions(frameplan_report_tests PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(frameplan_report_tests DISCOVERY_TIMEOUT 60)
 # The page in headless Chromium: every image loads, no link is broken (77: no chromium).
 add_test(NAME report_page_in_chromium

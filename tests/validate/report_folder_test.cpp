@@ -38,7 +38,7 @@ class ReportFolder : public ::testing::Test {
       rows.push_back({"shadows.octree_sse", 0, l, ms_for_fps(280.0 / l)});
     }
     measurements_ = measurements_of(rows);
-    in_.context = {"Test CPU, 2 cores", "model", "models.json", "rev", nullptr, "", {}, "", nullptr, ""};
+    in_.context = {"Test CPU, 2 cores", "model", "models.json", "rev", nullptr, "", {}, "", nullptr, "", ""};
     in_.measurements = &measurements_;
     in_.accuracy_note = "No accuracy data (test).";
   }

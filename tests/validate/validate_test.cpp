@@ -178,7 +178,7 @@ TEST_F(TempDir, ReportIsWrittenAsMarkdownAndHtml) {
   o.kb_dir = kData + "/knowledge";
   o.models = &models;
   const ReplayReport r = replay(scenarios, o);
-  write_report(r, {}, {"test machine", "model", "models.json", "rev", nullptr, "", {}, "", nullptr, ""},
+  write_report(r, {}, {"test machine", "model", "models.json", "rev", nullptr, "", {}, "", nullptr, "", ""},
                (dir_ / "out").string());
   std::ifstream md(dir_ / "out/report.md"), html(dir_ / "out/index.html");
   std::stringstream a, b;

@@ -325,6 +325,7 @@ bool meets_budget(const Measurements& m, const std::string& variant, int lights)
     if (p.variant == variant && p.lights() == lights && p.light_kind() == LightKind::kDynamic &&
         p.mesh == m.reference_of(variant).mesh && p.width == m.reference_of(variant).width &&
         p.height == m.reference_of(variant).height) {
+      m.read(p);
       return p.frame_ms <= 1000.0 / p.budget_fps;
     }
   }

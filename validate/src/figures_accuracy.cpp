@@ -191,6 +191,7 @@ std::vector<AccuracyPoint> map_size_series(const Measurements& m, std::string& s
     if (f == nullptr || s->point.frame_ms < f->point.frame_ms) f = s;
   }
   for (const auto& [key, s] : fastest) {
+    m.read(s->point);
     out.push_back({s->point.variant, 1.0 - *s->iou, s->point.frame_ms, s->map_size});
   }
   return out;

@@ -353,6 +353,78 @@ std::string for_the_reader(std::string md, const ReportContext& c) {
   return md;
 }
 
+namespace {
+
+// One figure per direction: median and p95 error against k, for the calibration and the
+// two baselines that stay on the chart (the fresh fit's errors, in the table, run off it).
+FigureSet transfer_figures(const std::vector<TransferCurve>& curves) {
+  FigureSet out;
+  int n = 0;
+  for (const TransferCurve& t : curves) {
+    FigureSpec f;
+    f.file = "fig_calibration_transfer_" + std::to_string(++n);
+    f.thesis = "Calibration";
+    f.title = "Moving the models: " + t.source_machine + " to " + t.target_machine;
+    f.caption = "Error of predicting the target machine's other drawn frames (|predicted - measured| / "
+                "measured, %) against the number of calibration rows k, from " + t.source + " to " + t.target +
+                " (`frameplan calibrate --evaluate`).";
+    f.xlabel = "calibration rows k";
+    f.ylabel = "error (%)";
+    f.log_x = true;
+    const auto series = [&](const std::string& title, double model::TransferPoint::*field) {
+      FigureSeries s{title, {}, false};
+      for (const model::TransferPoint& p : t.points) s.points.emplace_back(p.k, 100 * (p.*field));
+      f.series.push_back(std::move(s));
+    };
+    series("calibrated, median", &model::TransferPoint::method_median);
+    series("calibrated, p95", &model::TransferPoint::method_p95);
+    series("one global scale, median", &model::TransferPoint::global_median);
+    series("one global scale, p95", &model::TransferPoint::global_p95);
+    series("source unchanged, median", &model::TransferPoint::unchanged_median);
+    series("source unchanged, p95", &model::TransferPoint::unchanged_p95);
+    out.figures.push_back(std::move(f));
+  }
+  return out;
+}
+
+void transfer_section(std::ostream& md, const std::vector<TransferCurve>& curves, const FigureSet& figures) {
+  bool fresh = false;
+  for (const TransferCurve& t : curves) {
+    for (const model::TransferPoint& p : t.points) fresh = fresh || p.fresh_median > 0 || p.fresh_p95 > 0;
+  }
+  md << "## Moving the models to another machine\n\n"
+        "`frameplan calibrate` adapts one machine's models to another from a few of its frames "
+        "(docs/calibration.md). Here each shipped dataset is the other's target: the source's "
+        "models calibrated on k rows the design chooses from the target's, and every other "
+        "target row predicted. Beside it, the source unchanged and one global scale fitted on "
+        "the same k rows"
+     << (fresh ? ", and a fresh fit on those rows alone (a frame it cannot predict counts as 100%)"
+               : " (`frameplan calibrate --evaluate SOURCE TARGET` adds a fresh fit on those rows alone)")
+     << ".\n\n";
+  figure_section(md, figures);
+  char line[320];
+  for (const TransferCurve& t : curves) {
+    md << "From " << t.source_machine << " (" << t.source << ") to " << t.target_machine << " (" << t.target
+       << "), median / p95:\n\n"
+       << "| k | rows predicted | calibrated | source unchanged | one global scale |" << (fresh ? " fresh fit on the k |" : "")
+       << "\n|---|---|---|---|---|" << (fresh ? "---|" : "") << "\n";
+    for (const model::TransferPoint& p : t.points) {
+      std::snprintf(line, sizeof line, "| %d | %d | %.1f%% / %.1f%% | %.1f%% / %.1f%% | %.1f%% / %.1f%% |", p.k,
+                    p.predicted_rows, 100 * p.method_median, 100 * p.method_p95, 100 * p.unchanged_median,
+                    100 * p.unchanged_p95, 100 * p.global_median, 100 * p.global_p95);
+      md << line;
+      if (fresh) {
+        std::snprintf(line, sizeof line, " %.0f%% / %.0f%% |", 100 * p.fresh_median, 100 * p.fresh_p95);
+        md << line;
+      }
+      md << "\n";
+    }
+    md << "\n";
+  }
+}
+
+}  // namespace
+
 std::string report_markdown(const ReportInputs& in, const ReportParts& parts) {
   const ReportContext& c = in.context;
   std::ostringstream md;
@@ -367,6 +439,7 @@ std::string report_markdown(const ReportInputs& in, const ReportParts& parts) {
   }
   md << "Models: " << (c.models_file.empty() ? "none" : c.models_file)
      << ". Revision: " << c.git_revision << ".\n\n";
+  if (!c.drift.empty()) md << "Drift while measuring: " << c.drift << ".\n\n";
   if (in.measurements != nullptr) {
     claims_section(md, parts.claims);
     tables_section(md, parts.tables);
@@ -398,6 +471,7 @@ std::string report_markdown(const ReportInputs& in, const ReportParts& parts) {
       md << "\n";
     }
   }
+  if (!in.transfer.empty()) transfer_section(md, in.transfer, parts.transfer_figures);
   if (in.replay != nullptr) replay_sections(md, *in.replay, in.rules, c);
   return for_the_reader(md.str(), c);
 }
@@ -493,8 +567,37 @@ std::string report_markdown(const ReplayReport& report, const std::vector<RuleAn
   md << "Machine: " << c.machine << ". Mode: " << c.mode
      << ". Models: " << (c.models_file.empty() ? "none" : c.models_file)
      << ". Revision: " << c.git_revision << ".\n\n";
+  if (!c.drift.empty()) md << "Drift while measuring: " << c.drift << ".\n\n";
   replay_sections(md, report, rules, c);
   return for_the_reader(md.str(), c);
+}
+
+ReportParts report_parts(const ReportInputs& in, const std::map<std::string, std::string>& screenshots) {
+  ReportParts parts;
+  if (in.measurements != nullptr) {
+    parts.claims = evaluate_claims(*in.measurements, in.accuracy);
+    TableOptions t;
+    t.models = in.models;
+    t.screenshots = screenshots;
+    t.screenshots_requested = in.screenshots.enabled;
+    parts.tables = thesis_tables(*in.measurements, t);
+    parts.thesis_figures = thesis_figures(*in.measurements);
+  }
+  if (in.replay != nullptr) parts.replay_figures = replay_figures(*in.replay);
+  parts.accuracy_figures = accuracy_figures(in.accuracy);
+  parts.transfer_figures = transfer_figures(in.transfer);
+  return parts;
+}
+
+std::set<std::string> configurations_read(const ReportInputs& in) {
+  if (in.measurements == nullptr) return {};
+  const Measurements& m = *in.measurements;
+  m.trace_reads();
+  report_markdown(in, report_parts(in));
+  std::string scene;  // the map-size series is read from the measurements before the report
+
+  map_size_series(m, scene);
+  return m.reads();
 }
 
 ReportParts write_report_folder(const ReportInputs& in, const std::string& dir_in) {
@@ -509,21 +612,12 @@ ReportParts write_report_folder(const ReportInputs& in, const std::string& dir_i
   try {
     std::map<std::string, std::string> screenshots;
     if (in.screenshots.enabled) screenshots = render_screenshots(in.screenshots, tmp.string());
-    if (in.measurements != nullptr) {
-      parts.claims = evaluate_claims(*in.measurements, in.accuracy);
-      TableOptions t;
-      t.models = in.models;
-      t.screenshots = screenshots;
-      t.screenshots_requested = in.screenshots.enabled;
-      parts.tables = thesis_tables(*in.measurements, t);
-      parts.thesis_figures = thesis_figures(*in.measurements);
-    }
-    if (in.replay != nullptr) parts.replay_figures = replay_figures(*in.replay);
-    parts.accuracy_figures = accuracy_figures(in.accuracy);
+    parts = report_parts(in, screenshots);
     std::vector<FigureSpec> all = parts.thesis_figures.figures;
     all.insert(all.end(), parts.replay_figures.figures.begin(), parts.replay_figures.figures.end());
     all.insert(all.end(), parts.accuracy_figures.figures.begin(),
                parts.accuracy_figures.figures.end());
+    all.insert(all.end(), parts.transfer_figures.figures.begin(), parts.transfer_figures.figures.end());
     draw_figures(all, (tmp / "figures").string(), gnuplot);
     const std::string md = report_markdown(in, parts);
     write_file(tmp / "report.md", md);

@@ -64,6 +64,7 @@ Measurements Measurements::from_summaries(const std::vector<measure::FlatSummary
     if (r.summary.metric != "frame_ms") continue;
     MeasuredPoint p;
     const measure::ConfigurationRow& c = r.configuration;
+    p.config_key = c.config_key;
     p.variant = c.variant;
     p.dynamic_lights = c.dynamic_lights;
     p.static_lights = std::max(0, c.lights - c.dynamic_lights);
@@ -121,6 +122,14 @@ Measurements Measurements::from_summaries(const std::vector<measure::FlatSummary
   return m;
 }
 
+void Measurements::trace_reads() const { reads_ = std::make_shared<std::set<std::string>>(); }
+
+void Measurements::read(const MeasuredPoint& p) const {
+  if (reads_ != nullptr) reads_->insert(p.config_key);
+}
+
+std::set<std::string> Measurements::reads() const { return reads_ != nullptr ? *reads_ : std::set<std::string>{}; }
+
 const ReferenceScene& Measurements::reference_of(const std::string& variant) const {
   const auto it = references_.find(subsystem_of(variant));
   return it != references_.end() ? it->second : reference_;
@@ -142,6 +151,7 @@ std::optional<double> Measurements::frame_ms(const std::string& variant, int lig
   for (const MeasuredPoint& p : points_) {
     if (p.variant == variant && p.lights() == lights && p.light_kind() == kind &&
         p.mesh == reference.mesh && p.width == reference.width && p.height == reference.height) {
+      read(p);
       return p.frame_ms;
     }
   }
@@ -155,6 +165,7 @@ std::vector<int> Measurements::light_counts(const std::string& variant, LightKin
     if (p.variant == variant && p.light_kind() == kind && p.mesh == reference.mesh &&
         p.width == reference.width && p.height == reference.height) {
       out.insert(p.lights());
+      read(p);
     }
   }
   return {out.begin(), out.end()};
@@ -171,7 +182,10 @@ std::vector<MeasuredPoint> Measurements::by_polygons(const std::string& variant,
     }
   }
   std::vector<MeasuredPoint> v;
-  for (auto& [k, p] : out) v.push_back(p);
+  for (auto& [k, p] : out) {
+    read(p);
+    v.push_back(p);
+  }
   return v;
 }
 
@@ -194,7 +208,10 @@ std::vector<MeasuredPoint> Measurements::by_quantity(const std::string& variant,
     }
   }
   std::vector<MeasuredPoint> v;
-  for (auto& [k, p] : out) v.push_back(p);
+  for (auto& [k, p] : out) {
+    read(p);
+    v.push_back(p);
+  }
   return v;
 }
 

@@ -44,6 +44,7 @@ std::vector<CountThreshold> count_thresholds(const Measurements& m) {
           continue;
         }
         points[p.lights()] = {p.frame_ms, 1000.0 / p.budget_fps};
+        m.read(p);
       }
     } else {
       for (const MeasuredPoint& p : m.by_quantity(t.variant, t.quantity)) {

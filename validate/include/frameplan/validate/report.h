@@ -15,9 +15,11 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "frameplan/model/calibrate.h"
 #include "frameplan/model/models_file.h"
 #include "frameplan/validate/best_fit.h"
 #include "frameplan/validate/claims.h"
@@ -51,6 +53,18 @@ struct ReportContext {
   // Where the rows were measured on another machine than the one writing the report: this
   // machine's description, and "this machine" in the text reads "the measured machine".
   std::string written_on;
+  // The ruler's readings before and after the run's real frames (measure/ruler.h: how far
+  // the machine's speed moved while they were measured), one line; "" when nothing was
+  // measured.
+  std::string drift;
+};
+
+// The calibration's transfer evaluation between two machines' datasets
+// (model::evaluate_transfer): error against the number of calibration rows.
+struct TransferCurve {
+  std::string source, target;                  // the datasets
+  std::string source_machine, target_machine;  // their machines, one line each
+  std::vector<model::TransferPoint> points;
 };
 
 struct ReportInputs {
@@ -63,18 +77,29 @@ struct ReportInputs {
   std::string accuracy_note;  // shown when `accuracy` is empty: how to get it
   ScreenshotOptions screenshots;
   std::string gnuplot;  // the executable; "" looks it up (find_gnuplot)
+  // Empty: no section on moving the models to another machine.
+  std::vector<TransferCurve> transfer;
 };
 
 // What the writer computed and drew, for report_markdown().
 struct ReportParts {
   std::vector<ClaimVerdict> claims;
   std::vector<ReportTable> tables;
-  FigureSet thesis_figures, replay_figures, accuracy_figures;
+  FigureSet thesis_figures, replay_figures, accuracy_figures, transfer_figures;
 };
 
 // Computes, draws and writes the whole report into `dir` (see the header comment). Throws
 // ToolMissing without gnuplot, std::runtime_error when the folder cannot be written.
 ReportParts write_report_folder(const ReportInputs& inputs, const std::string& dir);
+
+// What the writer computes, without drawing or writing anything; `screenshots` (variant ->
+// file) as render_screenshots wrote them, empty without.
+ReportParts report_parts(const ReportInputs& inputs, const std::map<std::string, std::string>& screenshots = {});
+
+// The configurations whose numbers the report's claims, tables, figures and thresholds
+// read from `inputs.measurements` (Measurements::trace_reads): what `report --measure`
+// measures. Draws nothing and writes nothing.
+std::set<std::string> configurations_read(const ReportInputs& inputs);
 
 // The whole report.md text.
 std::string report_markdown(const ReportInputs& inputs, const ReportParts& parts);

@@ -9,7 +9,9 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@ namespace frameplan::validate {
 enum class LightKind { kDynamic, kStatic };
 
 struct MeasuredPoint {
+  std::string config_key;
   std::string variant;  // "shadows.shadow_map", "frame.base", ...
   int static_lights = 0;
   int dynamic_lights = 0;
@@ -93,6 +96,13 @@ class Measurements {
   // Every configuration measured at a map size of its own, in row order.
   const std::vector<MapSizePoint>& map_size_points() const { return map_size_points_; }
 
+  // Which configurations the report reads: after trace_reads(), every query above and
+  // every reader that iterates points() (through read()) records the configuration keys of
+  // the points whose numbers it used; `report --measure` measures exactly those.
+  void trace_reads() const;
+  void read(const MeasuredPoint& p) const;
+  std::set<std::string> reads() const;
+
   std::string machine;      // one line: CPU, cores, renderer
   std::string machine_key;  // "" when the rows come from several machines
   std::string source;       // the database or CSV path
@@ -102,6 +112,7 @@ class Measurements {
   std::vector<MapSizePoint> map_size_points_;
   ReferenceScene reference_;
   std::map<std::string, ReferenceScene> references_;  // by subsystem
+  mutable std::shared_ptr<std::set<std::string>> reads_;  // null: not traced
 };
 
 // Reads a performance database (read-only).
