@@ -111,6 +111,10 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
     // relative to (for an increment, the composed frame). The calibrated covariance
     // interval can be narrower, even zero, for an increment whose base's interval already
     // covered its held-out frames.
+    // Beyond the rows it was fitted on it is surer still less: each doubling of a term past
+    // its fitted range (extrapolation_doublings) adds the half-width once more. The
+    // hold-outs left out one light count or one mesh inside the grid; nothing measured how
+    // fast the error grows outside it, and a linear form's error grows with the distance.
     {
       const VariantModel& m = it->second;
       double p95 = 0;
@@ -118,9 +122,11 @@ FramePrediction predict_frame(const ModelsFile& models, const scene::SceneSpec& 
       if (m.cv_meshes.predictions > 0) p95 = std::max(p95, m.cv_meshes.p95_abs_rel_error);
       const double relative_to = p.frame_ms + (m.on_base ? part_x.offset_ms : 0.0);
       const double floor_half = 0.84 * p95 * relative_to;
-      if (p.high_ms - p.frame_ms < floor_half) {
-        p.high_ms = p.frame_ms + floor_half;
-        p.low_ms = std::max(0.0, p.frame_ms - floor_half);
+      const double half = std::max(p.high_ms - p.frame_ms, floor_half) *
+                          (1 + extrapolation_doublings(it->second.fit, part_x));
+      if (p.high_ms - p.frame_ms < half) {
+        p.high_ms = p.frame_ms + half;
+        p.low_ms = std::max(0.0, p.frame_ms - half);
       }
     }
     const double speed = part.cpu_side ? scaling.cpu_speed : scaling.gpu_speed;

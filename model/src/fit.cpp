@@ -121,6 +121,13 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows, const Fi
     const double floor = options.relative_floor * r.frame_ms;
     s(i) = std::sqrt(r.sigma_ms * r.sigma_ms + floor * floor);
   }
+  // Each term's range over the rows: how far a prediction reaches beyond them
+  // (extrapolation_doublings).
+  std::vector<double> col_min(p_all), col_max(p_all);
+  for (int j = 0; j < p_all; ++j) {
+    col_min[j] = x.col(j).minCoeff();
+    col_max[j] = x.col(j).maxCoeff();
+  }
   std::vector<int> candidates;
   std::vector<double> column_scale(p_all, 1);
   for (int j = 0; j < p_all; ++j) {
@@ -257,10 +264,14 @@ FitResult fit(const ModelForm& form, std::span<const Observation> rows, const Fi
   result.terms.clear();
   result.theta.assign(p, 0);
   result.covariance.assign(static_cast<std::size_t>(p) * p, 0);
+  result.term_min.assign(p, 0);
+  result.term_max.assign(p, 0);
   for (int k = 0; k < p; ++k) {
     const int j = candidates[kept_cols[k]];
     result.terms.push_back(form.terms[j]);
     result.theta[k] = theta[k] / column_scale[j];
+    result.term_min[k] = col_min[j];
+    result.term_max[k] = col_max[j];
   }
   for (int u = 0; u < p; ++u) {
     for (int v = 0; v < p; ++v) {
@@ -286,14 +297,36 @@ FitResult without_terms(const FitResult& model, std::span<const std::string> nam
   FitResult out = model;
   out.terms.clear();
   out.theta.clear();
+  out.term_min.clear();
+  out.term_max.clear();
   out.covariance.assign(kept.size() * kept.size(), 0.0);
+  const bool ranges = model.term_min.size() == p && model.term_max.size() == p;
   for (std::size_t u = 0; u < kept.size(); ++u) {
     out.terms.push_back(model.terms[kept[u]]);
     out.theta.push_back(model.theta[kept[u]]);
+    if (ranges) {
+      out.term_min.push_back(model.term_min[kept[u]]);
+      out.term_max.push_back(model.term_max[kept[u]]);
+    }
     for (std::size_t v = 0; v < kept.size(); ++v) {
       out.covariance[u * kept.size() + v] =
           model.covariance.size() == p * p ? model.covariance[kept[u] * p + kept[v]] : 0.0;
     }
+  }
+  return out;
+}
+
+double extrapolation_doublings(const FitResult& model, const Observation& x) {
+  const std::size_t p = model.terms.size();
+  if (!model.usable() || model.term_min.size() != p || model.term_max.size() != p) return 0;
+  double out = 0;
+  for (std::size_t k = 0; k < p; ++k) {
+    if (!(model.theta[k] > 0)) continue;  // a term that costs nothing moves nothing
+    const double v = model.terms[k].evaluate(x);
+    const double lo = model.term_min[k], hi = model.term_max[k];
+    if (!std::isfinite(v) || !(hi > 0)) continue;
+    if (v > hi) out = std::max(out, std::log2(v / hi));
+    if (lo > 0 && v > 0 && v < lo) out = std::max(out, std::log2(lo / v));
   }
   return out;
 }

@@ -708,7 +708,10 @@ void write_models_file(const ModelsFile& models, const std::string& path) {
   for (const auto& [name, m] : models.variants) {
     Json terms = Json::array();
     for (std::size_t k = 0; k < m.fit.terms.size(); ++k) {
-      terms.push_back({{"term", m.fit.terms[k].name}, {"ms_per_unit", m.fit.theta[k]}});
+      Json term = {{"term", m.fit.terms[k].name}, {"ms_per_unit", m.fit.theta[k]}};
+      // The term's values over the rows fitted: how far a prediction extrapolates.
+      if (m.fit.term_min.size() == m.fit.terms.size()) term["fitted_range"] = {m.fit.term_min[k], m.fit.term_max[k]};
+      terms.push_back(std::move(term));
     }
     variants[name] = {
         {"form", m.form},
@@ -841,6 +844,19 @@ ModelsFile read_models_file(const std::string& path) {
           throw std::invalid_argument("expected a non-negative ms_per_unit");
         }
         vm.fit.theta.push_back(theta);
+        if (t.contains("fitted_range")) {
+          const auto range = t.at("fitted_range").get<std::vector<double>>();
+          if (range.size() != 2 || !std::isfinite(range[0]) || !std::isfinite(range[1]) || range[0] > range[1]) {
+            throw std::invalid_argument("fitted_range: expected [smallest, largest] value of the term");
+          }
+          vm.fit.term_min.push_back(range[0]);
+          vm.fit.term_max.push_back(range[1]);
+        }
+      }
+      // Recorded for every term or not at all (files written before).
+      if (vm.fit.term_min.size() != vm.fit.terms.size()) {
+        vm.fit.term_min.clear();
+        vm.fit.term_max.clear();
       }
       where = "variants." + name + ".covariance";
       vm.fit.covariance = v.at("covariance").get<std::vector<double>>();

@@ -1293,7 +1293,11 @@ TEST_F(CalibrateRun, MeasuresResumesAndBecomesThisMachinesDefault) {
   std::ifstream in(dir_ / "cal.json");
   const auto models = nlohmann::json::parse(in);
   EXPECT_NE(models["calibrated_from"].get<std::string>().find("default.json"), std::string::npos);
-  EXPECT_EQ(models["calibration"].size(), static_cast<std::size_t>(used) + 1);  // how, then one line per row
+  // How, the drift over the measuring, then one line per row.
+  ASSERT_EQ(models["calibration"].size(), static_cast<std::size_t>(used) + 2);
+  EXPECT_NE(models["calibration"][1].get<std::string>().find("drift while measuring: ruler"), std::string::npos);
+  EXPECT_TRUE(a["drift"]["before"].contains("median_ms")) << a.dump();
+  EXPECT_TRUE(a["drift"]["after"].contains("median_ms")) << a.dump();
   const std::string installed = a["installed"].get<std::string>();
   EXPECT_EQ(std::filesystem::path(installed).parent_path(), dir_ / "models");
   const Result p = run("predict --scene " + kData + "/scenes/reference_room.json", env);

@@ -433,3 +433,45 @@ TEST(CrossValidation, OneGroupHasNothingToHoldOut) {
 
 }  // namespace
 }  // namespace frameplan::model
+
+namespace frameplan::model {
+namespace {
+
+// The fit records each kept term's range over its rows; a prediction's distance beyond them
+// is counted in doublings of a term past its largest (or below its smallest) fitted value.
+TEST(FitExtrapolation, RangesAreTheRowsAndDistanceIsInDoublings) {
+  std::vector<Observation> rows;
+  for (double l : {1.0, 2.0, 4.0, 8.0}) {
+    for (double px : {1e5, 2e5, 4e5}) rows.push_back(obs(l, px, 0.5 + 1e-6 * l * px));
+  }
+  const FitResult r = fit(form_of({"1", "lights*pixels"}), rows);
+  ASSERT_TRUE(r.usable());
+  ASSERT_EQ(r.term_min.size(), r.terms.size());
+  for (std::size_t k = 0; k < r.terms.size(); ++k) {
+    if (r.terms[k].name == "lights*pixels") {
+      EXPECT_DOUBLE_EQ(r.term_min[k], 1e5);
+      EXPECT_DOUBLE_EQ(r.term_max[k], 8 * 4e5);
+    } else {
+      EXPECT_DOUBLE_EQ(r.term_min[k], 1);
+      EXPECT_DOUBLE_EQ(r.term_max[k], 1);
+    }
+  }
+  EXPECT_DOUBLE_EQ(extrapolation_doublings(r, obs(8, 4e5, 0)), 0);   // the grid's corner
+  EXPECT_DOUBLE_EQ(extrapolation_doublings(r, obs(3, 3e5, 0)), 0);   // inside, off the grid
+  EXPECT_NEAR(extrapolation_doublings(r, obs(16, 4e5, 0)), 1, 1e-12);
+  EXPECT_NEAR(extrapolation_doublings(r, obs(16, 8e5, 0)), 2, 1e-12);
+  EXPECT_NEAR(extrapolation_doublings(r, obs(1, 2.5e4, 0)), 2, 1e-12);  // below the smallest
+  // Without recorded ranges (a file written before) nothing is extrapolation.
+  FitResult old = r;
+  old.term_min.clear();
+  old.term_max.clear();
+  EXPECT_EQ(extrapolation_doublings(old, obs(64, 8e6, 0)), 0);
+  // Dropping a term drops its range with it.
+  const std::vector<std::string> drop = {"1"};
+  const FitResult less = without_terms(r, drop);
+  ASSERT_EQ(less.term_min.size(), 1u);
+  EXPECT_NEAR(extrapolation_doublings(less, obs(16, 4e5, 0)), 1, 1e-12);
+}
+
+}  // namespace
+}  // namespace frameplan::model

@@ -158,6 +158,9 @@ TEST(Models, FileRoundTrip) {
     EXPECT_EQ(b.cv_lights.coverage90, v.cv_lights.coverage90);
     EXPECT_EQ(b.cv_lights.coverage90_raw, v.cv_lights.coverage90_raw);
     EXPECT_EQ(b.fit.interval_scale, v.fit.interval_scale);
+    EXPECT_EQ(b.fit.term_min, v.fit.term_min);
+    EXPECT_EQ(b.fit.term_max, v.fit.term_max);
+    EXPECT_EQ(v.fit.term_min.size(), v.fit.terms.size()) << name;
   }
   EXPECT_EQ(back.composition, m.composition);
   EXPECT_EQ(back.composition_evidence, m.composition_evidence);
@@ -334,6 +337,24 @@ TEST(Models, BadModelsFileNamesThePath) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("variants.frame.base.terms"), std::string::npos)
         << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Models, BadFittedRangeNamesThePath) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("frameplan_badrange_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  std::ofstream(path) << R"({"format": "frameplan-models", "machine_key": "m",
+    "variants": {"frame.base": {"form": "x", "status": "ok",
+      "terms": [{"term": "lights", "ms_per_unit": 1, "fitted_range": [4, 1]}], "covariance": [0],
+      "residual_scale": 1, "degrees_of_freedom": 3, "relative_floor": 0.02}}})";
+  try {
+    read_models_file(path);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("variants.frame.base.terms"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fitted_range"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
 }

@@ -4,6 +4,8 @@
 
 #include "frameplan/model/composition.h"
 #include "frameplan/model/models_file.h"
+#include "frameplan/model/work_features.h"
+#include "frameplan/scene/features.h"
 #include "frameplan/scene/scene_json.h"
 
 namespace frameplan::model {
@@ -116,6 +118,55 @@ TEST(PartIntervals, NoNarrowerThanTheFitsHeldOutSpread) {
     }
     EXPECT_GE(checked, 15);
   }
+}
+
+}  // namespace
+}  // namespace frameplan::model
+
+namespace frameplan::model {
+namespace {
+
+// A part predicted beyond the rows it was fitted on is less sure: each doubling of a term
+// past its fitted range adds the half-width once more; inside the ranges nothing changes.
+TEST(PartIntervals, WidenWithTheDistanceBeyondTheFittedRows) {
+  const ModelsFile shipped = read_models_file(kData + "/models/6aec72d885c7b916.json");
+  scene::SceneSpec spec = heavy();
+  spec.effects.clear();
+  spec.particles = 0;
+  spec.objects = 1;
+  const auto base_half = [&](const ModelsFile& m, const scene::SceneSpec& s) {
+    const FramePrediction p = predict_frame(m, s);
+    return p.parts.at(0).cost.high_ms - p.parts.at(0).cost.frame_ms;
+  };
+  // Ranges that hold every scene: the interval is the one without ranges.
+  ModelsFile wide = shipped;
+  FitResult& f = wide.variants.at("frame.base").fit;
+  f.term_min.assign(f.terms.size(), 0.0);
+  f.term_max.assign(f.terms.size(), 1e30);
+  EXPECT_DOUBLE_EQ(base_half(wide, spec), base_half(shipped, spec));
+  // Ranges that end at a quarter of this scene's pixels (and at every other term's value
+  // here): its pixel terms are two doublings out, the half-width at least three times.
+  ModelsFile narrow = wide;
+  FitResult& g = narrow.variants.at("frame.base").fit;
+  scene::SceneSpec quarter = spec;
+  quarter.width /= 2;
+  quarter.height /= 2;
+  // The observation predict_frame makes of a spec (composition.cpp).
+  const auto observed = [](const scene::SceneSpec& s) {
+    const scene::Features f = scene::features(s);
+    return part_observation(scene_observation(f.static_lights, f.dynamic_lights, f.polygons, f.objects,
+                                              f.particles, f.pixels, f.mesh, layout_work(f)),
+                            "frame.base", false);
+  };
+  const Observation at_quarter = observed(quarter);
+  const Observation here = observed(spec);
+  for (std::size_t k = 0; k < g.terms.size(); ++k) g.term_min[k] = 0;
+  for (std::size_t k = 0; k < g.terms.size(); ++k) {
+    g.term_max[k] = std::max(g.terms[k].evaluate(at_quarter), 1e-12);
+  }
+  const double d = extrapolation_doublings(g, here);
+  EXPECT_NEAR(d, 2.0, 0.05);
+  EXPECT_GE(base_half(narrow, spec), 2.9 * base_half(shipped, spec));
 }
 
 }  // namespace

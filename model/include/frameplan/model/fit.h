@@ -57,6 +57,9 @@ struct FitResult {
   // The factor on the covariance interval's half-width that makes it cover held-out
   // configurations at its level (conformal_scale(), cross_validation.h); 1: uncalibrated.
   double interval_scale = 1;
+  // Each kept term's smallest and largest value over the rows fitted (terms' order); empty
+  // in files written before they were recorded.
+  std::vector<double> term_min, term_max;
   std::vector<std::string> notes;  // what was dropped, regularised or refused, and why
 
   bool usable() const { return status != Status::kRefused; }
@@ -72,6 +75,12 @@ struct Prediction {
 
 FitResult fit(const ModelForm& form, std::span<const Observation> rows,
               const FitOptions& options = {});
+
+// How far `x` lies beyond the rows `model` was fitted on, in doublings: over the terms
+// with a positive coefficient, the largest log2 of the term's value over its largest
+// fitted value (or of its smallest fitted value over the term's, below it); 0 inside every
+// range, or when the ranges were not recorded.
+double extrapolation_doublings(const FitResult& model, const Observation& x);
 
 // The cost at `x` and its prediction interval at `level` (0.90 by default: the level
 // whose coverage the calibration check measures; interval_scale is calibrated at 0.90).
