@@ -1,7 +1,9 @@
 // frameplan run --scene S [--frames N] [--warmup N] [--platform osmesa|egl] [--png F]
 //               [--no-pass-times] [--check-gl] [--json]
 // Renders a scene spec headless (render/run.h) and prints the median and MAD frame time,
-// FPS, per-pass times and work counters; --png writes the last frame.
+// FPS, per-pass times and work counters; --png writes the last frame. The physics and
+// particles the spec names are stepped and drawn each frame (render/scene_simulation.h),
+// their times beside the passes'.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +20,7 @@
 #include "frameplan/render/image.h"
 #include "frameplan/render/platform.h"
 #include "frameplan/render/run.h"
+#include "frameplan/render/scene_simulation.h"
 #include "frameplan/scene/scene_json.h"
 
 namespace frameplan::cli {
@@ -63,6 +66,28 @@ nlohmann::json groupings_json(const render::GroupingCounters& g) {
           {"cube_faces_uploaded", g.cube_faces_uploaded}};
 }
 
+// The spec's simulations as run: what was stepped and drawn, and what it cost.
+nlohmann::json simulation_json(const render::RunSummary& s) {
+  nlohmann::json out = nlohmann::json::object();
+  if (!s.physics_variant.empty()) {
+    out["physics"] = {{"variant", s.physics_variant},
+                      {"step_ms", statistic_json(s.physics_ms)},
+                      {"bodies", s.last_step.bodies},
+                      {"contacts", s.last_step.contacts},
+                      {"shadow_rebuild_ms", statistic_json(s.shadow_rebuild_ms)}};
+  }
+  if (!s.particles_variant.empty()) {
+    out["particles"] = {{"variant", s.particles_variant},
+                        {"update_ms", statistic_json(s.particles_ms)},
+                        {"draw_ms", statistic_json(s.particles_draw_ms)},
+                        {"live", s.last_step.particles_live},
+                        {"updated", s.last_step.particles_updated},
+                        {"drawn", s.particles_drawn}};
+  }
+  if (!s.simulation_note.empty()) out["note"] = s.simulation_note;
+  return out;
+}
+
 // Writes beside the target and renames, so a failed write leaves nothing half-written.
 void write_png_atomically(const render::Image& image, const std::string& path) {
   const std::string partial = path + ".partial";
@@ -92,6 +117,7 @@ int run_render(const RunCommandOptions& opt) {
   options.time_passes = !opt.no_pass_times;
   options.check_errors = opt.check_gl;
   options.keep_image = !opt.png.empty();
+  options.simulation = render::make_scene_simulation;
   const render::RunSummary s = render::run_scene(spec, options);
   if (!opt.png.empty()) write_png_atomically(s.image, opt.png);
   const char* threads = std::getenv("LP_NUM_THREADS");
@@ -124,6 +150,7 @@ int run_render(const RunCommandOptions& opt) {
           {"reflection_ms", statistic_json(s.reflection_ms)},
           {"post_ms", statistic_json(s.post_ms)}}},
         {"counters", counters_json(s.counters)},
+        {"simulation", simulation_json(s)},
         {"groupings", groupings_json(s.groupings)},
         {"frame_times_ms", s.frame_times_ms},
         {"png", opt.png.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt.png)}};
@@ -158,6 +185,21 @@ int run_render(const RunCommandOptions& opt) {
             << c.fragments << " fragments (" << c.fragments_ambient << " ambient, "
             << c.fragments_lighting << " lighting)\n";
   if (!s.shadow_note.empty()) std::cout << "  shadows    " << s.shadow_note << "\n";
+  if (!s.physics_variant.empty()) {
+    std::cout << "  physics    " << s.physics_variant << ": " << s.last_step.bodies << " bodies stepped and drawn, "
+              << s.last_step.contacts << " contacts; step median " << ms(s.physics_ms.median) << ", MAD "
+              << ms(s.physics_ms.mad) << "\n";
+    if (s.shadow_technique != "none") {
+      std::cout << "  shadows    rebuilt over the moved casters each frame: median " << ms(s.shadow_rebuild_ms.median)
+                << "\n";
+    }
+  }
+  if (!s.particles_variant.empty()) {
+    std::cout << "  particles  " << s.particles_variant << ": " << s.last_step.particles_live << " live, "
+              << s.particles_drawn << " drawn; update median " << ms(s.particles_ms.median) << ", draw median "
+              << ms(s.particles_draw_ms.median) << "\n";
+  }
+  if (!s.simulation_note.empty()) std::cout << "  simulation " << s.simulation_note << "\n";
   const render::GroupingCounters& g = s.groupings;
   if (g.programs > 0 || g.passes > 0) {
     std::cout << "  groupings  " << g.passes << " passes, " << g.lights_shaded << " lights shaded, "

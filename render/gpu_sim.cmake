@@ -9,7 +9,8 @@ add_library(frameplan_gpu_sim
   src/gpu_stream_triad.cpp
   src/particles/gpu_particles.cpp
   src/particles/particle_renderer.cpp
-  src/physics/gpu_world.cpp)
+  src/physics/gpu_world.cpp
+  src/scene_simulation.cpp)
 target_include_directories(frameplan_gpu_sim
   PUBLIC include
   PRIVATE src)

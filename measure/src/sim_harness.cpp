@@ -108,21 +108,6 @@ void measure_physics(const scene::SceneSpec& spec, const RepetitionPolicy& rep, 
   });
 }
 
-// One emitter holding `count` particles for ever (sim_harness.h).
-sim::particles::EmitterSettings steady_emitter(int count) {
-  sim::particles::EmitterSettings e;
-  e.name = "sweep";
-  e.rate_per_s = 0;
-  e.burst = count;
-  e.max_particles = count;
-  e.time_to_live_min_s = e.time_to_live_max_s = 1e9;
-  e.velocity.kind = sim::particles::VelocityKind::kSphere;
-  e.velocity.speed_min_mps = 1;
-  e.velocity.speed_max_mps = 5;
-  e.collide_with_room = true;
-  return e;
-}
-
 void measure_particles(const scene::SceneSpec& spec, const RepetitionPolicy& rep, double dt,
                        render::PlatformKind platform_kind, SimMeasurement& out) {
   sim::particles::ParticleSettings settings;
@@ -133,7 +118,7 @@ void measure_particles(const scene::SceneSpec& spec, const RepetitionPolicy& rep
     // so it ends when the GPU's work does.
     const std::unique_ptr<render::Platform> platform = render::create_platform(platform_kind);
     render::particles::GpuParticleSystem system(*platform, settings);
-    if (spec.particles > 0) system.add_emitter(steady_emitter(spec.particles));
+    if (spec.particles > 0) system.add_emitter(sim::particles::steady_emitter(spec.particles));
     system.step(dt);
     repeat(rep, out, [&](SimStep& s) {
       const std::uint64_t before = system.counters().updated;
@@ -144,7 +129,7 @@ void measure_particles(const scene::SceneSpec& spec, const RepetitionPolicy& rep
     return;
   }
   sim::particles::ParticleSystem system(settings);
-  if (spec.particles > 0) system.add_emitter(steady_emitter(spec.particles));
+  if (spec.particles > 0) system.add_emitter(sim::particles::steady_emitter(spec.particles));
   system.step(dt);  // the burst
   out.threads = omp_threads();
   repeat(rep, out, [&](SimStep& s) {

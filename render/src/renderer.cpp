@@ -152,6 +152,7 @@ struct Renderer::Impl {
   int occluder_count = 0;
   GLint u_dir_direction = -1, u_dir_color = -1;
   std::vector<glm::vec4> occluders;     // object spheres (light map, local occlusion)
+  std::function<void(const Renderer::ExtraDrawContext&)> extra_draw;
   std::vector<int> selected;            // illumination low: the lights shaded this frame
   std::vector<float> light_data;        // lights storage buffer staging, 8 floats a light
   std::unique_ptr<ShadingStage> shading;
@@ -573,6 +574,37 @@ struct Renderer::Impl {
     mesh_vbo = mesh_ibo = mesh_instances = room_vbo = room_ibo = room_instance = frame_ubo = 0;
   }
 
+  void move_objects(std::span<const glm::mat4> world_from_object) {
+    script.set_object_transforms(world_from_object);
+    std::vector<InstanceData> instances;
+    instances.reserve(script.objects().size());
+    for (const ObjectInstance& o : script.objects()) {
+      InstanceData d{};
+      std::memcpy(d.world_from_object, glm::value_ptr(o.world_from_object), sizeof(float) * 16);
+      d.albedo[0] = o.albedo.r;
+      d.albedo[1] = o.albedo.g;
+      d.albedo[2] = o.albedo.b;
+      d.albedo[3] = 1.0f;
+      instances.push_back(d);
+    }
+    if (!instances.empty()) {
+      gl.BindBuffer(GL_ARRAY_BUFFER, mesh_instances);
+      gl.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(instances.size() * sizeof(InstanceData)),
+                       instances.data());
+      gl.BindBuffer(GL_ARRAY_BUFFER, 0);
+    }
+    for (std::size_t i = 0; i < occluders.size() && i < script.objects().size(); ++i) {
+      const glm::vec3 c(script.objects()[i].world_from_object[3]);
+      occluders[i] = glm::vec4(c, occluders[i].w);
+    }
+    if (occluder_ssbo != 0 && occluder_count > 0) {
+      gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, occluder_ssbo);
+      gl.BufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(occluder_count * sizeof(glm::vec4)),
+                       occluders.data());
+      gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    }
+  }
+
   ShadowSetup shadow_setup() const {
     ShadowSetup s;
     s.gl = &gl;
@@ -673,7 +705,7 @@ struct Renderer::Impl {
     stats.frame = frame;
     stats.counters = FrameCounters{};
     stats.ambient_ms = stats.shadow_ms = stats.lighting_ms = stats.prepare_ms = 0;
-    stats.reflection_ms = stats.post_ms = 0;
+    stats.reflection_ms = stats.post_ms = stats.extras_ms = 0;
     stats.groupings = resources;
     if (plan.illumination == 0) {
       std::fill(stats.light_lit_ms.begin(), stats.light_lit_ms.end(), 0.0);
@@ -845,6 +877,19 @@ struct Renderer::Impl {
         mark = now;
       }
     }
+    if (extra_draw) {
+      gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+      gl.Viewport(0, 0, width, height);
+      gl.Disable(GL_STENCIL_TEST);
+      extra_draw(Renderer::ExtraDrawContext{fbo, view_proj, camera.position, width, height});
+      check("extra draw");
+      if (options.time_passes) {
+        gl.Finish();
+        const Clock::time_point now = Clock::now();
+        stats.extras_ms = ms_between(mark, now);
+        mark = now;
+      }
+    }
     if (post) {
       PostFrame pf;
       pf.view_proj = view_proj;
@@ -960,6 +1005,15 @@ void Renderer::set_frame_overrides(const FrameOverrides* overrides) {
 void Renderer::set_shadow_technique(ShadowTechnique* technique) {
   impl_->technique = technique;
   if (technique != nullptr) technique->setup(impl_->shadow_setup());
+}
+
+void Renderer::set_object_transforms(std::span<const glm::mat4> world_from_object) {
+  impl_->platform.make_current();
+  impl_->move_objects(world_from_object);
+}
+
+void Renderer::set_extra_draw(std::function<void(const ExtraDrawContext&)> draw) {
+  impl_->extra_draw = std::move(draw);
 }
 
 void Renderer::render_frame(std::int64_t frame, FrameStats& stats) { impl_->render(frame, stats); }

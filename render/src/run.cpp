@@ -1,6 +1,7 @@
 #include "frameplan/render/run.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -60,6 +61,16 @@ RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
   }
   Renderer renderer(*platform, spec, mesh, renderer_options);
   renderer.set_shadow_technique(technique.get());
+  std::unique_ptr<FrameSimulation> simulation;
+  const bool simulated = spec.calls_for(scene::Subsystem::kPhysics) || spec.calls_for(scene::Subsystem::kParticles);
+  if (simulated && options.simulation) {
+    simulation = options.simulation(*platform, spec, renderer);
+    summary.physics_variant = simulation->physics_variant();
+    summary.particles_variant = simulation->particles_variant();
+  } else if (simulated) {
+    summary.simulation_note = "the spec calls for physics or particles, and this run was given no simulation: "
+                              "drawn without them";
+  }
 
   summary.platform = std::string(platform_name(options.platform));
   summary.gl_renderer = platform->renderer();
@@ -75,7 +86,34 @@ RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
   summary.time_passes = options.time_passes;
 
   FrameStats stats;
-  for (int i = 0; i < options.warmup; ++i) renderer.render_frame(i, stats);
+  std::vector<double> physics, particles, particles_draw, rebuild;
+  using Clock = std::chrono::steady_clock;
+  // One frame: the simulations' step, then (where physics moved the casters) the shadow
+  // technique rebuilt over them, then the drawing; returns the whole frame's time.
+  const auto frame = [&](std::int64_t i, bool timed) {
+    double step_ms = 0, rebuild_ms = 0;
+    if (simulation != nullptr) {
+      const SimulationStep st = simulation->step(i, renderer);
+      step_ms = st.physics_ms + st.particles_ms;
+      if (st.objects_moved && technique != nullptr) {
+        const auto t0 = Clock::now();
+        renderer.set_shadow_technique(nullptr);
+        technique = make_shadow_technique(shadows->second.variant, shadow_settings_for(shadows->second.variant, spec));
+        renderer.set_shadow_technique(technique.get());
+        rebuild_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      }
+      summary.last_step = st;
+      if (timed) {
+        physics.push_back(st.physics_ms);
+        particles.push_back(st.particles_ms);
+        rebuild.push_back(rebuild_ms);
+      }
+    }
+    renderer.render_frame(i, stats);
+    if (simulation != nullptr && timed) particles_draw.push_back(stats.extras_ms);
+    return step_ms + rebuild_ms + stats.frame_ms;
+  };
+  for (int i = 0; i < options.warmup; ++i) frame(i, false);
   std::vector<double> ambient, shadow, lighting, reflection, post;
   reflection.reserve(static_cast<std::size_t>(options.frames));
   post.reserve(static_cast<std::size_t>(options.frames));
@@ -84,8 +122,7 @@ RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
   shadow.reserve(static_cast<std::size_t>(options.frames));
   lighting.reserve(static_cast<std::size_t>(options.frames));
   for (int i = 0; i < options.frames; ++i) {
-    renderer.render_frame(options.warmup + i, stats);
-    summary.frame_times_ms.push_back(stats.frame_ms);
+    summary.frame_times_ms.push_back(frame(options.warmup + i, true));
     ambient.push_back(stats.ambient_ms);
     shadow.push_back(stats.shadow_ms);
     lighting.push_back(stats.lighting_ms);
@@ -98,6 +135,11 @@ RunSummary run_scene(const scene::SceneSpec& spec, const RunOptions& options) {
   summary.lighting_ms = median_and_mad(lighting);
   summary.reflection_ms = median_and_mad(reflection);
   summary.post_ms = median_and_mad(post);
+  summary.physics_ms = median_and_mad(physics);
+  summary.particles_ms = median_and_mad(particles);
+  summary.particles_draw_ms = median_and_mad(particles_draw);
+  summary.shadow_rebuild_ms = median_and_mad(rebuild);
+  if (simulation != nullptr) summary.particles_drawn = simulation->particles_drawn();
   summary.fps = summary.frame_ms.median > 0 ? 1000.0 / summary.frame_ms.median : 0.0;
   summary.counters = stats.counters;
   summary.groupings = stats.groupings;

@@ -4,6 +4,8 @@
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <stdexcept>
+#include <string>
 
 #include "frameplan/scene/features.h"
 
@@ -30,6 +32,14 @@ SceneScript::SceneScript(const scene::SceneSpec& spec) : layout_(spec) {
     o.albedo = p.albedo;
     objects_.push_back(o);
   }
+}
+
+void SceneScript::set_object_transforms(std::span<const glm::mat4> world_from_object) {
+  if (world_from_object.size() != objects_.size()) {
+    throw std::invalid_argument("scene script: " + std::to_string(world_from_object.size()) +
+                                " object transforms for " + std::to_string(objects_.size()) + " objects");
+  }
+  for (std::size_t i = 0; i < objects_.size(); ++i) objects_[i].world_from_object = world_from_object[i];
 }
 
 CameraState SceneScript::camera(std::int64_t frame) const {

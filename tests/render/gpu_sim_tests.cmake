@@ -6,7 +6,8 @@ add_executable(frameplan_gpu_sim_tests
   particle_renderer_test.cpp
   gpu_world_test.cpp
   gpu_box_test.cpp
-  gpu_accuracy_test.cpp)
+  gpu_accuracy_test.cpp
+  scene_simulation_test.cpp)
 target_link_libraries(frameplan_gpu_sim_tests PRIVATE
   frameplan_gpu_sim GTest::gtest_main frameplan_options)
 # White-box: the renderer test makes its framebuffer with the GL table.

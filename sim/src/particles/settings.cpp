@@ -95,4 +95,18 @@ void ParticleSettings::check() const {
   if (!problems.empty()) throw std::invalid_argument("particle settings: " + problems);
 }
 
+EmitterSettings steady_emitter(int count) {
+  EmitterSettings e;
+  e.name = "sweep";
+  e.rate_per_s = 0;
+  e.burst = count;
+  e.max_particles = count;
+  e.time_to_live_min_s = e.time_to_live_max_s = 1e9;
+  e.velocity.kind = VelocityKind::kSphere;
+  e.velocity.speed_min_mps = 1;
+  e.velocity.speed_max_mps = 5;
+  e.collide_with_room = true;
+  return e;
+}
+
 }  // namespace frameplan::sim::particles

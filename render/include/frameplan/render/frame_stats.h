@@ -54,6 +54,7 @@ struct FrameStats {
   double lighting_ms = 0;   // all additive light passes (pass timing only)
   double reflection_ms = 0; // cube map (GPU faces or CPU render + upload) and the reflector
   double post_ms = 0;       // ambient occlusion, bloom, composite, tone mapping
+  double extras_ms = 0;     // what Renderer::set_extra_draw drew (`run`: the particles)
   FrameCounters counters;
   GroupingCounters groupings;
   // Per light, in light order (sized once by the renderer).

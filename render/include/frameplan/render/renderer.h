@@ -28,7 +28,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "frameplan/render/frame_stats.h"
@@ -88,6 +90,25 @@ class Renderer {
   // Throws std::invalid_argument when the light vectors are neither empty nor
   // light_count() long.
   void set_frame_overrides(const FrameOverrides* overrides);
+
+  // Moves the objects, one transform per object in script order (a simulation placed
+  // them): the instances drawn and the occluders the groupings read follow from the next
+  // frame. A shadow technique set up before keeps the casters it was set up with (its setup
+  // bakes them, shadow_technique.h): set it again to follow. Throws std::invalid_argument
+  // for another count.
+  void set_object_transforms(std::span<const glm::mat4> world_from_object);
+
+  // Something more to draw into the scene target each frame (`run` draws the particles):
+  // called after the lit passes and the reflection, before post-processing, with the scene
+  // framebuffer bound, its depth kept, and the frame's camera. Timed as
+  // FrameStats::extras_ms with pass timing. Empty: nothing.
+  struct ExtraDrawContext {
+    unsigned int framebuffer = 0;
+    glm::mat4 view_proj{1.0f};
+    glm::vec3 eye{0.0f};
+    int width = 0, height = 0;
+  };
+  void set_extra_draw(std::function<void(const ExtraDrawContext&)> draw);
 
   // Renders frame `frame` and fills `stats` (its vectors are sized on the first call).
   void render_frame(std::int64_t frame, FrameStats& stats);

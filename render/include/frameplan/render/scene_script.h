@@ -62,6 +62,9 @@ class SceneScript {
   explicit SceneScript(const scene::SceneSpec& spec);
 
   const std::vector<ObjectInstance>& objects() const { return objects_; }
+  // Moves the objects (a simulation placed them): one transform per object, in order.
+  // Throws std::invalid_argument for another count.
+  void set_object_transforms(std::span<const glm::mat4> world_from_object);
   float room_size() const { return layout_.room_size(); }
   float object_radius() const { return layout_.object_radius(); }
   int light_count() const { return static_cast<int>(layout_.light_paths().size()); }

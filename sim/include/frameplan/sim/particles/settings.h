@@ -88,6 +88,11 @@ struct ParticleSettings {
   void check() const;
 };
 
+// The measured sweeps' emitter (measure/sim_harness.h) and `run`'s: one burst of `count`
+// particles at the room's centre that live for ever, flying out at 1-5 m/s in every
+// direction and bouncing off the room: a steady `count` alive.
+EmitterSettings steady_emitter(int count);
+
 }  // namespace frameplan::sim::particles
 
 #endif  // FRAMEPLAN_SIM_PARTICLES_SETTINGS_H_
