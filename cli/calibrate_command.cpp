@@ -223,7 +223,18 @@ int run_calibrate(const CalibrateOptions& given) {
       measured.push_back(std::move(f));
     }
   }
-  const std::vector<model::CalibrationRow> cal_rows = model::calibration_rows(measured);
+  std::vector<model::CalibrationRow> cal_rows = model::calibration_rows(measured);
+  bool all_noisy = false;
+  if (cal_rows.empty() && !measured.empty()) {
+    // Every row was flagged noisy: calibrate on them, and say so (a noisy row is still this
+    // machine's frame, measured less surely).
+    cal_rows = model::calibration_rows(measured, true);
+    all_noisy = !cal_rows.empty();
+    if (all_noisy) {
+      std::cerr << "calibrate: every measured configuration was flagged noisy (the host was busy): calibrating on "
+                   "them anyway; rerun on a quieter machine for a surer file\n";
+    }
+  }
   if (cal_rows.empty()) {
     throw std::runtime_error("calibrate: no configuration was measured (" + std::to_string(report.failed) +
                              " failed): nothing to calibrate on");
@@ -253,6 +264,7 @@ int run_calibrate(const CalibrateOptions& given) {
                 cal.prior_sd, cal.prior_sd_choice.c_str());
   out.calibration.push_back(line);
   out.calibration.push_back("drift while measuring: " + drift.line());
+  if (all_noisy) out.calibration.push_back("every calibration row was flagged noisy: calibrated on them anyway");
   std::vector<double> before, after;
   for (int i : idx) {
     const auto u = static_cast<std::size_t>(i);

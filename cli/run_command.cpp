@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -21,6 +23,9 @@
 #include "frameplan/render/platform.h"
 #include "frameplan/render/run.h"
 #include "frameplan/render/scene_simulation.h"
+#include "frameplan/validate/live.h"
+#include "frameplan/model/composition.h"
+#include "default_models.h"
 #include "frameplan/scene/scene_json.h"
 
 namespace frameplan::cli {
@@ -36,6 +41,14 @@ struct RunCommandOptions {
   bool no_pass_times = false;
   bool check_gl = false;
   std::string heap = measure::kHeapResident;
+  // The live engine (validate/live.h): with `auto` subsystems, or every named one with
+  // --adaptive.
+  bool adaptive = false;
+  std::string kb_dir = FRAMEPLAN_DATA_DIR "/knowledge";
+  std::string models;  // "": the file fitted on this machine (default_models.h)
+  int evaluate_every = 10;
+  std::string trace;
+  bool explain = false;
 };
 
 nlohmann::json statistic_json(const render::Statistic& s) {
@@ -88,6 +101,50 @@ nlohmann::json simulation_json(const render::RunSummary& s) {
   return out;
 }
 
+// The live run: its summary, and with `frames` every frame.
+nlohmann::json live_json(const validate::LiveRun& r, bool frames) {
+  nlohmann::json switches = nlohmann::json::array();
+  for (const validate::LiveSwitch& w : r.switches) {
+    switches.push_back({{"frame", w.frame}, {"subsystem", w.subsystem}, {"from", w.from}, {"to", w.to},
+                        {"stall_ms", w.stall_ms}, {"what", w.what}});
+  }
+  nlohmann::json why = nlohmann::json::object();
+  for (const validate::SubsystemDecision& sd : r.last_decision.subsystems) {
+    if (sd.fixed) continue;
+    nlohmann::json facts = nlohmann::json::object();
+    for (const auto& [name, f] : sd.facts) facts[name] = {{"value", f.value}, {"source", f.source}, {"detail", f.detail}};
+    why[sd.subsystem] = {{"rules_pick", sd.selection.variant}, {"crisp", sd.selection.crisp}, {"facts", facts}};
+  }
+  const char* threads = std::getenv("LP_NUM_THREADS");
+  nlohmann::json out = {{"live", true},
+                        {"lp_num_threads", threads != nullptr ? nlohmann::json(threads) : nlohmann::json(nullptr)},
+                        {"heap", measure::heap_policy()},
+                        {"frames", r.frames.size()},
+                        {"evaluations", r.evaluations},
+                        {"budget_ms", r.budget_ms},
+                        {"median_frame_ms", r.median_frame_ms},
+                        {"over_budget", r.over_budget},
+                        {"oscillations", r.oscillations},
+                        {"held_back", r.held_back},
+                        {"mean_settle_frames", r.mean_settle_frames},
+                        {"selection", r.final_selection},
+                        {"switches", switches},
+                        {"why", why},
+                        {"models", r.models_note}};
+  if (frames) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const validate::LiveFrame& f : r.frames) {
+      nlohmann::json row = {{"frame", f.frame},         {"frame_ms", f.frame_ms}, {"physics_ms", f.physics_ms},
+                            {"particles_ms", f.particles_ms}, {"cpu_ms", f.cpu_ms}, {"stall_ms", f.stall_ms},
+                            {"selection", f.selection}, {"evaluated", f.evaluated}};
+      if (!f.facts.empty()) row["facts"] = f.facts;
+      rows.push_back(std::move(row));
+    }
+    out["per_frame"] = rows;
+  }
+  return out;
+}
+
 // Writes beside the target and renames, so a failed write leaves nothing half-written.
 void write_png_atomically(const render::Image& image, const std::string& path) {
   const std::string partial = path + ".partial";
@@ -107,8 +164,103 @@ std::string ms(double value) {
   return out.str();
 }
 
+// Writes the trace (.csv: one row per frame; else JSON), beside the target and renamed.
+void write_trace(const validate::LiveRun& r, const std::string& path) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial);
+    if (std::filesystem::path(path).extension() == ".csv") {
+      std::vector<std::string> subsystems, facts;
+      for (const auto& [k, v] : r.final_selection) subsystems.push_back(k);
+      std::set<std::string> fact_names;
+      for (const validate::LiveFrame& f : r.frames) {
+        for (const auto& [k, v] : f.facts) fact_names.insert(k);
+      }
+      facts.assign(fact_names.begin(), fact_names.end());
+      out << "frame,frame_ms,physics_ms,particles_ms,cpu_ms,stall_ms,evaluated";
+      for (const std::string& k : subsystems) out << "," << k;
+      for (const std::string& k : facts) out << "," << k;
+      out << "\n";
+      for (const validate::LiveFrame& f : r.frames) {
+        out << f.frame << "," << f.frame_ms << "," << f.physics_ms << "," << f.particles_ms << "," << f.cpu_ms << ","
+            << f.stall_ms << "," << (f.evaluated ? 1 : 0);
+        for (const std::string& k : subsystems) out << "," << (f.selection.count(k) ? f.selection.at(k) : "");
+        for (const std::string& k : facts) {
+          out << ",";
+          if (auto it = f.facts.find(k); it != f.facts.end()) out << it->second;
+        }
+        out << "\n";
+      }
+    } else {
+      out << live_json(r, true).dump(1) << "\n";
+    }
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(partial, ignored);
+      throw std::runtime_error(path + ": cannot write the trace");
+    }
+  }
+  std::filesystem::rename(partial, path);
+}
+
+int run_live_engine(const RunCommandOptions& opt, scene::SceneSpec spec) {
+  apply_heap_option(opt.heap);
+  if (opt.adaptive) {
+    for (auto& [sub, choice] : spec.effects) choice = scene::EffectChoice{true, ""};
+  }
+  validate::LiveOptions o;
+  o.kb_dir = opt.kb_dir;
+  o.platform = *render::parse_platform(opt.platform);
+  o.frames = opt.frames;
+  o.evaluate_every = opt.evaluate_every;
+  o.explain = opt.explain;
+  model::ModelsFile models;
+  o.models_file = models_file_or_default(opt.models, std::cerr);
+  try {
+    models = model::read_models_file(o.models_file);
+    o.models = &models;
+  } catch (const std::invalid_argument& e) {
+    if (!opt.models.empty()) throw;  // a file the user named must be readable
+    std::cerr << "frameplan run: models not used (" << e.what() << ")\n";
+  }
+  o.keep_image = !opt.png.empty();
+  const validate::LiveRun r = validate::run_live(spec, o);
+  if (!opt.trace.empty()) write_trace(r, opt.trace);
+  if (!opt.png.empty()) write_png_atomically(r.image, opt.png);
+  if (opt.json) {
+    std::cout << live_json(r, false).dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << opt.scene << ": the live engine, " << r.frames.size() << " frames, the selector every "
+            << opt.evaluate_every << " frames (" << r.evaluations << " evaluations; " << r.models_note << ")\n";
+  for (const auto& [sub, v] : r.final_selection) std::cout << "  " << sub << ": " << v << "\n";
+  std::cout << "  frame      median " << ms(r.median_frame_ms) << " against the " << ms(r.budget_ms) << " budget; "
+            << r.over_budget << " frames over it\n"
+            << "  switches   " << r.switches.size() << ", " << r.oscillations << " oscillations, " << r.held_back
+            << " returns to a variant measured over the budget held off, settled in "
+            << std::fixed << std::setprecision(0) << r.mean_settle_frames << " frames on average\n";
+  for (const validate::LiveSwitch& w : r.switches) {
+    std::cout << "    frame " << w.frame << ": " << w.subsystem << " " << w.from << " -> " << w.to << ", stall "
+              << ms(w.stall_ms) << " (" << w.what << ")\n";
+  }
+  for (const validate::SubsystemDecision& sd : r.last_decision.subsystems) {
+    if (sd.fixed) continue;
+    std::cout << "  why " << sd.subsystem << ": the rules pick " << (sd.selection.variant.empty() ? "nothing" : sd.selection.variant)
+              << " (crisp " << std::setprecision(3) << sd.selection.crisp << ") at the last evaluation's facts:";
+    for (const auto& [name, f] : sd.facts) std::cout << " " << name << "=" << std::setprecision(3) << f.value;
+    std::cout << "\n";
+    if (opt.explain) std::cout << sd.selection.explanation.to_text();
+  }
+  if (!opt.trace.empty()) std::cout << "  trace      " << opt.trace << "\n";
+  if (!opt.png.empty()) std::cout << "  png        " << opt.png << "\n";
+  return kExitOk;
+}
+
 int run_render(const RunCommandOptions& opt) {
   const scene::SceneSpec spec = scene::load_scene_file(opt.scene);
+  bool any_auto = false;
+  for (const auto& [sub, choice] : spec.effects) any_auto = any_auto || choice.automatic;
+  if (any_auto || opt.adaptive) return run_live_engine(opt, spec);
   apply_heap_option(opt.heap);
   render::RunOptions options;
   options.platform = *render::parse_platform(opt.platform);  // CLI11 checked the name
@@ -235,6 +387,16 @@ void add_run_command(CLI::App& app, Action& action) {
                 "Time whole frames only (no glFinish between passes)");
   run->add_flag("--check-gl", opt->check_gl, "Check for GL errors after every pass");
   add_heap_option(*run, opt->heap);
+  run->add_flag("--adaptive", opt->adaptive,
+                "Let the live engine select every subsystem the spec names (as if each were auto)");
+  run->add_option("--kb", opt->kb_dir, "Knowledge bases for the live engine")->capture_default_str();
+  run->add_option("--models", opt->models,
+                  "Models for the live engine's what-ifs (default: the one fitted on this machine)");
+  run->add_option("--evaluate-every", opt->evaluate_every, "Frames between the live engine's evaluations")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  run->add_option("--trace", opt->trace, "Per-frame trace of the live engine (.csv, else JSON)");
+  run->add_flag("--explain", opt->explain, "With the live engine: why each subsystem's last pick");
   run->add_flag("--json", opt->json, "Print one JSON document on stdout");
   run->callback([opt, &action] { action = [opt] { return run_render(*opt); }; });
 }

@@ -16,8 +16,9 @@ add_library(frameplan_validate
   src/figures.cpp
   src/figures_accuracy.cpp
   src/report_screenshots.cpp
-  src/report_plan.cpp)
+  src/report_plan.cpp
+  src/live.cpp)
 target_include_directories(frameplan_validate PUBLIC include)
 target_link_libraries(frameplan_validate
-  PUBLIC frameplan_scene frameplan_fuzzy frameplan_model frameplan_harness
+  PUBLIC frameplan_scene frameplan_fuzzy frameplan_model frameplan_harness frameplan_gpu_sim
   PRIVATE nlohmann_json::nlohmann_json frameplan_options)

@@ -55,11 +55,11 @@ double quantile_of(std::vector<double> v, double q) { return v.empty() ? 0.0 : q
 
 }  // namespace
 
-std::vector<CalibrationRow> calibration_rows(const std::vector<measure::FlatSummary>& rows) {
+std::vector<CalibrationRow> calibration_rows(const std::vector<measure::FlatSummary>& rows, bool keep_noisy) {
   std::map<std::string, std::size_t> at;  // config key -> index in out
   std::vector<CalibrationRow> out;
   for (const measure::FlatSummary& f : rows) {
-    if (f.summary.metric != "frame_ms" || f.summary.noisy || !(f.summary.stats.median > 0)) continue;
+    if (f.summary.metric != "frame_ms" || (f.summary.noisy && !keep_noisy) || !(f.summary.stats.median > 0)) continue;
     if (!drawn(f.configuration.variant) || measure::swept_map_size(f.configuration)) continue;
     nlohmann::json features = nlohmann::json::parse(f.configuration.features_json, nullptr, false);
     if (features.is_discarded() || !features.contains("spec")) continue;

@@ -1293,8 +1293,13 @@ TEST_F(CalibrateRun, MeasuresResumesAndBecomesThisMachinesDefault) {
   std::ifstream in(dir_ / "cal.json");
   const auto models = nlohmann::json::parse(in);
   EXPECT_NE(models["calibrated_from"].get<std::string>().find("default.json"), std::string::npos);
-  // How, the drift over the measuring, then one line per row.
-  ASSERT_EQ(models["calibration"].size(), static_cast<std::size_t>(used) + 2);
+  // How, the drift over the measuring, (on a host so busy that every row was flagged
+  // noisy, a line saying so,) then one line per row.
+  bool all_noisy = false;
+  for (const auto& line : models["calibration"]) {
+    all_noisy = all_noisy || line.get<std::string>().find("every calibration row was flagged noisy") != std::string::npos;
+  }
+  ASSERT_EQ(models["calibration"].size(), static_cast<std::size_t>(used) + 2 + (all_noisy ? 1 : 0));
   EXPECT_NE(models["calibration"][1].get<std::string>().find("drift while measuring: ruler"), std::string::npos);
   EXPECT_TRUE(a["drift"]["before"].contains("median_ms")) << a.dump();
   EXPECT_TRUE(a["drift"]["after"].contains("median_ms")) << a.dump();

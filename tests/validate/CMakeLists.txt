@@ -1,4 +1,4 @@
-add_executable(frameplan_validate_tests validate_test.cpp decide_test.cpp tune_test.cpp)
+add_executable(frameplan_validate_tests validate_test.cpp decide_test.cpp tune_test.cpp live_test.cpp)
 target_link_libraries(frameplan_validate_tests PRIVATE
   frameplan_validate GTest::gtest_main frameplan_options)
 target_compile_definitions(frameplan_validate_tests PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -123,13 +123,18 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
   const double budget_ms = 1000.0 / spec.budget_fps;
   // The frame with a selection in place: measured in the renderer (--measure) or predicted
   // from the models. `how` words the facts' details.
-  const bool measured_source = o.measure;
-  const bool have_source = measured_source || o.models != nullptr;
-  const std::string source_name = measured_source ? "measured" : "models";
-  const std::string how = measured_source ? " measured for " : " predicted for ";
-  const std::string from = measured_source ? "" : " (" + o.models_file + ")";
+  const bool external = static_cast<bool>(o.frame_source);
+  const bool measured_source = o.measure && !external;
+  const bool have_source = external || measured_source || o.models != nullptr;
+  const std::string source_name = external ? o.frame_source_name : measured_source ? "measured" : "models";
+  const std::string how = external ? " (" + o.frame_source_name + ") for " : measured_source ? " measured for " : " predicted for ";
+  const std::string from = external || measured_source ? "" : " (" + o.models_file + ")";
   std::map<State, Frame> measured_frames;
   const auto frame_of = [&](const State& state) -> Frame {
+    if (external) {
+      const DecideOptions::FrameTime t = o.frame_source(state);
+      return Frame{t.frame_ms, t.cpu_ms, t.unavailable};
+    }
     if (!measured_source) return predict(*o.models, spec, state);
     if (auto it = measured_frames.find(state); it != measured_frames.end()) return it->second;
     Frame f;
@@ -183,8 +188,9 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
         at[a.subsystem] = at_variant;
         const Frame f = frame_of(at);
         if (!f.unmodelled.empty()) {
-          missing.push_back({fact, a.name, measured_source ? "not measurable: " + f.unmodelled
-                                                           : o.models_file + " has no model for " + f.unmodelled});
+          missing.push_back({fact, a.name, external ? o.frame_source_name + ": " + f.unmodelled
+                                           : measured_source ? "not measurable: " + f.unmodelled
+                                                             : o.models_file + " has no model for " + f.unmodelled});
           continue;
         }
         out[fact] = {f.frame_ms / budget_ms, source_name,
@@ -202,8 +208,9 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
       const bool needs_top = fact == "higher_overburdens" || fact == "smoothness_drop";
       const Frame& f = needs_top ? top : now;
       if (!f.unmodelled.empty()) {
-        missing.push_back({fact, a.name, measured_source ? "not measurable: " + f.unmodelled
-                                                         : o.models_file + " has no model for " + f.unmodelled});
+        missing.push_back({fact, a.name, external ? o.frame_source_name + ": " + f.unmodelled
+                                         : measured_source ? "not measurable: " + f.unmodelled
+                                                           : o.models_file + " has no model for " + f.unmodelled});
         continue;
       }
       State top_state = state;
@@ -240,7 +247,12 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
 
   Decision d;
   State state;
-  for (const Auto& a : autos) state[a.subsystem] = a.variants.front();
+  for (const Auto& a : autos) {
+    const auto given = o.start.find(a.subsystem);
+    const bool known = given != o.start.end() &&
+                       std::find(a.variants.begin(), a.variants.end(), given->second) != a.variants.end();
+    state[a.subsystem] = known ? given->second : a.variants.front();
+  }
   std::vector<State> seen = {state};
   std::map<std::string, std::map<std::string, FactValue>> facts_of;
   std::map<std::string, fuzzy::SubsystemSelection> selection_of;
@@ -261,7 +273,9 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
         list += (list.empty() ? "" : ", ") + m.subsystem;
       }
       std::string text = "facts no source gives (tried --facts, the scene and ";
-      text += measured_source ? "a measured run):" : o.models != nullptr ? "the models file " + o.models_file + "):" : "the models):";
+      text += external ? "the " + o.frame_source_name + " frames):"
+              : measured_source ? "a measured run):"
+              : o.models != nullptr ? "the models file " + o.models_file + "):" : "the models):";
       for (const auto& key : order) {
         text += "\n  " + key.first + ", needed by " + needers[key] + " (" + key.second + ")";
       }

@@ -46,7 +46,9 @@ struct CalibrationRow {
 // row's recorded spec): not physics or particle steps (their rows time one step, not a
 // frame), not rows measured at a map size of their own, not rows the sweep flagged noisy.
 // A configuration measured more than once keeps its fastest median, as the fit does.
-std::vector<CalibrationRow> calibration_rows(const std::vector<measure::FlatSummary>& rows);
+// With `keep_noisy`, the flagged rows too (a calibration whose every row was flagged on a
+// noisy host calibrates on them rather than on nothing, and says so).
+std::vector<CalibrationRow> calibration_rows(const std::vector<measure::FlatSummary>& rows, bool keep_noisy = false);
 
 // What the terms of each name contribute to each row's predicted frame under `models`
 // (ms). Rows the models cannot predict (a variant without a model) are listed in

@@ -27,6 +27,8 @@
 // lightest), and says so.
 #pragma once
 
+#include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -84,6 +86,20 @@ struct DecideOptions {
   measure::RepetitionPolicy repetition{2, 10, 30, 0.05, 0.10};
   bool explain = false;
   int max_evaluations = 12;
+  // The frame with a selection in place from a source of the caller's (the live engine,
+  // live.h: the frames it is drawing, and the models scaled to them for the selections it
+  // is not drawing). Set, it replaces the models and --measure; `frame_source_name` names
+  // it in the facts' sources.
+  struct FrameTime {
+    double frame_ms = std::numeric_limits<double>::quiet_NaN();
+    double cpu_ms = 0;          // its CPU-side parts
+    std::string unavailable;    // why there is none ("" when there is)
+  };
+  std::function<FrameTime(const std::map<scene::Subsystem, std::string>& selection)> frame_source;
+  std::string frame_source_name = "live";
+  // Where the loop starts, per `auto` subsystem (a variant id its knowledge base selects);
+  // a subsystem not named starts at its lowest.
+  std::map<scene::Subsystem, std::string> start;
 };
 
 // A fact no source can give: every such fact of every subsystem in one message, with the

@@ -1,0 +1,92 @@
+// The live engine (thesis chapter 5): a scene rendered and simulated frame after frame
+// while the selector picks its `auto` subsystems' variants from the frames just drawn, and
+// the running renderer switches to them.
+//
+// Every `auto` subsystem starts at its lowest variant. Every `evaluate_every` frames the
+// fact database is filled from the window of frames since the last evaluation: the load
+// facts of the selection in place (decide.h's definitions) from their measured median
+// frame time and CPU-side time (the CPU physics and particle steps, reflection.medium's
+// CPU cube map); the loads of selections not drawn (higher_overburdens, load_at_<term>)
+// from the models, scaled by how far the drawn frame is from its own prediction (the
+// models calibrated on the fly). Each subsystem's rules are evaluated once on those facts
+// (decide with the live frames as its source, from the selection in place), and a
+// hysteresis layer per subsystem (fuzzy/hysteresis.h) decides whether the new winner wins
+// clearly or steadily enough to switch. Where the rules alternate (a variant over the budget
+// is left, the lighter frame brings it back), a return within 3 evaluations to a variant
+// whose frame was measured over the budget when last in place is held off.
+//
+// A switch is applied before the next frame, and its cost measured as its own stall: a
+// shadow variant alone swaps the technique (its setup: volumes' caster geometry, maps and
+// targets allocated); any other subsystem rebuilds the renderer from the new spec (programs
+// compiled, targets allocated) and the simulations (the bodies and particles start over).
+// The engine does not prepare the next variant ahead: the stall is the switch's whole cost,
+// on the frame it happens.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "frameplan/fuzzy/hysteresis.h"
+#include "frameplan/model/models_file.h"
+#include "frameplan/render/image.h"
+#include "frameplan/render/platform.h"
+#include "frameplan/scene/scene_spec.h"
+#include "frameplan/validate/decide.h"
+
+namespace frameplan::validate {
+
+struct LiveOptions {
+  std::string kb_dir;
+  const model::ModelsFile* models = nullptr;  // the what-ifs; null: selections not drawn are unknown
+  std::string models_file;
+  render::PlatformKind platform = render::PlatformKind::kOsmesa;
+  int frames = 120;
+  int evaluate_every = 10;  // frames per evaluation
+  fuzzy::HysteresisSettings hysteresis;
+  std::string device = "cpu";  // of the physics and particles variants the rules name
+  bool explain = false;
+  bool keep_image = false;  // LiveRun::image: the last frame
+  // "" when fine, else what is wrong.
+  std::string validate() const;
+};
+
+struct LiveSwitch {
+  int frame = 0;  // the first frame drawn with the new variant
+  std::string subsystem, from, to;
+  double stall_ms = 0;
+  std::string what;  // "shadow technique swapped", "renderer and simulations rebuilt"
+};
+
+struct LiveFrame {
+  int frame = 0;
+  double frame_ms = 0;  // the simulations' steps and the drawn frame
+  double physics_ms = 0, particles_ms = 0, cpu_ms = 0;
+  double stall_ms = 0;  // a switch applied just before this frame
+  std::map<std::string, std::string> selection;  // subsystem -> variant in place
+  bool evaluated = false;                        // the selector ran after this frame
+  std::map<std::string, double> facts;           // at an evaluation: what the rules read, "<subsystem>.<fact>"
+};
+
+struct LiveRun {
+  std::vector<LiveFrame> frames;
+  std::vector<LiveSwitch> switches;
+  double budget_ms = 0;
+  int over_budget = 0;     // frames whose time (stalls included) is over the budget
+  int evaluations = 0;
+  int oscillations = 0;    // a subsystem switched back to a variant it left within the last 3 evaluations
+  int held_back = 0;       // returns the engine refused: to a variant measured over the budget (live.cpp)
+  double mean_settle_frames = 0;  // from a burst of switches' first to its last, plus one interval
+  double median_frame_ms = 0;
+  std::map<std::string, std::string> final_selection;
+  Decision last_decision;  // the last evaluation's, with its facts and explanations
+  std::string models_note;  // how the what-ifs were had
+  render::Image image;      // the last frame, with keep_image
+};
+
+// Throws std::invalid_argument for bad options or a spec without `auto` subsystems (nothing
+// to select), fuzzy::InputError for a bad knowledge base, MissingFacts when the rules read a
+// fact no source gives.
+LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& options);
+
+}  // namespace frameplan::validate
