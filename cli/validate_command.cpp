@@ -3,6 +3,9 @@
 // (rule verification: exit 1 on a mismatch), this machine's predicted loads and its
 // measured loads, and writes the report.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +16,7 @@
 #include "default_models.h"
 #include "frameplan/measure/heap.h"
 #include "frameplan/measure/ruler.h"
+#include "frameplan/validate/live.h"
 #include "drift_json.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/best_fit.h"
@@ -33,6 +37,8 @@ struct ValidateOptions {
   std::string compare_kb;  // a second folder replayed and judged beside --kb
   bool json = false;
   ReportDataOptions data;  // the report's measurements, accuracy and screenshots
+  int live_frames = 40;    // --mode live: frames per step
+  int evaluate_every = 10;
 };
 
 nlohmann::json rule_json(const std::vector<validate::RuleAnalysis>& rules) {
@@ -94,8 +100,123 @@ nlohmann::json comparison_json(const validate::KbComparison& k) {
   return out;
 }
 
+// --mode live: each X-* scenario forward and in reverse in the live engine (validate/live.h),
+// one engine per scenario running on over its steps; each step judged by the variant the
+// engine settled on after it.
+int run_validate_live(const ValidateOptions& o) {
+  validate::LiveOptions lo;
+  lo.kb_dir = o.kb;
+  lo.platform = *render::parse_platform(o.platform);
+  lo.frames = o.live_frames;
+  lo.evaluate_every = o.evaluate_every;
+  model::ModelsFile models;
+  lo.models_file = models_file_or_default(o.models, std::cerr);
+  models = model::read_models_file(lo.models_file);
+  lo.models = &models;
+  match_models_llvmpipe_threads(models, std::cerr);
+  match_models_heap(models, std::cerr);
+  const auto scenarios = validate::load_scenarios(o.scenarios);
+  measure::HarnessOptions ruler_harness;
+  ruler_harness.platform = lo.platform;
+  measure::Drift drift;
+  drift.before = measure::read_ruler(ruler_harness);
+  nlohmann::json steps = nlohmann::json::array();
+  std::ostringstream table;
+  int agree = 0, judged = 0, oscillations = 0, over = 0, frames = 0, switches = 0;
+  std::vector<double> stalls, settles;
+  table << "| scenario | step | direction | thesis | live engine settled on | frames over budget | switches (stall) | "
+           "oscillations | settled in |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const validate::Scenario& sc : scenarios) {
+    validate::LiveEngine engine(lo);
+    const scene::Subsystem sub = *scene::parse_subsystem(sc.subsystem);
+    std::vector<std::pair<const validate::ScenarioStep*, bool>> order;
+    for (const auto& st : sc.steps) order.push_back({&st, false});
+    for (auto it = sc.steps.rbegin(); it != sc.steps.rend(); ++it) order.push_back({&*it, true});
+    for (const auto& [st, reverse] : order) {
+      scene::SceneSpec spec = st->spec;
+      spec.effects[sub] = scene::EffectChoice{true, ""};
+      const validate::LiveRun r = engine.run(spec);
+      const std::string settled = r.final_selection.count(sc.subsystem) ? r.final_selection.at(sc.subsystem) : "";
+      const std::string level = settled.find('.') != std::string::npos ? settled.substr(settled.find('.') + 1) : settled;
+      const bool agrees = !st->expected.empty() && level == st->expected;
+      judged += st->expected.empty() ? 0 : 1;
+      agree += agrees ? 1 : 0;
+      oscillations += r.oscillations;
+      over += r.over_budget;
+      frames += static_cast<int>(r.frames.size());
+      switches += static_cast<int>(r.switches.size());
+      std::string sw;
+      for (const validate::LiveSwitch& w : r.switches) {
+        stalls.push_back(w.stall_ms);
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s%s -> %s (%.0f ms)", sw.empty() ? "" : "; ", w.from.c_str(), w.to.c_str(),
+                      w.stall_ms);
+        sw += buf;
+      }
+      if (!r.switches.empty()) settles.push_back(r.mean_settle_frames);
+      table << "| " << sc.id << " | " << st->claim << " | " << (reverse ? "reverse" : "forward") << " | "
+            << (st->expected.empty() ? "-" : st->expected) << " | " << settled << (agrees ? "" : " (differs)") << " | "
+            << r.over_budget << " of " << r.frames.size() << " | " << (sw.empty() ? "-" : sw) << " | "
+            << r.oscillations << " | " << (r.switches.empty() ? "-" : std::to_string(static_cast<int>(r.mean_settle_frames)) + " frames")
+            << " |\n";
+      nlohmann::json sws = nlohmann::json::array();
+      for (const validate::LiveSwitch& w : r.switches) {
+        sws.push_back({{"frame", w.frame}, {"from", w.from}, {"to", w.to}, {"stall_ms", w.stall_ms}, {"what", w.what}});
+      }
+      steps.push_back({{"scenario", sc.id},
+                       {"claim", st->claim},
+                       {"reverse", reverse},
+                       {"expected", st->expected},
+                       {"settled", settled},
+                       {"agrees", agrees},
+                       {"frames", r.frames.size()},
+                       {"over_budget", r.over_budget},
+                       {"median_frame_ms", r.median_frame_ms},
+                       {"budget_ms", r.budget_ms},
+                       {"oscillations", r.oscillations},
+                       {"held_back", r.held_back},
+                       {"mean_settle_frames", r.mean_settle_frames},
+                       {"scene_change_ms", r.scene_change_ms},
+                       {"switches", sws}});
+    }
+  }
+  drift.after = measure::read_ruler(ruler_harness);
+  std::sort(stalls.begin(), stalls.end());
+  const double stall_median = stalls.empty() ? 0.0 : stalls[stalls.size() / 2];
+  double settle_mean = 0;
+  for (double x : settles) settle_mean += x / static_cast<double>(settles.size());
+  if (o.json) {
+    std::cout << nlohmann::json{{"mode", "live"},
+                                {"steps", steps},
+                                {"agree", agree},
+                                {"judged", judged},
+                                {"oscillations", oscillations},
+                                {"frames", frames},
+                                {"over_budget", over},
+                                {"switches", switches},
+                                {"median_stall_ms", stall_median},
+                                {"mean_settle_frames", settle_mean},
+                                {"drift", drift_json(drift)}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << "# frameplan validation: the X-* scenarios in the live engine\n\n"
+              << "Each step forward, then in reverse, " << lo.frames << " frames each, the selector every "
+              << lo.evaluate_every << " frames (knowledge bases " << o.kb << "; what-ifs from " << lo.models_file
+              << " scaled to the drawn frames). The thesis's selection beside the one the engine settled on.\n\n"
+              << table.str() << "\n"
+              << "Settled on the thesis's selection at " << agree << " of " << judged << " steps; " << oscillations
+              << " oscillations; " << over << " of " << frames << " frames over the budget; " << switches
+              << " switches, median stall " << std::fixed << std::setprecision(1) << stall_median
+              << " ms; settled in " << settle_mean << " frames on average after a change.\n\n"
+              << "Drift while measuring: " << drift.line() << ".\n";
+  }
+  return kExitOk;
+}
+
 int run_validate(const ValidateOptions& given) {
   ValidateOptions o = given;
+  if (o.mode == "live") return run_validate_live(o);
   // gnuplot draws the report's figures: missing, say so before the (long) replay.
   if (!o.report.empty()) validate::find_gnuplot();
   validate::ReplayOptions r;
@@ -282,8 +403,15 @@ void add_validate_command(CLI::App& app, Action& action) {
   cmd->add_option("--compare-kb", o->compare_kb,
                   "A second folder of knowledge bases (e.g. `frameplan tune --out`), replayed on the same frames "
                   "and judged beside --kb in the text, --json and the report");
-  cmd->add_option("--mode", o->mode, "Load facts from the models, real runs, or both")
-      ->check(CLI::IsMember({"model", "real", "both"}))
+  cmd->add_option("--mode", o->mode,
+                  "Load facts from the models, real runs, or both; live: run each scenario in the live engine")
+      ->check(CLI::IsMember({"model", "real", "both", "live"}))
+      ->capture_default_str();
+  cmd->add_option("--live-frames", o->live_frames, "--mode live: frames per step")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--evaluate-every", o->evaluate_every, "--mode live: frames between the selector's evaluations")
+      ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   cmd->add_option("--report", o->report, "Folder for report.md and index.html");
   cmd->add_option("--platform", o->platform, "GL platform for real runs")

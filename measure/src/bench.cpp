@@ -246,15 +246,7 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
     }
     const auto t0 = std::chrono::steady_clock::now();
     const scene::Features f = scene::features(c.spec);
-    ConfigurationRow row;
-    row.config_key = c.key;
-    row.variant = c.variant;
-    row.lights = f.lights;
-    row.dynamic_lights = f.dynamic_lights;
-    row.polygons = f.polygons;
-    row.objects = f.objects;
-    row.particles = f.particles;
-    row.pixels = f.pixels;
+    ConfigurationRow row = configuration_row(c.key, c.variant, f);
     std::vector<SampleRow> samples;
     std::vector<SummaryRow> summaries;
     Summary timed;

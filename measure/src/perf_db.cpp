@@ -1,5 +1,7 @@
 #include "frameplan/measure/perf_db.h"
 
+#include "frameplan/scene/features.h"
+
 #include <sched.h>
 #include <unistd.h>
 
@@ -204,6 +206,19 @@ MachineInfo probe_machine() {
   m.core_pinning = affinity_list();
   m.heap = heap_policy();
   return m;
+}
+
+ConfigurationRow configuration_row(std::string key, std::string variant, const scene::Features& f) {
+  ConfigurationRow row;
+  row.config_key = std::move(key);
+  row.variant = std::move(variant);
+  row.lights = f.lights;
+  row.dynamic_lights = f.dynamic_lights;
+  row.polygons = f.polygons;
+  row.objects = f.objects;
+  row.particles = f.particles;
+  row.pixels = f.pixels;
+  return row;
 }
 
 std::string new_run_key() {

@@ -261,16 +261,9 @@ TimelineBenchReport run_timeline_bench(const Timeline& timeline, const TimelineB
     const int last_step = run.frames[end - 1].step;
     const scene::SceneSpec& spec = timeline.steps[static_cast<std::size_t>(first_step)].spec;
     const scene::Features features = scene::features(spec);
-    ConfigurationRow row;
-    row.config_key = "timeline=" + timeline.name + ";segment=" + std::to_string(segment) +
-                     ";steps=" + std::to_string(first_step) + "-" + std::to_string(last_step);
-    row.variant = "timeline";
-    row.lights = features.lights;
-    row.dynamic_lights = features.dynamic_lights;
-    row.polygons = features.polygons;
-    row.objects = features.objects;
-    row.particles = features.particles;
-    row.pixels = features.pixels;
+    ConfigurationRow row = configuration_row("timeline=" + timeline.name + ";segment=" + std::to_string(segment) +
+                                                 ";steps=" + std::to_string(first_step) + "-" + std::to_string(last_step),
+                                             "timeline", features);
     row.features_json = Json{{"timeline", timeline.name},
                              {"timeline_file", timeline.file},
                              {"segment", segment},

@@ -513,8 +513,10 @@ struct Renderer::Impl {
     gl.BindVertexArray(0);
   }
 
-  void create_geometry() {
+  // The objects' instance data as the mesh VAO reads it.
+  std::vector<InstanceData> object_instances() const {
     std::vector<InstanceData> instances;
+    instances.reserve(script.objects().size());
     for (const ObjectInstance& o : script.objects()) {
       InstanceData d{};
       std::memcpy(d.world_from_object, glm::value_ptr(o.world_from_object), sizeof(float) * 16);
@@ -524,6 +526,11 @@ struct Renderer::Impl {
       d.albedo[3] = 1.0f;
       instances.push_back(d);
     }
+    return instances;
+  }
+
+  void create_geometry() {
+    const std::vector<InstanceData> instances = object_instances();
     instance_count = static_cast<GLsizei>(instances.size());
     upload(mesh, instances, mesh_vao, mesh_vbo, mesh_ibo, mesh_instances, mesh_index_count);
     InstanceData room_data{};
@@ -576,17 +583,7 @@ struct Renderer::Impl {
 
   void move_objects(std::span<const glm::mat4> world_from_object) {
     script.set_object_transforms(world_from_object);
-    std::vector<InstanceData> instances;
-    instances.reserve(script.objects().size());
-    for (const ObjectInstance& o : script.objects()) {
-      InstanceData d{};
-      std::memcpy(d.world_from_object, glm::value_ptr(o.world_from_object), sizeof(float) * 16);
-      d.albedo[0] = o.albedo.r;
-      d.albedo[1] = o.albedo.g;
-      d.albedo[2] = o.albedo.b;
-      d.albedo[3] = 1.0f;
-      instances.push_back(d);
-    }
+    const std::vector<InstanceData> instances = object_instances();
     if (!instances.empty()) {
       gl.BindBuffer(GL_ARRAY_BUFFER, mesh_instances);
       gl.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(instances.size() * sizeof(InstanceData)),

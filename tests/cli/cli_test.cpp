@@ -1152,6 +1152,40 @@ TEST_F(TuneCli, BadMeasurementsExitTwoAndWriteNothing) {
 
 // validate --compare-kb: the tuned folder replayed beside the thesis's on the same frames;
 // the thesis's facts cannot feed the tuned rules, so their verification does not apply.
+// --mode live: one engine per scenario, every step forward and then in reverse, each judged
+// by what the engine settled on; the scene changes between steps carry the selection over.
+TEST(ValidateCli, LiveModeRunsEachStepForwardAndInReverse) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("frameplan_live_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "X-T.json") << R"({"id": "X-T", "subsystem": "shading",
+    "base": {"resolution": [160, 90], "mesh": "car", "objects": 1, "budget_fps": 30, "effects": {"shading": "auto"}},
+    "steps": [
+      {"claim": "X-T step 1", "condition": "one light", "scene": {"lights": {"static": 0, "dynamic": 1}},
+       "thesis_facts": {}, "expected": "very_high"},
+      {"claim": "X-T step 2", "condition": "eight lights", "scene": {"lights": {"static": 0, "dynamic": 8}},
+       "thesis_facts": {}, "expected": "low"}]})";
+  const Result r = run("validate --mode live --json --live-frames 6 --evaluate-every 2 --scenarios " + dir.string() +
+                       " --kb " + kData + "/tuned/6aec72d885c7b916 --models " + kData + "/models/6aec72d885c7b916.json");
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["steps"].size(), 4u);
+  const std::vector<std::string> claims = {"X-T step 1", "X-T step 2", "X-T step 2", "X-T step 1"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& st = doc["steps"][i];
+    EXPECT_EQ(st["claim"], claims[i]);
+    EXPECT_EQ(st["reverse"], i >= 2);
+    EXPECT_EQ(st["frames"], 6);
+    EXPECT_FALSE(st["settled"].get<std::string>().empty());
+    EXPECT_EQ(st["agrees"], st["settled"] == st["expected"]);
+  }
+  // The first step's scene is built before its first frame; the second is a new scene.
+  EXPECT_GT(doc["steps"][1]["scene_change_ms"].get<double>(), 0.0);
+  EXPECT_EQ(doc["judged"], 4);
+  EXPECT_TRUE(doc["drift"]["before"].contains("median_ms"));
+}
+
 TEST(ValidateCli, ComparesTwoKnowledgeBaseFolders) {
   SKIP_UNDER_SANITIZERS();
   const Result r = run("validate --json --models " + kData + "/models/6aec72d885c7b916.json --kb " + kData +

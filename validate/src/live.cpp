@@ -14,6 +14,7 @@
 #include "frameplan/render/scene_simulation.h"
 #include "frameplan/render/shadows/factory.h"
 #include "frameplan/scene/features.h"
+#include "frameplan/scene/scene_json.h"
 
 namespace frameplan::validate {
 namespace {
@@ -49,11 +50,15 @@ struct World {
     renderer->set_shadow_technique(technique.get());
   }
 
-  void build(render::Platform& platform, const render::Mesh& mesh, const scene::SceneSpec& s) {
+  void clear() {
     simulation.reset();
     if (renderer != nullptr) renderer->set_shadow_technique(nullptr);
     technique.reset();
     renderer.reset();
+  }
+
+  void build(render::Platform& platform, const render::Mesh& mesh, const scene::SceneSpec& s) {
+    clear();
     spec = s;
     render::RendererOptions ro;
     ro.time_passes = true;
@@ -73,53 +78,108 @@ std::string LiveOptions::validate() const {
   return hysteresis.validate();
 }
 
-LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& o) {
-  if (const std::string why = o.validate(); !why.empty()) throw std::invalid_argument("live: " + why);
+struct LiveEngine::Impl {
+  LiveOptions o;
+  std::unique_ptr<render::Platform> platform;
+  std::string mesh_name;
+  std::unique_ptr<render::Mesh> mesh;
+  World world;
+  std::string world_key;  // the spec the world was built for (JSON)
+  std::vector<std::string> names;  // the `auto` subsystems the selector holds
+  std::unique_ptr<fuzzy::Selector> selector;
+  State state;
+  std::map<scene::Subsystem, fuzzy::Hysteresis> hysteresis;
+  // Per subsystem, the variants it left and at which evaluation (for oscillations).
+  std::map<scene::Subsystem, std::vector<std::pair<int, std::string>>> left;
+  // Each variant's measured frame (the window's median) when it was last in place.
+  std::map<std::pair<scene::Subsystem, std::string>, double> measured_with;
+  int evaluations = 0;         // over every run
+  std::int64_t animation = 0;  // the renderer's frame index, continuing over runs
+
+  // The selector, the selection and its hysteresis for `autos`: kept while they are the
+  // same subsystems, else started over at each one's lowest variant.
+  void select_for(const std::vector<scene::Subsystem>& autos) {
+    std::vector<std::string> wanted;
+    for (scene::Subsystem s : autos) wanted.emplace_back(scene::subsystem_name(s));
+    if (selector != nullptr && wanted == names) return;
+    names = wanted;
+    selector = std::make_unique<fuzzy::Selector>(fuzzy::Selector::load(o.kb_dir, names));
+    state.clear();
+    hysteresis.clear();
+    left.clear();
+    measured_with.clear();
+    for (scene::Subsystem s : autos) state[s] = ranked_variants(*selector, s, o.device).front();
+    // Each subsystem's hysteresis holds its starting variant: leaving it takes a clear or a
+    // steady win like any other switch.
+    for (scene::Subsystem s : autos) {
+      fuzzy::Hysteresis h(o.hysteresis);
+      const std::vector<std::string> terms = selector->variants(std::string(scene::subsystem_name(s)));
+      std::vector<double> held(terms.size(), 0.0);
+      const std::string start = state.at(s);
+      for (std::size_t t = 0; t < terms.size(); ++t) {
+        const std::string id = scene::has_device(s) ? o.device + "." + terms[t] : terms[t];
+        if (id == start) held[t] = 1.0;
+      }
+      h.update(held.data(), held.size());
+      hysteresis.emplace(s, h);
+    }
+  }
+
+  LiveRun run(const scene::SceneSpec& spec);
+};
+
+LiveEngine::LiveEngine(const LiveOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (const std::string why = options.validate(); !why.empty()) throw std::invalid_argument("live: " + why);
+  impl_->o = options;
+  impl_->platform = render::create_platform(options.platform);
+}
+
+LiveEngine::~LiveEngine() = default;
+
+LiveRun LiveEngine::run(const scene::SceneSpec& spec) { return impl_->run(spec); }
+
+LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& o) { return LiveEngine(o).run(spec); }
+
+LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
   const scene::Features features = scene::features(spec);
   std::vector<scene::Subsystem> autos;
   for (const scene::ActiveSubsystem& a : features.active) {
     if (a.choice.automatic) autos.push_back(a.subsystem);
   }
   if (autos.empty()) throw std::invalid_argument("live: the spec leaves no subsystem to `auto`: nothing to select");
-  std::vector<std::string> names;
-  for (scene::Subsystem s : autos) names.emplace_back(scene::subsystem_name(s));
-  fuzzy::Selector selector = fuzzy::Selector::load(o.kb_dir, names);
-  State state;
-  for (scene::Subsystem s : autos) state[s] = ranked_variants(selector, s, o.device).front();
-  // Each subsystem's hysteresis holds its starting variant: leaving it takes a clear or a
-  // steady win like any other switch.
-  std::map<scene::Subsystem, fuzzy::Hysteresis> hysteresis;
-  for (scene::Subsystem s : autos) {
-    fuzzy::Hysteresis h(o.hysteresis);
-    const std::vector<std::string> terms = selector.variants(std::string(scene::subsystem_name(s)));
-    std::vector<double> held(terms.size(), 0.0);
-    const std::string start = state.at(s);
-    for (std::size_t t = 0; t < terms.size(); ++t) {
-      const std::string id = scene::has_device(s) ? o.device + "." + terms[t] : terms[t];
-      if (id == start) held[t] = 1.0;
-    }
-    h.update(held.data(), held.size());
-    hysteresis.emplace(s, h);
-  }
+  select_for(autos);
 
   LiveRun run;
   run.budget_ms = 1000.0 / spec.budget_fps;
   run.models_note = o.models != nullptr
                         ? "selections not drawn: " + o.models_file + " scaled to the drawn frame"
                         : "no models: only the selection in place has loads";
-  const std::unique_ptr<render::Platform> platform = render::create_platform(o.platform);
-  const render::Mesh mesh = render::load_mesh(spec.mesh);
-  World world;
-  world.build(*platform, mesh, with_state(spec, state));
-
+  {
+    // A new scene (or the first): the world rebuilt for it with the selection in place.
+    const scene::SceneSpec now = with_state(spec, state);
+    const std::string key = scene::to_json_text(now);
+    if (key != world_key) {
+      const Clock::time_point t0 = Clock::now();
+      world.clear();
+      if (mesh == nullptr || mesh_name != spec.mesh) {
+        mesh = std::make_unique<render::Mesh>(render::load_mesh(spec.mesh));
+        mesh_name = spec.mesh;
+      }
+      world.build(*platform, *mesh, now);
+      world_key = key;
+      run.scene_change_ms = ms_since(t0);
+      // What was measured and left belongs to the old scene: a return in the new one is no
+      // oscillation, and the old frames say nothing of the new.
+      left.clear();
+      measured_with.clear();
+    }
+  }
+  render::Platform* const platform_ptr = platform.get();
+  const render::Mesh& mesh_ref = *mesh;
   render::FrameStats stats;
   std::vector<double> window_ms, window_cpu;
   double pending_stall = 0;
-  // Per subsystem, the variants it left and at which evaluation (for oscillations).
-  std::map<scene::Subsystem, std::vector<std::pair<int, std::string>>> left;
   std::vector<int> switch_evaluations;
-  // Each variant's measured frame (the window's median) when it was last in place.
-  std::map<std::pair<scene::Subsystem, std::string>, double> measured_with;
   for (int i = 0; i < o.frames; ++i) {
     LiveFrame f;
     f.frame = i;
@@ -127,7 +187,7 @@ LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& o) {
     pending_stall = 0;
     double step_ms = 0;
     if (world.simulation != nullptr) {
-      const render::SimulationStep st = world.simulation->step(i, *world.renderer);
+      const render::SimulationStep st = world.simulation->step(animation, *world.renderer);
       f.physics_ms = st.physics_ms;
       f.particles_ms = st.particles_ms;
       step_ms = st.physics_ms + st.particles_ms;
@@ -137,7 +197,7 @@ LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& o) {
         step_ms += ms_since(t0);
       }
     }
-    world.renderer->render_frame(i, stats);
+    world.renderer->render_frame(animation++, stats);
     f.frame_ms = step_ms + stats.frame_ms + f.stall_ms;
     for (const auto& [sub, v] : world.spec.effects) {
       const std::string q = scene::qualified_name(sub, v.variant);
@@ -153,6 +213,7 @@ LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& o) {
     if ((i + 1) % o.evaluate_every == 0 && i + 1 < o.frames) {
       f.evaluated = true;
       ++run.evaluations;
+      ++evaluations;
       const double now_ms = median(window_ms), now_cpu = median(window_cpu);
       for (const auto& [sub, v] : state) measured_with[{sub, v}] = now_ms;
       window_ms.clear();
@@ -211,7 +272,7 @@ LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& o) {
         if (auto it = left.find(sub); it != left.end() && pick != state.at(sub)) {
           for (const auto& [evaluation, variant] : it->second) {
             const auto m = measured_with.find({sub, variant});
-            if (variant == pick && run.evaluations - evaluation <= 3 && m != measured_with.end() &&
+            if (variant == pick && evaluations - evaluation <= 3 && m != measured_with.end() &&
                 m->second > run.budget_ms) {
               returning_to_over = true;
             }
@@ -233,7 +294,7 @@ LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& o) {
         if (only_shadows) {
           world.make_technique();
         } else {
-          world.build(*platform, mesh, world.spec);
+          world.build(*platform_ptr, mesh_ref, world.spec);
         }
         const double stall = ms_since(t0);
         pending_stall = stall;
@@ -241,17 +302,18 @@ LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& o) {
           if (state.at(sub) == v) continue;
           auto& history = left[sub];
           for (const auto& [evaluation, variant] : history) {
-            if (variant == v && run.evaluations - evaluation <= 3) {
+            if (variant == v && evaluations - evaluation <= 3) {
               ++run.oscillations;
               break;
             }
           }
-          history.emplace_back(run.evaluations, state.at(sub));
+          history.emplace_back(evaluations, state.at(sub));
           run.switches.push_back({i + 1, std::string(scene::subsystem_name(sub)), state.at(sub), v, stall,
                                   only_shadows ? "shadow technique swapped" : "renderer and simulations rebuilt"});
         }
         switch_evaluations.push_back(run.evaluations);
         state = next;
+        world_key = scene::to_json_text(world.spec);
       }
     }
     run.frames.push_back(std::move(f));

@@ -27,16 +27,8 @@ measure::FlatSummary stand_in_row(const measure::Sweep& sweep, const measure::Sw
   f.machine_key = "stand-in";
   f.run.run_key = sweep.name;
   const scene::Features features = scene::features(c.spec);
-  measure::ConfigurationRow& row = f.configuration;
-  row.config_key = c.key;
-  row.variant = c.variant;
-  row.lights = features.lights;
-  row.dynamic_lights = features.dynamic_lights;
-  row.polygons = features.polygons;
-  row.objects = features.objects;
-  row.particles = features.particles;
-  row.pixels = features.pixels;
-  row.features_json = "{\"spec\":" + scene::to_json_text(c.spec) + "}";
+  f.configuration = measure::configuration_row(c.key, c.variant, features);
+  f.configuration.features_json = "{\"spec\":" + scene::to_json_text(c.spec) + "}";
   double ms = 1;
   if (models != nullptr) {
     // A simulation sweep times its step alone (sim_harness.h): that part's prediction.

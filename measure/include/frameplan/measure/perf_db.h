@@ -27,6 +27,10 @@
 
 struct sqlite3;
 
+namespace frameplan::scene {
+struct Features;
+}
+
 namespace frameplan::measure {
 
 // Bad or damaged input: a database, CSV or JSON file. The message names the file (and
@@ -79,6 +83,10 @@ struct ConfigurationRow {
   std::int64_t pixels = 0;
   std::string features_json = "{}";  // everything else about it
 };
+
+// A row for `key` and `variant` with the scene's counts (lights, polygons, objects,
+// particles, pixels) from its features; features_json left for the caller.
+ConfigurationRow configuration_row(std::string key, std::string variant, const scene::Features& features);
 
 // The map (or table) size a configuration's spec set for its shadow algorithm
 // (scene_spec.h shadow_map_size), nullopt when it ran at the algorithm's own. Such a row is

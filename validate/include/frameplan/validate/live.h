@@ -24,6 +24,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -82,11 +83,31 @@ struct LiveRun {
   Decision last_decision;  // the last evaluation's, with its facts and explanations
   std::string models_note;  // how the what-ifs were had
   render::Image image;      // the last frame, with keep_image
+  double scene_change_ms = 0;  // the world rebuilt for this run's scene before its first frame
 };
 
-// Throws std::invalid_argument for bad options or a spec without `auto` subsystems (nothing
-// to select), fuzzy::InputError for a bad knowledge base, MissingFacts when the rules read a
-// fact no source gives.
+// An engine that keeps running over scene changes (validate --mode live: each step of a
+// scenario one run): the selection in place, its hysteresis and what it measured carry
+// over from one run to the next; a changed scene rebuilds the renderer first
+// (LiveRun::scene_change_ms, not a switch). A run whose `auto` subsystems differ from the
+// last one's starts their selection over.
+class LiveEngine {
+ public:
+  explicit LiveEngine(const LiveOptions& options);  // throws std::invalid_argument for bad options
+  ~LiveEngine();
+  LiveEngine(const LiveEngine&) = delete;
+  LiveEngine& operator=(const LiveEngine&) = delete;
+  // options.frames frames of `spec`. Throws as run_live.
+  LiveRun run(const scene::SceneSpec& spec);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One run of a fresh engine. Throws std::invalid_argument for bad options or a spec without
+// `auto` subsystems (nothing to select), fuzzy::InputError for a bad knowledge base,
+// MissingFacts when the rules read a fact no source gives.
 LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& options);
 
 }  // namespace frameplan::validate
