@@ -792,7 +792,7 @@ TEST(ReportCli, C4ReadsTheShippedMapSizeSeries) {
   const std::string out = ::testing::TempDir() + "/frameplan_report_series";
   std::filesystem::remove_all(out);
   const Result r =
-      run("report --models " + kData + "/models/6aec72d885c7b916.json --no-accuracy --out " + out);
+      run("report --models " + kData + "/models/6aec72d885c7b916.json --no-accuracy --no-transfer --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(out + "/report.md");
   const std::string md((std::istreambuf_iterator<char>(in)), {});
@@ -804,7 +804,20 @@ TEST(ReportCli, C4ReadsTheShippedMapSizeSeries) {
   EXPECT_NE(row.find("(IoU 0.9"), std::string::npos) << row;
   EXPECT_NE(md.find("shadow_map_size.csv (car, 640x360, 1 dynamic light)"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out + "/figures/accuracy_shadows_map_size.svg"));
-  // The calibration's transfer between the two shipped datasets, both ways, charted.
+  EXPECT_EQ(md.find("## Moving the models to another machine"), std::string::npos);  // --no-transfer
+  std::filesystem::remove_all(out);
+}
+
+// The calibration's transfer between the two shipped datasets, both ways, charted (the
+// evaluation runs in the report's process: release build only, where it takes seconds).
+TEST(ReportCli, ChartsTheTransferBetweenTheShippedMachines) {
+  SKIP_UNDER_SANITIZERS();
+  const std::string out = ::testing::TempDir() + "/frameplan_report_transfer";
+  std::filesystem::remove_all(out);
+  const Result r = run("report --models " + kData + "/models/6aec72d885c7b916.json --no-accuracy --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(out + "/report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(md.find("## Moving the models to another machine"), std::string::npos);
   EXPECT_NE(md.find("| 40 | "), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out + "/figures/fig_calibration_transfer_1.svg"));
@@ -870,7 +883,10 @@ TEST_F(DbCli, BenchAndRunRecordTheHeapPolicy) {
   }
   EXPECT_EQ(run("bench --sweep " + sweep + " --db " + p("x.sqlite") + " --heap huge").status, 2);
 
-  const std::string scene = kData + "/scenes/reference_room.json";
+  // A small scene with its variants named (run renders it; `auto` would start the live engine).
+  const std::string scene = p("small.json");
+  std::ofstream(scene) << R"({"resolution": [160, 90], "mesh": "car", "objects": 1,
+    "lights": {"static": 0, "dynamic": 1}, "effects": {"shadows": "shadow_map"}})";
   for (const std::string heap : {"resident", "trim"}) {
     const Result r = run("run --frames 2 --warmup 0 --json --heap " + heap + " --scene " + scene);
     ASSERT_EQ(r.status, 0) << r.err;

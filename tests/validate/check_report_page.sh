@@ -23,7 +23,9 @@ fi
 out="$work/report"
 rm -rf "$out" "$out.tmp"
 # Screenshots on (small), accuracy from the run: every kind of image the page can hold.
-"$frameplan" report --out "$out" --screenshots --screenshot-resolution 160x90 > "$work/report.log"
+# --no-transfer: the calibration's evaluation is charted by the same gnuplot path, and checked
+# in tests/cli (ReportCli.ChartsTheTransferBetweenTheShippedMachines), in the release build.
+"$frameplan" report --out "$out" --screenshots --screenshot-resolution 160x90 --no-transfer > "$work/report.log"
 
 dom="$work/dom.html"
 # --virtual-time-budget lets the load event (and its handler) run before the DOM is dumped.
