@@ -56,14 +56,22 @@ class SceneSimulation final : public FrameSimulation {
       room.seed = spec.seed;
       room.room_size_m = renderer.script().room_size();
       room.radius_m = renderer.script().object_radius();
-      room.check();
       sim::physics::PhysicsSettings settings;
       settings.level = sim::physics::parse_physics_level(level);
       settings.room_size_m = room.room_size_m;
-      if (device == "gpu") {
-        gpu_world_ = std::make_unique<physics::GpuWorld>(platform, settings, sim::physics::sphere_room_bodies(room));
-      } else {
-        cpu_world_ = std::make_unique<sim::physics::World>(sim::physics::make_sphere_room(room, settings));
+      try {
+        room.check();
+        if (device == "gpu") {
+          gpu_world_ = std::make_unique<physics::GpuWorld>(platform, settings, sim::physics::sphere_room_bodies(room));
+        } else {
+          cpu_world_ = std::make_unique<sim::physics::World>(sim::physics::make_sphere_room(room, settings));
+        }
+      } catch (const std::invalid_argument& e) {
+        std::string why = e.what();
+        while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+        throw std::invalid_argument("physics: the spec's " + std::to_string(spec.objects) +
+                                    " objects, as bodies of the drawn objects' bounding radius, do not start apart in "
+                                    "the room (" + why + "): fewer objects or a larger room_size");
       }
       transforms_.resize(static_cast<std::size_t>(spec.objects));
     }

@@ -109,6 +109,18 @@ TEST(SimulationInRun, ShadowsFollowTheMovedCasters) {
   EXPECT_GT(with.counters.silhouette_edges, 0);
 }
 
+// More bodies of the drawn objects' size than the room holds apart: a clear error, not a hang.
+TEST(SimulationInRun, TooManyBodiesForTheRoomIsABadSpec) {
+  scene::SceneSpec spec = small(R"({"physics": "cpu.high"})");
+  spec.objects = 2000;
+  try {
+    run(spec, true);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2000 objects"), std::string::npos) << e.what();
+  }
+}
+
 // `auto` is for the selector: run does not simulate what it was not told.
 TEST(SimulationInRun, AutoIsNotSimulated) {
   const RunSummary s = run(small(R"({"physics": "auto", "particles": "auto"})"), true);
