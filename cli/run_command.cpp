@@ -26,6 +26,7 @@
 #include "frameplan/validate/live.h"
 #include "frameplan/model/composition.h"
 #include "default_models.h"
+#include "live_json.h"
 #include "frameplan/scene/scene_json.h"
 
 namespace frameplan::cli {
@@ -103,11 +104,6 @@ nlohmann::json simulation_json(const render::RunSummary& s) {
 
 // The live run: its summary, and with `frames` every frame.
 nlohmann::json live_json(const validate::LiveRun& r, bool frames) {
-  nlohmann::json switches = nlohmann::json::array();
-  for (const validate::LiveSwitch& w : r.switches) {
-    switches.push_back({{"frame", w.frame}, {"subsystem", w.subsystem}, {"from", w.from}, {"to", w.to},
-                        {"stall_ms", w.stall_ms}, {"what", w.what}});
-  }
   nlohmann::json why = nlohmann::json::object();
   for (const validate::SubsystemDecision& sd : r.last_decision.subsystems) {
     if (sd.fixed) continue;
@@ -128,7 +124,7 @@ nlohmann::json live_json(const validate::LiveRun& r, bool frames) {
                         {"held_back", r.held_back},
                         {"mean_settle_frames", r.mean_settle_frames},
                         {"selection", r.final_selection},
-                        {"switches", switches},
+                        {"switches", live_switches_json(r.switches)},
                         {"why", why},
                         {"models", r.models_note}};
   if (frames) {

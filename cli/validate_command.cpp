@@ -18,6 +18,7 @@
 #include "frameplan/measure/ruler.h"
 #include "frameplan/validate/live.h"
 #include "drift_json.h"
+#include "live_json.h"
 #include "frameplan/scene/catalog.h"
 #include "frameplan/validate/best_fit.h"
 #include "frameplan/validate/report.h"
@@ -159,10 +160,6 @@ int run_validate_live(const ValidateOptions& o) {
             << r.over_budget << " of " << r.frames.size() << " | " << (sw.empty() ? "-" : sw) << " | "
             << r.oscillations << " | " << (r.switches.empty() ? "-" : std::to_string(static_cast<int>(r.mean_settle_frames)) + " frames")
             << " |\n";
-      nlohmann::json sws = nlohmann::json::array();
-      for (const validate::LiveSwitch& w : r.switches) {
-        sws.push_back({{"frame", w.frame}, {"from", w.from}, {"to", w.to}, {"stall_ms", w.stall_ms}, {"what", w.what}});
-      }
       steps.push_back({{"scenario", sc.id},
                        {"claim", st->claim},
                        {"reverse", reverse},
@@ -177,7 +174,7 @@ int run_validate_live(const ValidateOptions& o) {
                        {"held_back", r.held_back},
                        {"mean_settle_frames", r.mean_settle_frames},
                        {"scene_change_ms", r.scene_change_ms},
-                       {"switches", sws}});
+                       {"switches", live_switches_json(r.switches)}});
     }
   }
   drift.after = measure::read_ruler(ruler_harness);

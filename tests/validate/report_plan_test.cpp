@@ -79,8 +79,8 @@ TEST_P(ReportPlan, TheReportFromThePlannedRowsIsTheReportFromAllOfThem) {
   EXPECT_EQ(a, b);
 }
 
-// The datasets measured from the sweeps as they are now: the Xeon's (84017e46351272e3)
-// predates the reference sweep's move to 640x360 and holds rows of sweeps since changed.
+// Only the datasets measured from the sweeps as they are now: rows of a sweep since changed
+// can make another scene the reference one, and the plan follows today's sweeps.
 INSTANTIATE_TEST_SUITE_P(ShippedDatasets, ReportPlan, ::testing::Values("6aec72d885c7b916"));
 
 }  // namespace

@@ -149,6 +149,12 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
     }
     return measured_frames[state] = f;
   };
+  // Why a frame the facts need cannot be had, in its source's words.
+  const auto unavailable = [&](const Frame& f) {
+    return external ? o.frame_source_name + ": " + f.unmodelled
+           : measured_source ? "not measurable: " + f.unmodelled
+                             : o.models_file + " has no model for " + f.unmodelled;
+  };
   static const std::set<std::string> kLoadFacts = {"gpu_load", "cpu_load", "cpu_can_help",
                                                    "others_need_resources", "higher_overburdens",
                                                    "smoothness_drop"};
@@ -188,9 +194,7 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
         at[a.subsystem] = at_variant;
         const Frame f = frame_of(at);
         if (!f.unmodelled.empty()) {
-          missing.push_back({fact, a.name, external ? o.frame_source_name + ": " + f.unmodelled
-                                           : measured_source ? "not measurable: " + f.unmodelled
-                                                             : o.models_file + " has no model for " + f.unmodelled});
+          missing.push_back({fact, a.name, unavailable(f)});
           continue;
         }
         out[fact] = {f.frame_ms / budget_ms, source_name,
@@ -208,9 +212,7 @@ Decision decide(const scene::SceneSpec& spec, const DecideOptions& o) {
       const bool needs_top = fact == "higher_overburdens" || fact == "smoothness_drop";
       const Frame& f = needs_top ? top : now;
       if (!f.unmodelled.empty()) {
-        missing.push_back({fact, a.name, external ? o.frame_source_name + ": " + f.unmodelled
-                                         : measured_source ? "not measurable: " + f.unmodelled
-                                                           : o.models_file + " has no model for " + f.unmodelled});
+        missing.push_back({fact, a.name, unavailable(f)});
         continue;
       }
       State top_state = state;

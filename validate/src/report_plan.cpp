@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "frameplan/measure/perf_db.h"
@@ -49,11 +50,13 @@ measure::FlatSummary stand_in_row(const measure::Sweep& sweep, const measure::Sw
 MeasurementPlan plan_report_measurement(const std::string& sweeps_dir, const model::ModelsFile* models) {
   std::vector<measure::Sweep> sweeps;
   std::vector<measure::FlatSummary> stand_in;
+  std::map<std::string, double> stand_in_ms;  // by configuration key: the estimate's times
   for (const char* name : kReportSweeps) {
     sweeps.push_back(measure::load_sweep(sweeps_dir + "/" + name + ".json"));
     const measure::Sweep& s = sweeps.back();
     for (const measure::SweepConfig& c : s.configurations) {
       stand_in.push_back(stand_in_row(s, c, models));
+      stand_in_ms.emplace(c.key, stand_in.back().summary.stats.median);
       if (s.accuracy) {
         measure::FlatSummary iou = stand_in.back();
         iou.summary.metric = "shadow_iou";
@@ -76,9 +79,8 @@ MeasurementPlan plan_report_measurement(const std::string& sweeps_dir, const mod
     });
     double sweep_s = 0;
     for (const measure::SweepConfig& c : s.configurations) {
-      const measure::FlatSummary row = stand_in_row(s, c, models);
       const double frames = s.repetition.warmup_frames + s.repetition.min_frames;
-      sweep_s += frames * row.summary.stats.median / 1000.0 * (s.accuracy ? 2 : 1) + 0.3;
+      sweep_s += frames * stand_in_ms.at(c.key) / 1000.0 * (s.accuracy ? 2 : 1) + 0.3;
     }
     plan.estimate_s += sweep_s;
     plan.lines.push_back(s.name + ": " + std::to_string(s.configurations.size()) + " configurations, about " +

@@ -34,8 +34,8 @@ struct Drift {
   double relative() const;
   // Whether the readings' intervals are apart (the move is more than the ruler's own noise).
   bool significant() const;
-  // One line: "ruler (base frame, car, 320x180, 2 dynamic lights): 3.21 ms before, 3.40 ms
-  // after: the machine drifted +5.9% (beyond the ruler's noise)".
+  // One line: the ruler, both readings, the drift as a signed percentage, and whether it
+  // is beyond the ruler's own noise (or why it is unknown).
   std::string line() const;
 };
 
