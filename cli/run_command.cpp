@@ -122,6 +122,7 @@ nlohmann::json live_json(const validate::LiveRun& r, bool frames) {
                         {"over_budget", r.over_budget},
                         {"oscillations", r.oscillations},
                         {"held_back", r.held_back},
+                        {"held_fitting", r.held_fitting},
                         {"mean_settle_frames", r.mean_settle_frames},
                         {"selection", r.final_selection},
                         {"switches", live_switches_json(r.switches)},
@@ -233,7 +234,8 @@ int run_live_engine(const RunCommandOptions& opt, scene::SceneSpec spec) {
   std::cout << "  frame      median " << ms(r.median_frame_ms) << " against the " << ms(r.budget_ms) << " budget; "
             << r.over_budget << " frames over it\n"
             << "  switches   " << r.switches.size() << ", " << r.oscillations << " oscillations, " << r.held_back
-            << " returns to a variant measured over the budget held off, settled in "
+            << " returns to a variant measured over the budget held off, " << r.held_fitting
+            << " switches from a frame within the budget to one expected over it held off, settled in "
             << std::fixed << std::setprecision(0) << r.mean_settle_frames << " frames on average\n";
   for (const validate::LiveSwitch& w : r.switches) {
     std::cout << "    frame " << w.frame << ": " << w.subsystem << " " << w.from << " -> " << w.to << ", stall "

@@ -101,10 +101,20 @@ nlohmann::json comparison_json(const validate::KbComparison& k) {
   return out;
 }
 
+// What a live validation ran: frames, evaluations, knowledge bases and where the what-ifs
+// came from.
+std::string live_about(const ValidateOptions& o, const validate::LiveOptions& lo) {
+  return "Each step forward, then in reverse, " + std::to_string(lo.frames) + " frames each, the selector every " +
+         std::to_string(lo.evaluate_every) + " frames (knowledge bases " + o.kb + "; what-ifs from " +
+         lo.models_file + " scaled to the drawn frames). The thesis's selection beside the one the engine settled on.";
+}
+
 // --mode live: each X-* scenario forward and in reverse in the live engine (validate/live.h),
 // one engine per scenario running on over its steps; each step judged by the variant the
 // engine settled on after it.
 int run_validate_live(const ValidateOptions& o) {
+  // gnuplot draws the report's figures: missing, say so before the (long) runs.
+  if (!o.report.empty()) validate::find_gnuplot();
   validate::LiveOptions lo;
   lo.kb_dir = o.kb;
   lo.platform = *render::parse_platform(o.platform);
@@ -121,91 +131,72 @@ int run_validate_live(const ValidateOptions& o) {
   ruler_harness.platform = lo.platform;
   measure::Drift drift;
   drift.before = measure::read_ruler(ruler_harness);
-  nlohmann::json steps = nlohmann::json::array();
-  std::ostringstream table;
-  int agree = 0, judged = 0, oscillations = 0, over = 0, frames = 0, switches = 0;
-  std::vector<double> stalls, settles;
-  table << "| scenario | step | direction | thesis | live engine settled on | frames over budget | switches (stall) | "
-           "oscillations | settled in |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const validate::Scenario& sc : scenarios) {
-    validate::LiveEngine engine(lo);
-    const scene::Subsystem sub = *scene::parse_subsystem(sc.subsystem);
-    std::vector<std::pair<const validate::ScenarioStep*, bool>> order;
-    for (const auto& st : sc.steps) order.push_back({&st, false});
-    for (auto it = sc.steps.rbegin(); it != sc.steps.rend(); ++it) order.push_back({&*it, true});
-    for (const auto& [st, reverse] : order) {
-      scene::SceneSpec spec = st->spec;
-      spec.effects[sub] = scene::EffectChoice{true, ""};
-      const validate::LiveRun r = engine.run(spec);
-      const std::string settled = r.final_selection.count(sc.subsystem) ? r.final_selection.at(sc.subsystem) : "";
-      const std::string level = settled.find('.') != std::string::npos ? settled.substr(settled.find('.') + 1) : settled;
-      const bool agrees = !st->expected.empty() && level == st->expected;
-      judged += st->expected.empty() ? 0 : 1;
-      agree += agrees ? 1 : 0;
-      oscillations += r.oscillations;
-      over += r.over_budget;
-      frames += static_cast<int>(r.frames.size());
-      switches += static_cast<int>(r.switches.size());
-      std::string sw;
-      for (const validate::LiveSwitch& w : r.switches) {
-        stalls.push_back(w.stall_ms);
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "%s%s -> %s (%.0f ms)", sw.empty() ? "" : "; ", w.from.c_str(), w.to.c_str(),
-                      w.stall_ms);
-        sw += buf;
-      }
-      if (!r.switches.empty()) settles.push_back(r.mean_settle_frames);
-      table << "| " << sc.id << " | " << st->claim << " | " << (reverse ? "reverse" : "forward") << " | "
-            << (st->expected.empty() ? "-" : st->expected) << " | " << settled << (agrees ? "" : " (differs)") << " | "
-            << r.over_budget << " of " << r.frames.size() << " | " << (sw.empty() ? "-" : sw) << " | "
-            << r.oscillations << " | " << (r.switches.empty() ? "-" : std::to_string(static_cast<int>(r.mean_settle_frames)) + " frames")
-            << " |\n";
-      steps.push_back({{"scenario", sc.id},
-                       {"claim", st->claim},
-                       {"reverse", reverse},
-                       {"expected", st->expected},
-                       {"settled", settled},
-                       {"agrees", agrees},
-                       {"frames", r.frames.size()},
-                       {"over_budget", r.over_budget},
-                       {"median_frame_ms", r.median_frame_ms},
-                       {"budget_ms", r.budget_ms},
-                       {"oscillations", r.oscillations},
-                       {"held_back", r.held_back},
-                       {"mean_settle_frames", r.mean_settle_frames},
-                       {"scene_change_ms", r.scene_change_ms},
-                       {"switches", live_switches_json(r.switches)}});
-    }
-  }
+  const std::vector<validate::LiveScenarioRun> runs = validate::run_live_scenarios(scenarios, lo);
   drift.after = measure::read_ruler(ruler_harness);
-  std::sort(stalls.begin(), stalls.end());
-  const double stall_median = stalls.empty() ? 0.0 : stalls[stalls.size() / 2];
-  double settle_mean = 0;
-  for (double x : settles) settle_mean += x / static_cast<double>(settles.size());
+  const validate::LiveSummary sum = validate::summarize_live(runs);
+  if (!o.report.empty()) {
+    // The same report `frameplan report` writes, plus the live engine's runs (one writer).
+    ReportDataOptions data = o.data;
+    data.platform = o.platform;
+    const ReportData loaded = load_report_data(data, &models);
+    validate::ReportInputs in;
+    in.context.machine = loaded.have_measurements && !loaded.measurements.machine.empty()
+                             ? loaded.measurements.machine
+                             : (models.machine.empty() ? "this machine" : models.machine);
+    in.context.mode = "live";
+    in.context.models_file = lo.models_file;
+    in.context.git_revision = FRAMEPLAN_GIT_REVISION;
+    in.context.written_on = this_machine_unless(in.context.machine);
+    in.context.drift = drift.line();
+    in.live = &runs;
+    in.live_about = live_about(o, lo);
+    in.models = &models;
+    attach_report_data(loaded, in);
+    validate::write_report_folder(in, o.report);
+  }
   if (o.json) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (const validate::LiveScenarioRun& sc : runs) {
+      for (const validate::LiveStepRun& st : sc.steps) {
+        const validate::LiveRun& r = st.run;
+        steps.push_back({{"scenario", sc.id},
+                         {"claim", st.claim},
+                         {"reverse", st.reverse},
+                         {"expected", st.expected},
+                         {"settled", st.settled},
+                         {"agrees", st.agrees},
+                         {"frames", r.frames.size()},
+                         {"over_budget", r.over_budget},
+                         {"median_frame_ms", r.median_frame_ms},
+                         {"budget_ms", r.budget_ms},
+                         {"oscillations", r.oscillations},
+                         {"held_back", r.held_back},
+                         {"held_fitting", r.held_fitting},
+                         {"mean_settle_frames", r.mean_settle_frames},
+                         {"scene_change_ms", r.scene_change_ms},
+                         {"switches", live_switches_json(r.switches)}});
+      }
+    }
     std::cout << nlohmann::json{{"mode", "live"},
                                 {"steps", steps},
-                                {"agree", agree},
-                                {"judged", judged},
-                                {"oscillations", oscillations},
-                                {"frames", frames},
-                                {"over_budget", over},
-                                {"switches", switches},
-                                {"median_stall_ms", stall_median},
-                                {"mean_settle_frames", settle_mean},
+                                {"agree", sum.agree},
+                                {"judged", sum.judged},
+                                {"oscillations", sum.oscillations},
+                                {"held_back", sum.held_back},
+                                {"held_fitting", sum.held_fitting},
+                                {"frames", sum.frames},
+                                {"over_budget", sum.over_budget},
+                                {"switches", sum.switches},
+                                {"median_stall_ms", sum.median_stall_ms},
+                                {"mean_settle_frames", sum.mean_settle_frames},
                                 {"drift", drift_json(drift)}}
                      .dump(2)
               << "\n";
   } else {
     std::cout << "# frameplan validation: the X-* scenarios in the live engine\n\n"
-              << "Each step forward, then in reverse, " << lo.frames << " frames each, the selector every "
-              << lo.evaluate_every << " frames (knowledge bases " << o.kb << "; what-ifs from " << lo.models_file
-              << " scaled to the drawn frames). The thesis's selection beside the one the engine settled on.\n\n"
-              << table.str() << "\n"
-              << "Settled on the thesis's selection at " << agree << " of " << judged << " steps; " << oscillations
-              << " oscillations; " << over << " of " << frames << " frames over the budget; " << switches
-              << " switches, median stall " << std::fixed << std::setprecision(1) << stall_median
-              << " ms; settled in " << settle_mean << " frames on average after a change.\n\n"
+              << live_about(o, lo) << "\n\n"
+              << validate::live_steps_markdown(runs) << "\n"
+              << validate::live_summary_line(sum) << "\n\n"
               << "Drift while measuring: " << drift.line() << ".\n";
   }
   return kExitOk;

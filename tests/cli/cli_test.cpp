@@ -1181,10 +1181,19 @@ TEST(ValidateCli, LiveModeRunsEachStepForwardAndInReverse) {
        "thesis_facts": {}, "expected": "very_high"},
       {"claim": "X-T step 2", "condition": "eight lights", "scene": {"lights": {"static": 0, "dynamic": 8}},
        "thesis_facts": {}, "expected": "low"}]})";
+  const std::filesystem::path report = dir / "report";
   const Result r = run("validate --mode live --json --live-frames 6 --evaluate-every 2 --scenarios " + dir.string() +
-                       " --kb " + kData + "/tuned/6aec72d885c7b916 --models " + kData + "/models/6aec72d885c7b916.json");
-  std::filesystem::remove_all(dir);
+                       " --kb " + kData + "/tuned/6aec72d885c7b916 --models " + kData +
+                       "/models/6aec72d885c7b916.json --report " + report.string());
   ASSERT_EQ(r.status, 0) << r.err;
+  // The report draws the live figure: every frame's FPS, the selection marked where it changes.
+  std::ifstream md_in(report / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("## The live engine (Figs 5.4-5.16)"), std::string::npos);
+  EXPECT_NE(md.find("figures/fig5_live_X_T.svg"), std::string::npos);
+  EXPECT_NE(md.find("| X-T | X-T step 2 | reverse |"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(report / "figures" / "fig5_live_X_T.svg"));
+  std::filesystem::remove_all(dir);
   const auto doc = nlohmann::json::parse(r.out);
   ASSERT_EQ(doc["steps"].size(), 4u);
   const std::vector<std::string> claims = {"X-T step 1", "X-T step 2", "X-T step 2", "X-T step 1"};

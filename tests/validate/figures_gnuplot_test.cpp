@@ -10,6 +10,7 @@
 
 #include "frameplan/validate/figures.h"
 #include "frameplan/validate/figures_accuracy.h"
+#include "frameplan/validate/live.h"
 #include "report_synthetic.h"
 
 namespace frameplan::validate {
@@ -99,6 +100,55 @@ TEST_F(FiguresTest, GnuplotDrawsValidSvg) {
     EXPECT_TRUE(fs::exists(dir_ / (f.file + ".gp")));
     EXPECT_FALSE(fs::exists(dir_ / (f.file + ".log")));
   }
+}
+
+// Two steps of a live run: 3 frames at low, a switch to high (its stall on the next frame),
+// then a second step that starts where the first ended.
+std::vector<LiveScenarioRun> live_runs() {
+  LiveScenarioRun sc;
+  sc.id = "X-SQ";
+  sc.subsystem = "shading";
+  for (int step = 0; step < 2; ++step) {
+    LiveStepRun st;
+    st.claim = "X-SQ step " + std::to_string(step + 1);
+    st.run.budget_ms = 1000.0 / 60.0;
+    for (int i = 0; i < 4; ++i) {
+      LiveFrame f;
+      f.frame = i;
+      const bool high = step == 1 || i >= 2;
+      f.frame_ms = high ? 20.0 : 10.0;
+      if (step == 0 && i == 2) f.stall_ms = 5.0, f.frame_ms += 5.0;
+      f.selection["shading"] = high ? "high" : "low";
+      st.run.frames.push_back(f);
+    }
+    sc.steps.push_back(st);
+  }
+  return {sc};
+}
+
+TEST_F(FiguresTest, LiveFiguresDrawEveryFrameAndMarkTheSelectionWhereItChanges) {
+  const FigureSet set = live_figures(live_runs());
+  ASSERT_EQ(set.figures.size(), 1u);
+  const FigureSpec& f = set.figures[0];
+  EXPECT_EQ(f.thesis, "Figs 5.8, 5.9");
+  EXPECT_EQ(f.file, "fig5_live_X_SQ");
+  ASSERT_EQ(f.series.size(), 2u);
+  ASSERT_EQ(f.series[0].points.size(), 8u);  // every frame of both steps
+  EXPECT_DOUBLE_EQ(f.series[0].points[0].first, 1.0);
+  EXPECT_DOUBLE_EQ(f.series[0].points[0].second, 100.0);
+  EXPECT_DOUBLE_EQ(f.series[0].points[2].second, 40.0);  // the stall is in the frame
+  EXPECT_DOUBLE_EQ(f.series[0].points[4].first, 2.0);
+  // The first frame and the switch, not the second step's start (nothing changed there).
+  EXPECT_EQ(f.series[1].point_labels, (std::vector<std::string>{"low", "high"}));
+  ASSERT_EQ(f.series[1].points.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.series[1].points[1].first, 1.5);
+  EXPECT_NEAR(f.hline, 60.0, 1e-9);
+  EXPECT_NE(data_file_text(f).find("1.5 40 \"high\""), std::string::npos) << data_file_text(f);
+  EXPECT_NE(gnuplot_script(f, "d.dat", "d.svg").find("using 1:2:3 with labels"), std::string::npos);
+  draw_figures(set.figures, dir_.string(), find_gnuplot());
+  const std::string svg = read(dir_ / "fig5_live_X_SQ.svg");
+  EXPECT_NE(svg.find("high"), std::string::npos);  // the label is drawn
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
 }
 
 TEST_F(FiguresTest, MissingGnuplotNamesTheToolAndPackage) {

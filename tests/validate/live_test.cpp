@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 
+#include "frameplan/model/composition.h"
 #include "frameplan/model/models_file.h"
 #include "frameplan/scene/scene_json.h"
 #include "../skip_under_sanitizers.h"
@@ -70,8 +72,9 @@ TEST(Live, SelectsFromTheFramesItDrawsAndSwitchesInTheRunningRenderer) {
 }
 
 // The thesis's rules alternate where a level over the budget is left and the lighter frame
-// brings it back: the engine does not go back to a level it measured over the budget.
-TEST(Live, DoesNotReturnToALevelMeasuredOverTheBudget) {
+// brings it back: the engine does not go back to a level it measured over the budget, nor
+// leave a frame within the budget for one it expects over it.
+TEST(Live, HoldsOffSwitchesTheFramesSayMissTheBudget) {
   SKIP_UNDER_SANITIZERS();
   const model::ModelsFile models = model::read_models_file(kData + "/models/6aec72d885c7b916.json");
   LiveOptions o = options(kData + "/knowledge", &models);
@@ -99,6 +102,33 @@ TEST(Live, DoesNotReturnToALevelMeasuredOverTheBudget) {
   // How many returns there are depends on the frames this host draws: a return to a level
   // within the budget is allowed, and counted (LiveRun::oscillations).
   EXPECT_LE(r.oscillations, static_cast<int>(r.switches.size()));
+
+  // A frame within the budget is not left for one expected over it: measured, if drawn
+  // before; else the upper end of its prediction interval, scaled as the engine scales.
+  std::map<std::string, double> measured;  // variant -> its last window's median
+  std::size_t next_switch = 0;
+  for (const LiveFrame& f : r.frames) {
+    if (!f.evaluated) continue;
+    LiveSwitch probe;
+    probe.frame = f.frame + 1;
+    const double m = window_median(probe);
+    const std::string from = f.selection.at("shading");
+    measured[from] = m;
+    if (next_switch < r.switches.size() && r.switches[next_switch].frame == f.frame + 1) {
+      const LiveSwitch& w = r.switches[next_switch++];
+      if (m > r.budget_ms) continue;
+      const scene::SceneSpec spec = spec_of(R"({"shading": "auto"})");
+      double expected = 0;
+      if (measured.count(w.to) != 0) {
+        expected = measured.at(w.to);
+      } else {
+        const double drawn = model::predict_frame(models, spec, {{scene::Subsystem::kShading, from}}).frame_ms;
+        expected = model::predict_frame(models, spec, {{scene::Subsystem::kShading, w.to}}).high_ms * m / drawn;
+      }
+      EXPECT_LE(expected, r.budget_ms) << "left " << from << " (" << m << " ms) for " << w.to;
+    }
+  }
+  EXPECT_EQ(next_switch, r.switches.size());
 }
 
 TEST(Live, NothingToSelectIsAnError) {

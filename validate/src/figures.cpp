@@ -6,6 +6,7 @@
 
 #include <fcntl.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "frameplan/validate/live.h"
 
 extern char** environ;
 
@@ -266,9 +269,9 @@ FigureSet replay_figures(const ReplayReport& report) {
                 "the thesis's selection.";
     f.xlabel = "step (forward, then reverse), evaluations within each step";
     f.ylabel = "FPS";
-    FigureSeries model{"model: closed loop", {}, false};
-    FigureSeries real{"real: closed loop", {}, false};
-    FigureSeries thesis{"model: the thesis's selection", {}, false};
+    FigureSeries model{"model: closed loop", {}, false, {}};
+    FigureSeries real{"real: closed loop", {}, false, {}};
+    FigureSeries thesis{"model: the thesis's selection", {}, false, {}};
     double budget_ms = 0;
     auto trace = [](const Judgement& j, std::size_t step, FigureSeries& series) {
       if (!j.available) return;
@@ -311,13 +314,76 @@ FigureSet replay_figures(const ReplayReport& report) {
   return out;
 }
 
+FigureSet live_figures(const std::vector<LiveScenarioRun>& runs) {
+  FigureSet out;
+  for (const LiveScenarioRun& s : runs) {
+    FigureSpec f;
+    f.file = "fig5_live_" + s.id;
+    for (char& c : f.file) {
+      if (c == '-') c = '_';
+    }
+    f.thesis = thesis_replay_figures(s.id);
+    f.title = s.id + " (" + s.subsystem + "): the live engine's FPS, frame by frame";
+    f.caption = "Each step of the scenario forward, then in reverse, in one live engine that runs on over "
+                "the steps: the FPS of every frame drawn (the simulations' steps and a switch's stall "
+                "included), the variant in place written where the engine's selection changes (and at "
+                "the first frame), the budget dashed. The selector read the frames just drawn.";
+    f.xlabel = "step (forward, then reverse), frames within each step";
+    f.ylabel = "FPS";
+    FigureSeries fps{"live engine: FPS per frame", {}, false, {}};
+    FigureSeries marks{"selection", {}, true, {}};
+    double budget_ms = 0;
+    std::string in_place;
+    for (std::size_t i = 0; i < s.steps.size(); ++i) {
+      const LiveRun& r = s.steps[i].run;
+      budget_ms = r.budget_ms;
+      const double n = static_cast<double>(r.frames.size());
+      for (std::size_t k = 0; k < r.frames.size(); ++k) {
+        const LiveFrame& fr = r.frames[k];
+        if (!(fr.frame_ms > 0) || !std::isfinite(fr.frame_ms)) continue;
+        const double x = static_cast<double>(i + 1) + static_cast<double>(k) / n;
+        const double y = 1000.0 / fr.frame_ms;
+        fps.points.emplace_back(x, y);
+        const auto sel = fr.selection.find(s.subsystem);
+        const std::string v = sel != fr.selection.end() ? sel->second : "";
+        if (v != in_place) {
+          marks.points.emplace_back(x, y);
+          marks.point_labels.push_back(v);
+          in_place = v;
+        }
+      }
+    }
+    if (fps.points.empty()) {
+      out.missing.push_back({f.thesis, f.title, "no frame drawn"});
+      continue;
+    }
+    f.series.push_back(std::move(fps));
+    f.series.push_back(std::move(marks));
+    if (budget_ms > 0) {
+      f.hline = 1000.0 / budget_ms;
+      f.hline_title = "budget";
+    }
+    out.figures.push_back(std::move(f));
+  }
+  return out;
+}
+
 std::string data_file_text(const FigureSpec& f) {
   std::ostringstream out;
   out.precision(10);
   for (std::size_t i = 0; i < f.series.size(); ++i) {
     if (i > 0) out << "\n\n";
-    out << "# " << f.series[i].title << "\n";
-    for (const auto& [x, y] : f.series[i].points) out << x << " " << y << "\n";
+    const FigureSeries& s = f.series[i];
+    out << "# " << s.title << "\n";
+    for (std::size_t p = 0; p < s.points.size(); ++p) {
+      out << s.points[p].first << " " << s.points[p].second;
+      if (p < s.point_labels.size()) {
+        std::string label = s.point_labels[p];
+        label.erase(std::remove(label.begin(), label.end(), '"'), label.end());
+        out << " \"" << label << "\"";
+      }
+      out << "\n";
+    }
   }
   return out.str();
 }
@@ -341,7 +407,10 @@ std::string gnuplot_script(const FigureSpec& f, const std::string& data_path,
     g << quoted(data_path) << " index " << i << " using 1:2 with "
       << (f.scatter || s.labels ? "points pt 7 ps 1.2" : "linespoints pt 7 ps 0.8 lw 2")
       << " lt " << i + 1 << " title " << quoted(s.title);
-    if (s.labels) {
+    if (s.labels && !s.point_labels.empty()) {
+      g << ", \\\n     " << quoted(data_path) << " index " << i
+        << " using 1:2:3 with labels offset 0.5,1.2 left rotate by 30 tc lt " << i + 1 << " notitle";
+    } else if (s.labels) {
       g << ", \\\n     " << quoted(data_path) << " index " << i << " using 1:2:("
         << quoted(s.title) << ") with labels offset 1,0.7 left tc lt " << i + 1 << " notitle";
     }

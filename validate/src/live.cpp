@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include "frameplan/model/composition.h"
@@ -93,6 +95,9 @@ struct LiveEngine::Impl {
   std::map<scene::Subsystem, std::vector<std::pair<int, std::string>>> left;
   // Each variant's measured frame (the window's median) when it was last in place.
   std::map<std::pair<scene::Subsystem, std::string>, double> measured_with;
+  // Each whole selection drawn in this scene: its window's median frame and CPU-side time,
+  // the facts of a selection drawn before (not the models' what-if) when it is weighed again.
+  std::map<State, std::pair<double, double>> measured_selection;
   int evaluations = 0;         // over every run
   std::int64_t animation = 0;  // the renderer's frame index, continuing over runs
 
@@ -108,6 +113,7 @@ struct LiveEngine::Impl {
     hysteresis.clear();
     left.clear();
     measured_with.clear();
+    measured_selection.clear();
     for (scene::Subsystem s : autos) state[s] = ranked_variants(*selector, s, o.device).front();
     // Each subsystem's hysteresis holds its starting variant: leaving it takes a clear or a
     // steady win like any other switch.
@@ -172,6 +178,7 @@ LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
       // oscillation, and the old frames say nothing of the new.
       left.clear();
       measured_with.clear();
+      measured_selection.clear();
     }
   }
   render::Platform* const platform_ptr = platform.get();
@@ -216,6 +223,7 @@ LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
       ++evaluations;
       const double now_ms = median(window_ms), now_cpu = median(window_cpu);
       for (const auto& [sub, v] : state) measured_with[{sub, v}] = now_ms;
+      measured_selection[state] = {now_ms, now_cpu};
       window_ms.clear();
       window_cpu.clear();
       DecideOptions d;
@@ -232,9 +240,9 @@ LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
       }
       d.frame_source = [&](const State& sel) {
         DecideOptions::FrameTime t;
-        if (sel == state) {
-          t.frame_ms = now_ms;
-          t.cpu_ms = now_cpu;
+        if (const auto m = measured_selection.find(sel); m != measured_selection.end()) {
+          t.frame_ms = m->second.first;
+          t.cpu_ms = m->second.second;
           return t;
         }
         if (o.models == nullptr || !predicted_now) {
@@ -252,6 +260,15 @@ LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
           if (part.cpu_side && part.modelled) t.cpu_ms += part.cost.frame_ms * scale;
         }
         return t;
+      };
+      // A selection's frame by the pessimistic estimate the guard below uses.
+      const auto expected_upper_ms = [&](const State& sel, double drawn_ms,
+                                         std::optional<double> drawn_predicted) -> std::optional<double> {
+        if (const auto m = measured_selection.find(sel); m != measured_selection.end()) return m->second.first;
+        if (o.models == nullptr || !drawn_predicted) return std::nullopt;
+        const model::FramePrediction p = model::predict_frame(*o.models, spec, sel);
+        if (!p.unmodelled.empty() || p.high_ms <= 0) return std::nullopt;
+        return p.high_ms * drawn_ms / *drawn_predicted;
       };
       run.last_decision = decide(spec, d);
       State next = state;
@@ -281,6 +298,20 @@ LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
         if (returning_to_over) {
           ++run.held_back;
           continue;
+        }
+        // Keeping the frame rate up: a selection that fits the budget is not left for one
+        // whose frame is expected over it (measured, if drawn before in this scene; else the
+        // upper end of its prediction interval, scaled to the drawn frame). The rules weigh
+        // fuzzy loads; this guard keeps a probe past the budget from being drawn at all, which
+        // the next evaluation would undo. Without models a selection not drawn is not judged.
+        State trial = next;
+        trial[sub] = pick;
+        if (pick != state.at(sub) && now_ms <= run.budget_ms) {
+          const std::optional<double> expected = expected_upper_ms(trial, now_ms, predicted_now);
+          if (expected && *expected > run.budget_ms) {
+            ++run.held_fitting;
+            continue;
+          }
         }
         next[sub] = pick;
       }
@@ -341,6 +372,97 @@ LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
   for (const auto& [sub, v] : state) run.final_selection[std::string(scene::subsystem_name(sub))] = v;
   if (o.keep_image) run.image = world.renderer->read_image();
   return run;
+}
+
+std::vector<LiveScenarioRun> run_live_scenarios(const std::vector<Scenario>& scenarios, const LiveOptions& o) {
+  std::vector<LiveScenarioRun> out;
+  for (const Scenario& sc : scenarios) {
+    LiveEngine engine(o);
+    const scene::Subsystem sub = *scene::parse_subsystem(sc.subsystem);
+    LiveScenarioRun r;
+    r.id = sc.id;
+    r.subsystem = sc.subsystem;
+    std::vector<std::pair<const ScenarioStep*, bool>> order;
+    for (const auto& st : sc.steps) order.push_back({&st, false});
+    for (auto it = sc.steps.rbegin(); it != sc.steps.rend(); ++it) order.push_back({&*it, true});
+    for (const auto& [st, reverse] : order) {
+      scene::SceneSpec spec = st->spec;
+      spec.effects[sub] = scene::EffectChoice{true, ""};
+      LiveStepRun step;
+      step.claim = st->claim;
+      step.reverse = reverse;
+      step.expected = st->expected;
+      step.run = engine.run(spec);
+      const auto it = step.run.final_selection.find(sc.subsystem);
+      step.settled = it != step.run.final_selection.end() ? it->second : "";
+      const std::size_t dot = step.settled.find('.');
+      const std::string level = dot != std::string::npos ? step.settled.substr(dot + 1) : step.settled;
+      step.agrees = !step.expected.empty() && level == step.expected;
+      r.steps.push_back(std::move(step));
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+LiveSummary summarize_live(const std::vector<LiveScenarioRun>& runs) {
+  LiveSummary out;
+  std::vector<double> stalls, settles;
+  for (const LiveScenarioRun& sc : runs) {
+    for (const LiveStepRun& st : sc.steps) {
+      const LiveRun& r = st.run;
+      out.judged += st.expected.empty() ? 0 : 1;
+      out.agree += st.agrees ? 1 : 0;
+      out.oscillations += r.oscillations;
+      out.held_back += r.held_back;
+      out.held_fitting += r.held_fitting;
+      out.over_budget += r.over_budget;
+      out.frames += static_cast<int>(r.frames.size());
+      out.switches += static_cast<int>(r.switches.size());
+      for (const LiveSwitch& w : r.switches) stalls.push_back(w.stall_ms);
+      if (!r.switches.empty()) settles.push_back(r.mean_settle_frames);
+    }
+  }
+  out.median_stall_ms = median(stalls);
+  for (double x : settles) out.mean_settle_frames += x / static_cast<double>(settles.size());
+  return out;
+}
+
+std::string live_summary_line(const LiveSummary& s) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "Settled on the thesis's selection at %d of %d steps; %d oscillations; %d of %d frames over the "
+                "budget; %d switches, median stall %.1f ms; settled in %.1f frames on average after a change; "
+                "held off: %d returns to a variant measured over the budget, %d switches from a frame within the "
+                "budget to one expected over it.",
+                s.agree, s.judged, s.oscillations, s.over_budget, s.frames, s.switches, s.median_stall_ms,
+                s.mean_settle_frames, s.held_back, s.held_fitting);
+  return buf;
+}
+
+std::string live_steps_markdown(const std::vector<LiveScenarioRun>& runs) {
+  std::ostringstream table;
+  table << "| scenario | step | direction | thesis | live engine settled on | frames over budget | switches (stall) | "
+           "oscillations | settled in |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const LiveScenarioRun& sc : runs) {
+    for (const LiveStepRun& st : sc.steps) {
+      const LiveRun& r = st.run;
+      std::string sw;
+      for (const LiveSwitch& w : r.switches) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s%s -> %s (%.0f ms)", sw.empty() ? "" : "; ", w.from.c_str(), w.to.c_str(),
+                      w.stall_ms);
+        sw += buf;
+      }
+      table << "| " << sc.id << " | " << st.claim << " | " << (st.reverse ? "reverse" : "forward") << " | "
+            << (st.expected.empty() ? "-" : st.expected) << " | " << st.settled << (st.agrees ? "" : " (differs)")
+            << " | " << r.over_budget << " of " << r.frames.size() << " | " << (sw.empty() ? "-" : sw) << " | "
+            << r.oscillations << " | "
+            << (r.switches.empty() ? "-" : std::to_string(static_cast<int>(r.mean_settle_frames)) + " frames")
+            << " |\n";
+    }
+  }
+  return table.str();
 }
 
 }  // namespace frameplan::validate

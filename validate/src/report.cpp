@@ -1,5 +1,6 @@
 #include "frameplan/validate/report.h"
 
+#include "frameplan/validate/live.h"
 #include "frameplan/validate/tune.h"
 #include "frameplan/validate/thresholds.h"
 
@@ -372,7 +373,7 @@ FigureSet transfer_figures(const std::vector<TransferCurve>& curves) {
     f.ylabel = "error (%)";
     f.log_x = true;
     const auto series = [&](const std::string& title, double model::TransferPoint::*field) {
-      FigureSeries s{title, {}, false};
+      FigureSeries s{title, {}, false, {}};
       for (const model::TransferPoint& p : t.points) s.points.emplace_back(p.k, 100 * (p.*field));
       f.series.push_back(std::move(s));
     };
@@ -385,6 +386,19 @@ FigureSet transfer_figures(const std::vector<TransferCurve>& curves) {
     out.figures.push_back(std::move(f));
   }
   return out;
+}
+
+// The X-* scenarios in the live engine: what ran, the figures, the table of steps and the
+// summary.
+void live_section(std::ostream& md, const std::vector<LiveScenarioRun>& runs, const std::string& about,
+                  const FigureSet& figures) {
+  md << "## The live engine (Figs 5.4-5.16)\n\n"
+     << "Every X-* scenario run in the live engine on this machine: each step a scene the engine "
+        "renders and simulates frame after frame while the selector picks the scenario's subsystem "
+        "from the frames just drawn, and the renderer switches to it. "
+     << about << "\n\n";
+  figure_section(md, figures);
+  md << live_steps_markdown(runs) << "\n" << live_summary_line(summarize_live(runs)) << "\n\n";
 }
 
 void transfer_section(std::ostream& md, const std::vector<TransferCurve>& curves, const FigureSet& figures) {
@@ -454,6 +468,7 @@ std::string report_markdown(const ReportInputs& in, const ReportParts& parts) {
   md << ".\n\n";
   figure_section(md, parts.thesis_figures);
   if (in.replay != nullptr) figure_section(md, parts.replay_figures);
+  if (in.live != nullptr) live_section(md, *in.live, in.live_about, parts.live_figures);
   md << "## Accuracy against time\n\n";
   if (in.accuracy.empty()) {
     md << (in.accuracy_note.empty() ? "No accuracy data given." : in.accuracy_note) << "\n\n";
@@ -584,6 +599,7 @@ ReportParts report_parts(const ReportInputs& in, const std::map<std::string, std
     parts.thesis_figures = thesis_figures(*in.measurements);
   }
   if (in.replay != nullptr) parts.replay_figures = replay_figures(*in.replay);
+  if (in.live != nullptr) parts.live_figures = live_figures(*in.live);
   parts.accuracy_figures = accuracy_figures(in.accuracy);
   parts.transfer_figures = transfer_figures(in.transfer);
   return parts;
@@ -615,6 +631,7 @@ ReportParts write_report_folder(const ReportInputs& in, const std::string& dir_i
     parts = report_parts(in, screenshots);
     std::vector<FigureSpec> all = parts.thesis_figures.figures;
     all.insert(all.end(), parts.replay_figures.figures.begin(), parts.replay_figures.figures.end());
+    all.insert(all.end(), parts.live_figures.figures.begin(), parts.live_figures.figures.end());
     all.insert(all.end(), parts.accuracy_figures.figures.begin(),
                parts.accuracy_figures.figures.end());
     all.insert(all.end(), parts.transfer_figures.figures.begin(), parts.transfer_figures.figures.end());

@@ -19,6 +19,10 @@
 //   scenario's timeline (each step forward, then reverse) of the variant the closed loop
 //   selected, from the model's predictions and from the measured frames, with the frame
 //   budget as a line.
+// - live_figures(): Figures 5.4-5.16 as the thesis drew them, from the live engine: per
+//   X-* scenario, the FPS of every frame drawn over the scenario's timeline (each step
+//   forward, then reverse; switch stalls included), the variant in place written where it
+//   changes, and the budget as a line.
 // - accuracy_figures(): per subsystem, the error of each variant against its frame time
 //   (or time per step), from figures_accuracy.h.
 #pragma once
@@ -43,6 +47,9 @@ struct FigureSeries {
   std::string title;
   std::vector<std::pair<double, double>> points;  // x ascending
   bool labels = false;  // scatter with the title written beside the point (accuracy charts)
+  // With labels: a label per point written beside it in place of the title (the live
+  // figures' selection marks).
+  std::vector<std::string> point_labels = {};
 };
 
 struct FigureSpec {
@@ -72,6 +79,8 @@ struct FigureSet {
 
 FigureSet thesis_figures(const Measurements& m);
 FigureSet replay_figures(const ReplayReport& report);
+struct LiveScenarioRun;  // live.h
+FigureSet live_figures(const std::vector<LiveScenarioRun>& runs);
 
 // The gnuplot script that draws `f` from `data_path` (one block per series, separated by
 // two blank lines, as data_file_text() writes them) into `svg_path`.

@@ -13,7 +13,10 @@
 // hysteresis layer per subsystem (fuzzy/hysteresis.h) decides whether the new winner wins
 // clearly or steadily enough to switch. Where the rules alternate (a variant over the budget
 // is left, the lighter frame brings it back), a return within 3 evaluations to a variant
-// whose frame was measured over the budget when last in place is held off.
+// whose frame was measured over the budget when last in place is held off. A selection whose
+// frame fits the budget is not left for one expected over it: measured, if that selection was
+// drawn before in this scene, else the upper end of its prediction interval scaled like the
+// loads. Selections drawn before in this scene have their measured frames as their facts.
 //
 // A switch is applied before the next frame, and its cost measured as its own stall: a
 // shadow variant alone swaps the technique (its setup: volumes' caster geometry, maps and
@@ -34,6 +37,7 @@
 #include "frameplan/render/platform.h"
 #include "frameplan/scene/scene_spec.h"
 #include "frameplan/validate/decide.h"
+#include "frameplan/validate/scenario.h"
 
 namespace frameplan::validate {
 
@@ -77,6 +81,7 @@ struct LiveRun {
   int evaluations = 0;
   int oscillations = 0;    // a subsystem switched back to a variant it left within the last 3 evaluations
   int held_back = 0;       // returns the engine refused: to a variant measured over the budget (live.cpp)
+  int held_fitting = 0;    // switches refused: from a frame within the budget to one expected over it
   double mean_settle_frames = 0;  // from a burst of switches' first to its last, plus one interval
   double median_frame_ms = 0;
   std::map<std::string, std::string> final_selection;
@@ -109,5 +114,39 @@ class LiveEngine {
 // `auto` subsystems (nothing to select), fuzzy::InputError for a bad knowledge base,
 // MissingFacts when the rules read a fact no source gives.
 LiveRun run_live(const scene::SceneSpec& spec, const LiveOptions& options);
+
+// One step of a scenario in the live engine, judged by the variant it settled on.
+struct LiveStepRun {
+  std::string claim;
+  bool reverse = false;
+  std::string expected;  // the thesis's selection (a level), "" when it gives none
+  std::string settled;   // the scenario's subsystem's variant in place after the step
+  bool agrees = false;   // settled's level is the expected one
+  LiveRun run;
+};
+
+struct LiveScenarioRun {
+  std::string id, subsystem;
+  std::vector<LiveStepRun> steps;  // forward, then in reverse
+};
+
+// validate --mode live: each scenario in one engine that runs on over its steps, forward
+// then in reverse (the scenario's subsystem `auto`). Throws as run_live.
+std::vector<LiveScenarioRun> run_live_scenarios(const std::vector<Scenario>& scenarios, const LiveOptions& options);
+
+struct LiveSummary {
+  int agree = 0, judged = 0;  // steps settled on the thesis's selection, of those it gives one for
+  int oscillations = 0, held_back = 0, held_fitting = 0;
+  int frames = 0, over_budget = 0, switches = 0;
+  double median_stall_ms = 0;     // over every switch
+  double mean_settle_frames = 0;  // over the steps with switches
+};
+LiveSummary summarize_live(const std::vector<LiveScenarioRun>& runs);
+// One sentence of the summary's numbers.
+std::string live_summary_line(const LiveSummary& s);
+
+// A Markdown table, a row per step: the thesis's selection, the one the engine settled on,
+// frames over the budget, switches with their stalls, oscillations and the time to settle.
+std::string live_steps_markdown(const std::vector<LiveScenarioRun>& runs);
 
 }  // namespace frameplan::validate

@@ -67,9 +67,14 @@ struct TransferCurve {
   std::vector<model::TransferPoint> points;
 };
 
+struct LiveScenarioRun;  // live.h
+
 struct ReportInputs {
   ReportContext context;
   const ReplayReport* replay = nullptr;  // null: no replay sections (`frameplan report`)
+  // The X-* scenarios run in the live engine (validate --mode live); null: no live section.
+  const std::vector<LiveScenarioRun>* live = nullptr;
+  std::string live_about;  // what the live runs were: frames, evaluations, knowledge bases
   std::vector<RuleAnalysis> rules;
   const Measurements* measurements = nullptr;  // null: tables and claims say so
   const model::ModelsFile* models = nullptr;   // the tables' predicted columns
@@ -85,7 +90,7 @@ struct ReportInputs {
 struct ReportParts {
   std::vector<ClaimVerdict> claims;
   std::vector<ReportTable> tables;
-  FigureSet thesis_figures, replay_figures, accuracy_figures, transfer_figures;
+  FigureSet thesis_figures, replay_figures, accuracy_figures, transfer_figures, live_figures;
 };
 
 // Computes, draws and writes the whole report into `dir` (see the header comment). Throws
