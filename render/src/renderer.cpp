@@ -878,7 +878,7 @@ struct Renderer::Impl {
       gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
       gl.Viewport(0, 0, width, height);
       gl.Disable(GL_STENCIL_TEST);
-      extra_draw(Renderer::ExtraDrawContext{fbo, view_proj, camera.position, width, height});
+      extra_draw(Renderer::ExtraDrawContext{fbo, view_proj, camera.position, width, height, &stats.counters});
       check("extra draw");
       if (options.time_passes) {
         gl.Finish();

@@ -99,6 +99,10 @@ class SceneSimulation final : public FrameSimulation {
           drawer_.draw(c.framebuffer, c.view_proj, c.eye, particles::ParticleDrawMode::kQuads, *cpu_particles_);
         }
         drawn_ = static_cast<std::int64_t>(drawer_.counters().particles_drawn);
+        if (c.counters != nullptr) {
+          c.counters->draw_calls += static_cast<std::int64_t>(drawer_.counters().draw_calls);
+          c.counters->triangles += 2 * drawn_;  // a quad per particle
+        }
       });
     }
   }

@@ -82,6 +82,9 @@ TEST_P(ParticlesInRun, UpdatesAndDrawsEveryParticle) {
   EXPECT_EQ(with.physics_ms.median, 0.0);
   const RunSummary without = run(spec, false);
   EXPECT_GT(changed_share(with.image, without.image), 0.005);
+  // The particles' draw is in the frame's counters: one call per emitter pool, a quad each.
+  EXPECT_GE(with.counters.draw_calls, without.counters.draw_calls + 1);
+  EXPECT_EQ(with.counters.triangles, without.counters.triangles + 2 * with.particles_drawn);
 }
 
 INSTANTIATE_TEST_SUITE_P(Devices, ParticlesInRun, ::testing::Values("cpu.very_high", "gpu.low"));

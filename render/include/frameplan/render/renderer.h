@@ -101,12 +101,14 @@ class Renderer {
   // Something more to draw into the scene target each frame (`run` draws the particles):
   // called after the lit passes and the reflection, before post-processing, with the scene
   // framebuffer bound, its depth kept, and the frame's camera. Timed as
-  // FrameStats::extras_ms with pass timing. Empty: nothing.
+  // FrameStats::extras_ms with pass timing; what it draws it adds to `counters` (the
+  // frame's draw calls and triangles). Empty: nothing.
   struct ExtraDrawContext {
     unsigned int framebuffer = 0;
     glm::mat4 view_proj{1.0f};
     glm::vec3 eye{0.0f};
     int width = 0, height = 0;
+    FrameCounters* counters = nullptr;
   };
   void set_extra_draw(std::function<void(const ExtraDrawContext&)> draw);
 
