@@ -7,7 +7,9 @@ set -euo pipefail
 packages=(
   # build tools
   build-essential cmake ninja-build ccache pkg-config git
-  # libraries (DESIGN.md, decision 10)
+  # the layout check (scripts/check_layout.py)
+  python3
+  # libraries (docs/design.md, decision 10)
   libglm-dev libeigen3-dev libceres-dev
   libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgbm-dev
   libbenchmark-dev libgtest-dev libgmock-dev

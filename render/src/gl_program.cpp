@@ -42,4 +42,21 @@ GLuint link_program(const gl::Functions& gl, std::initializer_list<GLuint> shade
   return program;
 }
 
+GLuint build_program(const gl::Functions& gl, const char* vertex, const char* fragment,
+                     const char* name) {
+  const GLuint vs = compile_shader(gl, GL_VERTEX_SHADER, vertex, name);
+  GLuint fs = 0;
+  try {
+    fs = compile_shader(gl, GL_FRAGMENT_SHADER, fragment, name);
+    const GLuint program = link_program(gl, {vs, fs}, name);
+    gl.DeleteShader(vs);
+    gl.DeleteShader(fs);
+    return program;
+  } catch (...) {
+    gl.DeleteShader(vs);
+    if (fs != 0) gl.DeleteShader(fs);
+    throw;
+  }
+}
+
 }  // namespace frameplan::render

@@ -1,6 +1,6 @@
-// Compiling and linking GLSL programs (private to render/src): the one place that does it,
-// for the renderer's passes, the shadow algorithms (shadows::build_program), the quality
-// groupings and the compute shaders (build_compute_program).
+// Compiling and linking GLSL programs (the gl room, docs/design.md): the one place that
+// does it, for the renderer's passes, the shadow algorithms, the quality groupings, the
+// particle renderer and the compute shaders (build_compute_program).
 #pragma once
 
 #include <initializer_list>
@@ -18,5 +18,8 @@ GLuint compile_shader(const gl::Functions& gl, GLenum type, const char* source, 
 // Links `shaders` and detaches them (the caller still owns and deletes them). Throws
 // std::runtime_error "program <name> does not link: <log>".
 GLuint link_program(const gl::Functions& gl, std::initializer_list<GLuint> shaders, const char* name);
+
+// A vertex and a fragment stage compiled and linked; throws as the two above, naming `name`.
+GLuint build_program(const gl::Functions& gl, const char* vertex, const char* fragment, const char* name);
 
 }  // namespace frameplan::render

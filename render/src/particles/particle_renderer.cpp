@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "../gl_functions.h"
-#include "../shadows/gl_util.h"
+#include "../gl_program.h"
 #include "frameplan/render/particles/gpu_particles.h"
 #include "frameplan/render/platform.h"
 #include "frameplan/sim/particles/particle_system.h"
@@ -243,7 +243,7 @@ void ParticleRenderer::setup(Platform& platform, int width, int height) {
   try {
     for (int k = 0; k < 3; ++k) {
       const std::string vs = vertex_source(bodies[k]);
-      m.programs[k] = shadows::build_program(g, vs.c_str(), kFragment, names[k]);
+      m.programs[k] = build_program(g, vs.c_str(), kFragment, names[k]);
     }
   } catch (...) {
     m.release();

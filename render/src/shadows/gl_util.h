@@ -6,13 +6,13 @@
 #include <cstdint>
 
 #include "../gl_functions.h"
+#include "../gl_program.h"
 #include "frameplan/render/shadow_technique.h"
 
 namespace frameplan::render::shadows {
 
 // Compiles and links; throws std::runtime_error naming `name` with the log.
-GLuint build_program(const gl::Functions& gl, const char* vertex, const char* fragment,
-                     const char* name);
+using render::build_program;
 
 // Six R32F layers of `size`^2 texels, nearest filtering, clamped: the texture of a
 // kDistanceMap mark (shadow_technique.h DistanceViews).
