@@ -8,6 +8,7 @@
 #include <exception>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 #include "command.h"
 #include "frameplan_version.h"
@@ -63,6 +64,11 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   if (!action) return kExitOk;
+  // FRAMEPLAN_PARSE_ONLY=1: the command line is checked (subcommand, flags, choices, files
+  // that must exist) and nothing runs; the documentation's commands are tested this way.
+  if (const char* only = std::getenv("FRAMEPLAN_PARSE_ONLY"); only != nullptr && std::string(only) == "1") {
+    return kExitOk;
+  }
   try {
     return action();
   } catch (const std::invalid_argument& e) {
