@@ -11,7 +11,7 @@
 // its false-lit and false-shadowed pixels painted over it. --subsystem physics
 // or particles hands over to cli/accuracy_sim.h. --subsystem shading, illumination,
 // reflection or post: per quality grouping, PSNR and SSIM against the subsystem's highest
-// grouping beside the median frame time (render/shading/grouping_accuracy.h; issue 6).
+// grouping beside the median frame time (render/shading/grouping_accuracy.h).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>

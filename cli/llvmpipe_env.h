@@ -1,8 +1,9 @@
 // Real runs next to models: render the way the models' rows were measured.
 //
-// llvmpipe's thread count (LP_NUM_THREADS) is part of the machine a model describes: on
-// the reference machine one rasterizing thread makes frames about 30% slower than the
-// default of one per core, and measured frames 4-8x more repeatable (data/perf/README).
+// llvmpipe's thread count (LP_NUM_THREADS) is part of the machine a model describes: one
+// rasterizing thread makes frames slower than the default of one per core, but measured
+// frames far more repeatable (data/perf/84017e46351272e3/README.md, "Why one rasterizing
+// thread").
 // Mesa reads the variable once, when the process's first GL context is made, so this is
 // called before that.
 #pragma once

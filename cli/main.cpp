@@ -15,9 +15,10 @@
 namespace {
 
 // The OpenMP runtime (CPU physics and particles) reads OMP_WAIT_POLICY once, when it
-// loads, and its default spin-waiting made a 10,000-body step 8x slower on this 2-core
-// machine when other work shares the cores (94 ms against 11 ms passive). When the user
-// has not chosen, run again with the passive policy; an explicit choice is kept.
+// loads, and its default spin-waiting keeps idle threads busy on cores that other work
+// needs: when other work shares a few cores, a large physics step then takes several times
+// as long as with the passive policy. When the user has not chosen, run again with the
+// passive policy; an explicit choice is kept.
 void prefer_passive_openmp_wait(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
   if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;

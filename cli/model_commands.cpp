@@ -24,7 +24,7 @@ namespace {
 
 using Json = nlohmann::json;
 
-// Published anchors for cost-model accuracy (issue 8): printed beside our held-out errors.
+// Published anchors for cost-model accuracy: printed beside our held-out errors.
 constexpr const char* kAnchors =
     "anchors: GAMORRA (regression over pipeline-stage workloads from microbenchmarks) 9.45% "
     "mean error; random forest over rasterizer counters 14% out of sample";
