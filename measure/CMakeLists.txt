@@ -7,15 +7,15 @@ target_link_libraries(frameplan_fuzzy_benchmark PRIVATE
   benchmark::benchmark frameplan_fuzzy frameplan_model PkgConfig::FUZZYLITE frameplan_options)
 target_compile_definitions(frameplan_fuzzy_benchmark PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# Physics and particle microbenchmarks with Bullet as the peer (issue 5).
+# Physics and particle microbenchmarks with Bullet as the peer.
 include("${CMAKE_CURRENT_SOURCE_DIR}/sim_benchmarks.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/gpu_sim_benchmarks.cmake")
 
-# The shadow algorithms and their CPU kernels (issue 4).
+# The shadow algorithms and their CPU kernels.
 include("${CMAKE_CURRENT_SOURCE_DIR}/shadows_benchmarks.cmake")
 
-# The shading, illumination, reflection and post-processing groupings (issue 6).
+# The shading, illumination, reflection and post-processing groupings.
 include("${CMAKE_CURRENT_SOURCE_DIR}/groupings_benchmarks.cmake")
 
-# The CPU cube map of reflection.medium (issue 6).
+# The CPU cube map of reflection.medium.
 include("${CMAKE_CURRENT_SOURCE_DIR}/cpu_cube_benchmarks.cmake")

@@ -1,4 +1,4 @@
-# GPU physics and particle microbenchmarks (issue 5; thesis C10, C11), CPU paths in the same
+# GPU physics and particle microbenchmarks (thesis C10, C11), CPU paths in the same
 # binary and the same run. Included from measure/CMakeLists.txt. Run with
 # OMP_WAIT_POLICY=passive on a shared machine.
 if(TARGET frameplan_gpu_sim)

@@ -1,4 +1,4 @@
-# Physics and particle microbenchmarks (issue 5; thesis C10, C11). Included from
+# Physics and particle microbenchmarks (thesis C10, C11). Included from
 # measure/CMakeLists.txt with `include(sim_benchmarks.cmake)`; needs the frameplan_sim target.
 # Run them with OMP_WAIT_POLICY=passive on a shared machine (see the report in the sources).
 set(_sim_bench_dir "${CMAKE_CURRENT_LIST_DIR}/benchmarks")

@@ -1,5 +1,5 @@
-// The CPU cube map renderer alone (reflection.medium; issue 6 "the CPU cube map alone on
-// 1 and 2 threads"; CLAIMS.md RR, C9): the six faces of the thesis scene, battleship
+// The CPU cube map renderer alone, on 1 and 2 threads (reflection.medium; CLAIMS.md RR,
+// C9): the six faces of the thesis scene, battleship
 // (9664 faces) x 25 objects and 8 lights (SceneScript placement, seed 1), rendered from the
 // scripted camera's position at frame 0. Wall-clock time (real time: the work is on
 // several threads) and the process's CPU time (all threads); triangles/s and fragments/s

@@ -1,5 +1,5 @@
-// GPU physics and particles against the CPU paths, in one binary and one run (issue 5;
-// thesis 4.3.5-4.3.6, claims C10 "CPU physics beats GPU physics" and C11).
+// GPU physics and particles against the CPU paths, in one binary and one run
+// (thesis 4.3.5-4.3.6, claims C10 "CPU physics beats GPU physics" and C11).
 //
 //   BM_Physics<Cpu|Gpu>/level/n  the sphere-room scene (physics/scenes.h, seed 1, 100 m
 //       room, 60 Hz) at n = 25, 125, 1000, 10000: 30 warm-up steps, then a fixed 120 timed

@@ -1,4 +1,4 @@
-// Quality grouping microbenchmarks (issue 6; CLAIMS.md SQ, LI, RR, PP; C7, C8, C9, C12):
+// Quality grouping microbenchmarks (CLAIMS.md SQ, LI, RR, PP; C7, C8, C9, C12):
 // whole frames with one subsystem's grouping over the thesis's light ranges, at two
 // resolutions, beside the same frame with no grouping named. The CPU cube map renderer
 // of reflection.medium alone, on 1 and 2 threads, is cpu_cube_benchmark.cpp.

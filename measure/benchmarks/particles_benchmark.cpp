@@ -1,4 +1,4 @@
-// Particle microbenchmarks (issue 5; thesis 4.3.6, C11: 1500-9000 particles; and 100k-1M):
+// Particle microbenchmarks (thesis 4.3.6, C11: 1500-9000 particles; and 100k-1M):
 // the system per level, the update kernel scalar against AVX2, and a STREAM-style triad
 // measuring this machine's memory bandwidth in the same binary, so particle updates per
 // second can be set against bytes per second (one update moves 56 bytes: 7 floats read,

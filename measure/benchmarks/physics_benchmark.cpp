@@ -1,4 +1,4 @@
-// Physics microbenchmarks (issue 5; thesis 4.3.5, C10: 25-125 interacting objects; and
+// Physics microbenchmarks (thesis 4.3.5, C10: 25-125 interacting objects; and
 // 1000-10000), every level of ours against the peer (Bullet) on the same scene: N spheres in
 // the 100 m room (physics/scenes.h), 60 Hz steps.
 //

@@ -1,4 +1,4 @@
-// Shadow algorithm microbenchmarks (issue 4; CLAIMS.md SH, C1-C6): whole frames with each
+// Shadow algorithm microbenchmarks (CLAIMS.md SH, C1-C6): whole frames with each
 // algorithm over lights, meshes, resolutions and static/dynamic lights, and the CPU
 // kernels alone (silhouettes scalar vs SSE2, octree build and query, McCool edge detection,
 // Thakur's angular-table build).

@@ -222,9 +222,9 @@ BenchReport run_bench(const Sweep& sweep, const BenchOptions& options, std::ostr
   HarnessOptions harness = options.harness;
   harness.repetition = sweep.repetition;
   // The process's first configuration ran measurably slower than its twin measured later
-  // (first-use costs: shader compilation, page faults, the rasterizer threads starting; 50%
-  // on the first reference row). One untimed pass of the first frame configuration absorbs
-  // them; nothing of it is recorded.
+  // (first-use costs: shader compilation, page faults, the rasterizer threads starting).
+  // One untimed pass of the first frame configuration absorbs them; nothing of it is
+  // recorded.
   for (const SweepConfig& c : mine) {
     if (is_simulation_subsystem(c.subsystem)) continue;
     HarnessOptions warm = harness;

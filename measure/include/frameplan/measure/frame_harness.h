@@ -11,8 +11,9 @@
 // than `noisy_relative_ci` is flagged noisy.
 //
 // Which frames: the scene is animated (scene_script.h: the camera swings over 240 frames,
-// dynamic lights circle), and a frame's cost follows the view: the battleship's frames
-// (640x360, 2 lights) differ by 5-7% across the swing. Consecutive frames from the start would make the
+// dynamic lights circle), and a frame's cost follows the view: a heavy mesh's frames differ
+// by several per cent across the swing (data/perf/84017e46351272e3/README.md). Consecutive
+// frames from the start would make the
 // median depend on how many frames the stopping rule happened to take (15 frames see a
 // sixteenth of the swing, 60 a quarter), so the n-th timed frame shows animation frame
 // sampled_frame(n), a low-discrepancy sequence over the swing period: any prefix samples
@@ -52,7 +53,7 @@ struct HarnessOptions {
   render::PlatformKind platform = render::PlatformKind::kOsmesa;
   RepetitionPolicy repetition;
   // glFinish around every pass gives per-pass times but serialises the passes and slows
-  // the frame (up to 1.75x measured on llvmpipe), so frame totals are measured without it.
+  // the frame (markedly on llvmpipe), so frame totals are measured without it.
   bool time_passes = false;
   // Pin the measuring thread, for each configuration, to the CPU with the fastest host
   // probe (host_probe.h: FastestCpuPin), once its contexts exist: llvmpipe's rasterizer

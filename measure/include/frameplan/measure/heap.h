@@ -8,9 +8,10 @@
 // trip through the hypervisor. That cost is the allocator's and the kernel's, not the
 // rendering's, and it is not steady: it sets in only once a frame's bins outgrow the
 // threshold (a knee in the light count), and it costs what the host makes a page fault
-// cost at the moment. On the project's AMD EPYC machine, 320x180, LP_NUM_THREADS=0, the
-// battleship at 16 dynamic lights took 70.8 ms with about 5500 page faults a frame, and
-// 14.8 ms with about 100 when the heap is kept (`perf stat -e page-faults frameplan run`).
+// cost at the moment. On a virtual machine a heavy frame can take several times as long
+// with the heap trimmed as with it kept, nearly all of the difference page faults
+// (`perf stat -e page-faults frameplan run`; data/perf/6aec72d885c7b916/README.md, "Why
+// the heap is kept").
 //
 // keep_heap_resident() keeps freed memory mapped for the process's life: no trimming, and
 // no per-allocation mmap below 32 MiB. `frameplan bench` and `frameplan run` do it unless

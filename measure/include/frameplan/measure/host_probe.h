@@ -3,21 +3,18 @@
 // single-threaded measurement runs on.
 //
 // Why: on a shared virtual machine one virtual CPU can be slower than the other for
-// minutes at a time. On the project's EPYC (2026-12-20, 20:00-20:11, by hand), the frame
-// harness drew 125 cars at 320x180 in 12.2-12.7 ms pinned to CPU 0 against 8.8-9.0 ms on
-// CPU 1 (the base frame; McCool's volumes 54-57 against 39-40 ms), six runs each,
-// alternating. Unpinned, the thread runs on whichever the kernel picks, so a row measured
-// on the slow one comes out 1.4x slow and steady: its own interval cannot see it, and it is
-// one reason 545 of the 1038 configurations of the EPYC dataset's first six passes
-// disagreed by more than 10% between passes (pinned, passes 7-8 disagree so in 3-12% per
-// sweep: data/perf/6aec72d885c7b916/README.md).
+// minutes at a time, by far more than a model's error (data/perf/6aec72d885c7b916/README.md,
+// "One CPU slower than the other"). Unpinned, the thread runs on whichever the kernel
+// picks, so a row measured on the slow one comes out slow and steady: its own interval
+// cannot see it, and it is one reason the passes of a dataset measured unpinned disagree
+// far more often than passes measured pinned to the faster CPU (same README).
 //
 // The work: 64 rounds of a multiply-add over 4096 floats (16 KiB: it stays in the L1
-// cache, so it evicts little of the renderer's data and never waits on memory), about
-// 0.02-0.05 ms.
-// On the slow CPU its median over 50 probes was 1.22-1.27x the fast one's while its minimum
-// was the same: the slow CPU loses time in slices shorter than a frame. So a probe is
-// judged by the median of many, never by one.
+// cache, so it evicts little of the renderer's data and never waits on memory), a small
+// fraction of a frame.
+// On a slow CPU its median over many probes is longer than the fast one's while its
+// minimum is the same: the slow CPU loses time in slices shorter than a frame. So a probe
+// is judged by the median of many, never by one.
 #pragma once
 
 #include <vector>

@@ -1,6 +1,6 @@
 // The simulation harness: measures a physics or particles configuration of a sweep
 // (variants physics.cpu.* / particles.cpu.*) by stepping the real simulation, as the frame
-// harness measures frames (thesis 4.3.5-4.3.6, claims PH, PA, C10, C11; issue 7).
+// harness measures frames (thesis 4.3.5-4.3.6, claims PH, PA, C10, C11).
 //
 // One sample is one simulation step of 1 / budget_fps seconds (one step per frame: the
 // physics or particle cost the subsystem adds to a frame), timed on the wall clock.
@@ -12,10 +12,11 @@
 // Warm-up steps are dropped; steps are then taken in batches of min_frames until the
 // median's 95% interval is within target_relative_ci or max_frames is reached, like the
 // frame harness. The physics scene is not steady: the spheres fall and pile up, and a
-// step's cost doubles over the first 120 steps (2000 spheres at high: 0.27 to 0.63 ms), so
-// a row's median would depend on where the stopping rule ended; data/sweeps/physics.json
-// measures a fixed window (min_frames = max_frames = 120 after 10 warm-up steps), which
-// took its run-to-run differences from p90 16% (max 42%) to p90 4% (max 11%). GPU variants run the compute-shader paths (render/physics/gpu_world.h,
+// step's cost grows as they do, so a row's median would depend on where the stopping rule
+// ended; data/sweeps/physics.json measures a fixed window (min_frames = max_frames = 120
+// after 10 warm-up steps), which makes twice-run rows agree far better
+// (data/perf/84017e46351272e3/README.md, Physics). GPU variants run the compute-shader
+// paths (render/physics/gpu_world.h,
 // render/particles/gpu_particles.h) on `platform`, each step timed to its end on the GPU;
 // the GPU physics path simulates spheres only (the sweep scene is spheres).
 #pragma once

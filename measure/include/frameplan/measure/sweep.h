@@ -50,14 +50,13 @@ struct RepetitionPolicy {
   // Fresh renderer instances (context, renderer, technique) a frame configuration is
   // measured in, their frames interleaved in time (frame_harness.h), to tell an
   // instance's own speed (context, memory placement, thread start) from the machine's
-  // speed over time. On the reference machine it does not pay: with llvmpipe's default
-  // worker threads the same work measured twice seconds apart differs by 6-8% at the
-  // median (p90 20-30%), 3 instances interleaved in one window agree to 3-5% (p90 11%),
-  // and 3 instances per configuration did not make twins agree better (8-12% median).
-  // The noise there is the rasterizer's threads waking across the two virtual CPUs, not
-  // the instance: in one thread (LP_NUM_THREADS=0) the same configuration repeats between
-  // runs to 1-2% at the median (scripts/measure_repeatability.sh). In [1, 16]; the
-  // simulation harness ignores it.
+  // speed over time. Where it was tried it did not pay: with llvmpipe's default worker
+  // threads, instances interleaved in one window agreed better than the same work measured
+  // seconds apart, but more instances per configuration did not make twins agree better.
+  // The noise there was the rasterizer's threads waking across the virtual CPUs, not the
+  // instance: in one thread (LP_NUM_THREADS=0) the same configuration repeats between runs
+  // far more closely (scripts/measure_repeatability.sh; data/perf/84017e46351272e3/README.md).
+  // In [1, 16]; the simulation harness ignores it.
   int instances = 1;
   std::string validate() const;  // what is wrong, or ""
 };

@@ -1,5 +1,5 @@
 // Timelines: scripted scenes for the frame harness (thesis 4.1: "scripted camera
-// movement, object and light additions"; issue 7). A timeline is a base scene and a list
+// movement, object and light additions"). A timeline is a base scene and a list
 // of steps; each step makes one change and then lasts `frames` frames. data/timelines/
 // holds examples.
 //
