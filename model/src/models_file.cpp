@@ -301,7 +301,8 @@ ModelsFile fit_models(const std::vector<measure::FlatSummary>& all_rows, const s
   // A configuration measured in several runs keeps its fastest median: a slow stretch of
   // the machine (seconds long, steady within a row, so the row's interval cannot see it)
   // only slows a row down and rarely hits two runs minutes apart. Undisturbed, the
-  // fastest of two is low by about half a row's own spread (1-2% here).
+  // fastest of two is low by about half a row's own spread
+  // (data/perf/84017e46351272e3/README.md).
   struct Runs {
     const measure::FlatSummary* fastest;
     double slowest_ms;

@@ -5,10 +5,10 @@
 // on the critical path, as on llvmpipe where "GPU" work runs on the CPU cores) or
 // `kPipelined` (CPU-side variants overlap GPU-side ones, frame = max of the two sums).
 // Which holds is checked against full-frame runs, not assumed: fit_models records it in
-// the models file (`composition`, with the evidence), and on the reference machine
-// (llvmpipe, 2 cores) every shadow-variant row is a full frame that the sum of the base
-// and the increment predicts (tests/model/reference_dataset_test.cpp); the larger part
-// alone (overlap) misses it by ~40% median. Increments see the base's prediction as
+// the models file (`composition`, with the evidence), and on llvmpipe every shadow-variant
+// row of the reference dataset is a full frame that the sum of the base and the increment
+// predicts (tests/model/reference_dataset_test.cpp); the larger part alone (overlap) misses
+// it by far. Increments see the base's prediction as
 // their offset (their scatter is relative to the whole frame, as fitted). Speed factors
 // answer what-if questions: a GPU twice as fast divides the GPU-side parts by 2.
 // CPU-side parts are the variants that run on the CPU: physics.cpu.*, particles.cpu.*

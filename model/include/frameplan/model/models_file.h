@@ -108,7 +108,8 @@ struct VariantModel {
   NoiseFloor noise;
   std::vector<std::string> worst;  // the worst held-out rows, described, worst first
   // Each group's own held-out errors, one line per hold-out: "by mesh: tiger (599 faces)
-  // 8.2% / 35.4% (19 rows), car ...": which light count or mesh the pooled p95 comes from.
+  // <median>% / <p95>% (<n> rows), car ...": which light count or mesh the pooled p95 comes
+  // from.
   std::vector<std::string> by_group;
   std::vector<HeldOutRow> held_out;  // every held-out row of cv_lights and cv_meshes
 };
@@ -125,10 +126,9 @@ struct ModelsFile {
   std::string machine_key;
   std::string machine;  // human description (CPU, cores, renderer, llvmpipe threads)
   // The rows' CPU (/proc/cpuinfo's model name) and cores: costs are this machine's, and a
-  // machine of the same kind may have another CPU (data/perf/84017e46351272e3/README.md:
-  // with the heap trimmed, an AMD EPYC drew the battleship's light passes 2.4-2.8x slower
-  // than the reference rows' Xeon, mostly page faults: measure/heap.h). "" and 0 in files
-  // written before they were recorded.
+  // machine of the same kind may have another CPU, whose costs can differ by far more than
+  // a model's error (data/perf/84017e46351272e3/README.md; page faults: measure/heap.h).
+  // "" and 0 in files written before they were recorded.
   std::string cpu_model;
   int cores = 0;
   // The rows' LP_NUM_THREADS ("" when it was unset: llvmpipe's default, one thread per

@@ -17,7 +17,7 @@
 //   sim/src/particles/particle_system.cpp); a variant keeps particle_share() of the spec's
 //   particles alive (sim/particles/settings.h). Past the threshold a step pays a fixed
 //   cost for waking the threads and a different per-item cost (split over the threads,
-//   plus their synchronisation: on the reference machine it rose), so the cost changes shape
+//   plus their synchronisation, which can make it higher), so the cost changes shape
 //   there: "serial*objects" and "parallel + parallel*objects" are separate terms. The
 //   thresholds are those of the code the reference dataset was measured with (its rows
 //   name the git revision); when the simulations' threading changes, re-measure and move
@@ -26,7 +26,7 @@
 // - grid_buckets / bucket_load (physics.gpu.* only): the GPU world's hashed grid has
 //   gpu_grid_buckets(objects) buckets, and each body's 27-cell lookup walks the bodies of
 //   its cells' buckets, objects / buckets per bucket (data/perf/84017e46351272e3/README.md
-//   measures the step falling by 10-18% where one more body doubles the table).
+//   measures the step falling where one more body doubles the table).
 // - silhouette: objects x sqrt(triangles per object). The silhouette of a smooth mesh
 //   crosses O(sqrt(F)) of its F faces; shadow volumes extrude those edges (the built-in
 //   meshes are scaled to one bounding radius, so screen coverage does not tell them apart).
@@ -34,10 +34,10 @@
 //   past culling per pass, its vertices, its expected silhouette edges per light and their
 //   length (scene/mesh_properties.h), each times the objects. A spec's mesh gives them (the
 //   built-in table or the OBJ file); a measured row's mesh is the built-in its spec names
-//   or whose face count it has. The silhouette's edges were tried once on the reference
-//   Xeon's rows, with forms that also had the volume triangles, and lowered no held-out
-//   error; on the EPYC's, with 5 to 125 objects of every mesh, the forms that count the
-//   side quads by them cut the shadows' p95 held out by mesh from 26% to 15%: the open
+//   or whose face count it has. The silhouette's edges were tried once on rows with few
+//   meshes at many objects, with forms that also had the volume triangles, and lowered no
+//   held-out error; on rows with 5 to 125 objects of every mesh, the forms that count the
+//   side quads by them cut the shadows' p95 held out by mesh to within the targets: the open
 //   tiger's volumes cost what the closed car's do (the same 95 silhouette edges), which a
 //   fit to closed meshes, whose caps grow with their silhouettes, cannot see in their
 //   faces (data/perf/6aec72d885c7b916/README.md).

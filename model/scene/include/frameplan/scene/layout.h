@@ -92,8 +92,8 @@ class SceneLayout {
 //   a rasterizer walks such a sliver block by block along its length whatever the pixels
 //   it covers: times the silhouette edges, the slivers' traversal.
 //   Measured (depth_fail, 125 tigers at 320x180, one static light at each of the first
-//   eight seeded places): the shadow pass took 21 to 65 ms, in the order of the spans,
-//   not of the fills.
+//   eight seeded places), the shadow pass's time varied severalfold in the order of the
+//   spans, not of the fills.
 //
 // Each caster is its bounding sphere (radius object_radius()): its volume is the cone from
 // the light tangent to it, from the tangent circle to infinity. The fill is estimated by

@@ -8,8 +8,8 @@
 //   and, within each run, shades an index again unless it is the last one seen in its slot
 //   of a 256-entry cache keyed by index mod 256. The built-in meshes shade 1.08-1.20 per
 //   vertex; a 9 600-triangle sphere with its triangles shuffled shaded 3.7 times as many
-//   as in strip order and took 38% longer a frame at 8 lights' shadow maps (45.2-46.5
-//   against 32.9-33.4 ms, `frameplan run`, 320x180).
+//   as in strip order, and its frames with shadow maps took markedly longer (`frameplan
+//   run`).
 // - edges, boundary_edges: edge adjacency as render/edge_adjacency.h builds it (an edge
 //   shared by more than two faces splits into records of at most two faces; a face with
 //   a repeated vertex index adds no edge).
@@ -91,10 +91,9 @@ std::int64_t shaded_vertex_count(const std::vector<std::array<std::int64_t, 3>>&
 std::array<double, 2> builtin_shaded_per_face();
 // A mesh whose index order shades more than 1.5 times the built-ins' highest per face:
 // its re-shaded vertices are a cost no fitted form counts (predict and plan say so). The
-// 96 x 50 sphere in strip order shades 0.79 per face, and the EPYC's models predict it at 8
-// lights' shadow maps within 3% (32.2 ms against 32.9-33.4 measured); shuffled, 2.90, and
-// 29-31% under (45.2-46.5 ms measured; `frameplan run --frames 40`, pinned to the faster
-// CPU, 320x180, one object, 8 dynamic lights).
+// 96 x 50 sphere in strip order shades 0.79 per face, and the models predict its frames
+// with shadow maps closely; shuffled, 2.90, and they predict it far under what it takes
+// (`frameplan run --frames 40`, pinned to the faster CPU, one object, 8 dynamic lights).
 bool shades_past_builtins(const MeshProperties& mesh);
 
 // Computed from positions and counter-clockwise triangles (indices into positions). Throws
