@@ -20,7 +20,7 @@ add_library(frameplan_render
   src/renderer.cpp
   src/run.cpp
   src/scene_script.cpp
-  # Shadow algorithms (issue 4; CLAIMS.md SH): one file per catalog variant id.
+  # Shadow algorithms (CLAIMS.md SH): one file per catalog variant id.
   src/shadows/accuracy.cpp
   src/shadows/angular_table.cpp
   src/shadows/chan_durand.cpp
@@ -36,7 +36,7 @@ add_library(frameplan_render
   src/shadows/shadow_volume.cpp
   src/shadows/silhouette.cpp
   src/shadows/thakur.cpp
-  # Quality groupings (issue 6; CLAIMS.md SQ, LI, RR, PP).
+  # Quality groupings (CLAIMS.md SQ, LI, RR, PP).
   src/lighting/illumination.cpp
   src/post/post_chain.cpp
   src/post/ssao.cpp
@@ -51,5 +51,5 @@ target_link_libraries(frameplan_render
   PUBLIC frameplan_scene glm::glm
   PRIVATE PkgConfig::OSMESA PkgConfig::EGL frameplan_options)
 
-# GPU particles and physics (issue 5): compute shaders beside the CPU paths of frameplan_sim.
+# GPU particles and physics: compute shaders beside the CPU paths of frameplan_sim.
 include("${CMAKE_CURRENT_SOURCE_DIR}/gpu_sim.cmake")

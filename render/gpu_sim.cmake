@@ -1,5 +1,5 @@
 # frameplan_gpu_sim: GLSL 4.30 compute-shader paths for particles and physics, and the
-# particle renderer (issue 5; thesis 4.3.5-4.3.6, claims C10, C11). Included from
+# particle renderer (thesis 4.3.5-4.3.6, claims C10, C11). Included from
 # render/CMakeLists.txt. It links frameplan_render (the platform, the GL table) and
 # frameplan_sim (levels, emitters, scenes, the CPU paths it is checked against), so
 # frameplan_render itself stays independent of the simulation. Public headers carry no GL.

@@ -1,4 +1,4 @@
-// What accuracy costs in time on the GPU paths (issue 5): the rows of sim/accuracy.h for
+// What accuracy costs in time on the GPU paths: the rows of sim/accuracy.h for
 // GpuWorld and GpuParticleSystem, for `frameplan accuracy --subsystem physics|particles`.
 //
 // Physics: the same scene (options.which: sphere_room or box_room), time step and duration as

@@ -1,6 +1,6 @@
 // A STREAM-style triad on the GPU (a[i] = b[i] + s c[i] over float storage buffers, one
 // compute invocation per element), so GPU particle updates per second can be set against
-// the bandwidth the same device reaches (issue 5). Bytes per element: 12 (two 4-byte reads,
+// the bandwidth the same device reaches. Bytes per element: 12 (two 4-byte reads,
 // one 4-byte write), as STREAM counts them. On llvmpipe the "GPU" is the CPU's cores and
 // memory, so this measures the host's bandwidth through Mesa's compute path.
 #pragma once

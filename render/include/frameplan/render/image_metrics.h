@@ -1,4 +1,4 @@
-// Image quality metrics between two RGBA8 images of the same size (issue 6, "what
+// Image quality metrics between two RGBA8 images of the same size (for "what
 // accuracy costs in time": each grouping against the highest of its subsystem).
 // Alpha is ignored by both.
 #pragma once

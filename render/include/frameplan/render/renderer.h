@@ -8,7 +8,7 @@
 // technique a frame makes 2 x (1 + lights) draw calls and submits
 // (12 + objects x mesh triangles) x (1 + lights) triangles.
 //
-// Quality groupings (issue 6; CLAIMS.md SQ, LI, RR, PP): when the spec names `shading`,
+// Quality groupings (CLAIMS.md SQ, LI, RR, PP): when the spec names `shading`,
 // `illumination`, `reflection` or `post` with a fixed variant, the renderer builds that
 // subsystem's passes at construction (programs, procedural textures, light map, cube map,
 // post targets; shading/shading_settings.h, lighting/illumination.h,

@@ -1,4 +1,4 @@
-// GPU particles (issue 5; thesis 4.3.6, claims PA, C11): the CPU particle system's
+// GPU particles (thesis 4.3.6, claims PA, C11): the CPU particle system's
 // simulation (sim/particles/particle_system.h) as a GLSL 4.30 compute shader.
 //
 // The same levels, emitters and results: pools are made by sim::particles::make_pool (the

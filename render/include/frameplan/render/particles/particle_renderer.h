@@ -1,4 +1,4 @@
-// Particle rendering (issue 5; thesis 4.3.6): particles as points, camera-facing quads or
+// Particle rendering (thesis 4.3.6): particles as points, camera-facing quads or
 // instanced meshes, drawn into a given framebuffer with a given view-projection, from the
 // GPU particle buffer (gpu_particles.h) or from CPU structure-of-arrays positions.
 //

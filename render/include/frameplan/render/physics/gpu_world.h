@@ -1,4 +1,4 @@
-// GPU rigid-body physics (issue 5; thesis 4.3.5, claims PH, C10): spheres and oriented boxes
+// GPU rigid-body physics (thesis 4.3.5, claims PH, C10): spheres and oriented boxes
 // in the cubic room as GLSL 4.30 compute shaders, at the levels of sim/physics/settings.h.
 //
 // What the GPU path supports, against the CPU World (sim/physics/world.h):

@@ -1,4 +1,4 @@
-// What accuracy costs in time for the quality groupings (issue 6; CLAIMS.md SQ, LI, RR,
+// What accuracy costs in time for the quality groupings (CLAIMS.md SQ, LI, RR,
 // PP): each grouping of one subsystem (shading, illumination, reflection or post)
 // rendered on the same spec, its image compared with the subsystem's highest grouping
 // (PSNR and SSIM, image_metrics.h) beside its median frame time.
