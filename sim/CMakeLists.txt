@@ -1,4 +1,4 @@
-# frameplan_sim: rigid-body physics and particles, CPU paths (issue 5; thesis 4.3.5-4.3.6,
+# frameplan_sim: rigid-body physics and particles, CPU paths (thesis 4.3.5-4.3.6,
 # claims PH, PA, C10, C11). DESIGN.md places these under render/physics and render/particles;
 # they live here as their own target, free of GL, until the lead folds them in.
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -1,6 +1,6 @@
 // The peer: Bullet (libbullet-dev, single precision, btSequentialImpulseConstraintSolver)
 // running the very same body list as ours (physics/scenes.h), for the benchmark binary and
-// one accuracy test only (issue 5). Not part of frameplan_sim.
+// one accuracy test only. Not part of frameplan_sim.
 //
 // Matching choices: the room's faces are six static planes; each sphere gets the body's
 // kinetic friction and restitution, the planes friction 1 and restitution 1 (Bullet multiplies

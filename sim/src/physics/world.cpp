@@ -25,11 +25,11 @@ constexpr std::uint32_t kMaxBodies = (1u << 24) - 8;  // body ids share 24 bits 
 constexpr double kShockNormal = 0.7;  // |n . up| above which a contact is "support"
 
 // Threads per phase. A phase is split over threads only when each thread gets at least this
-// much work: about 100 us of serial work, against a fork/join of 3-8 us on two idle cores and
-// far more when other processes share the cores (a late thread holds up the join). Serial
-// costs per sub-step measured on the 10000-sphere scene: 40 ns per body (forces, bounds,
-// solver gather), 20 ns per body (integration), 0.2 us per contact the narrow phase makes,
-// 35 ns per contact and sweep.
+// much work: serial work many times what a fork/join costs on idle cores, which is far more
+// when other processes share the cores (a late thread holds up the join). Each constant is
+// that amount of work in its phase's unit (bodies, pairs, contacts x sweeps), from the
+// phases' serial costs per item measured on the 10000-sphere scene
+// (data/perf/6aec72d885c7b916/README.md).
 constexpr std::size_t kMinBodiesPerThread = 2500;
 constexpr std::size_t kMinPairsPerThread = 400;
 constexpr std::size_t kMinContactSweepsPerThread = 3000;  // contacts x sweeps

@@ -1,4 +1,4 @@
-// What accuracy costs in time (issue 5): for each quality level, an error against a reference
+// What accuracy costs in time: for each quality level, an error against a reference
 // and the wall time per step. `frameplan accuracy --subsystem physics|particles` prints these
 // rows.
 //

@@ -12,7 +12,7 @@
 namespace frameplan::sim::physics {
 
 // N spheres at random, non-overlapping positions in the lower part of the room, with random
-// velocities: the benchmark scene of issue 5 ("N spheres in a box").
+// velocities: the benchmark scene ("N spheres in a box").
 struct SphereRoomScene {
   int bodies = 125;
   std::uint64_t seed = 1;

@@ -34,8 +34,8 @@
 //
 // Threads (settings.threads): a sub-step has five phases that can run in parallel (forces and
 // bounds, broad phase, narrow phase, solver over chunks of islands, integration). A phase is
-// split only when every thread gets enough work to outweigh a fork/join (world.cpp: about
-// 100 us of serial work), so small worlds (the 1000-sphere benchmark scene included) run
+// split only when every thread gets enough work to outweigh a fork/join many times over
+// (world.cpp), so small worlds (the 1000-sphere benchmark scene included) run
 // exactly as on one thread; WorkCounters::parallel_regions counts the phases that had the
 // work. With settings.adapt_threads, a thread tuner runs 2 of every 32 such steps in the other
 // mode (one thread, or all) and switches when that was more than 10% faster: on cores shared
