@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Measures scenes at counts and sizes no sweep has (data/scenes/beyond/) in the real
 # renderer and sets each beside the models' prediction and 90% interval: how the fitted
-# models do away from the rows they were fitted on (issue 8).
+# models do away from the rows they were fitted on.
 #   scripts/measure_beyond_sweeps.sh [build-dir] [models]
 # (default build/release and data/models/<this machine's key>.json, else default.json;
-# about 2 minutes on the project's EPYC). Run it on a quiet machine.
+# a few minutes). Run it on a quiet machine.
 #
-# The host drifts: the project's EPYC has slow stretches of minutes in which geometry-heavy
-# frames take 12-24% longer (data/perf/6aec72d885c7b916/README.md). So every scene is run
+# The host drifts: a shared host can have slow stretches of minutes in which geometry-heavy
+# frames take markedly longer (data/perf/6aec72d885c7b916/README.md). So every scene is run
 # right after a ruler (data/scenes/beyond/ruler.json, a configuration of the objects
 # sweep), on each CPU in turn, in two passes, and the fastest of the four kept, with the
 # ruler of its run beside it: compare the ruler with the dataset's own value for it (the

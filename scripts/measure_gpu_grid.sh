@@ -4,8 +4,8 @@
 # sphere room at 125 to 1600 bodies (data/sweeps/physics_grid.json: 512 and 513, 1024 and
 # 1025 bodies, where the table doubles; none of these counts but 125, 250, 500 and 1000 is
 # in the reference dataset), physics.gpu.off and .low, 120 steps each (LP_NUM_THREADS=0),
-# each printed beside the shipped models' prediction and the step at each doubling. About
-# 10 seconds; run it on a quiet machine.
+# each printed beside the shipped models' prediction and the step at each doubling. Under
+# a minute; run it on a quiet machine.
 #   scripts/measure_gpu_grid.sh [build-dir] [models]   (default build/release, the shipped models)
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,31 +1,32 @@
 #!/usr/bin/env bash
-# Re-measures the reference dataset on this machine (issue 7) and refits the shipped models
-# (issue 8): every sweep in data/sweeps/ that the reference is made of, into one database,
+# Re-measures the reference dataset on this machine and refits the shipped models: every
+# sweep in data/sweeps/ that the reference is made of, into one database,
 # exported as CSV summaries under data/perf/<machine-id>/. Run it on a quiet machine: the
 # summaries record their spread, and noisy ones are flagged, not hidden.
-#   scripts/measure_reference.sh [build-dir]     (default build/release; about 65 minutes)
-#   PASSES=3 scripts/measure_reference.sh ...    (a third pass, about 32 minutes more: on a
+#   scripts/measure_reference.sh [build-dir]     (default build/release; an hour or more)
+#   PASSES=3 scripts/measure_reference.sh ...    (a third pass, half as long again: on a
 #                                                 host with slow stretches of minutes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fp="${1:-build/release}/cli/frameplan"
 db="$(mktemp -d)/reference.sqlite"
 # Two passes (PASSES), minutes apart: the fit keeps each configuration's fastest median (a
-# slow stretch of the machine only slows a row down; on the reference Xeon it lasts
-# seconds, on the project's EPYC minutes) and reports how far the passes disagree
+# slow stretch of the machine only slows a row down; on some hosts it lasts seconds, on
+# others minutes: data/perf/<machine-id>/README.md) and reports how far the passes disagree
 # (model/include/frameplan/model/models_file.h, NoiseFloor::repeated).
 for pass in $(seq 1 "${PASSES:-2}"); do
   # shadow_map_size: what accuracy costs in time per map size, each row with its shadow IoU
   # (the models and the reference tables leave its rows out; the report's C4 reads them).
   for sweep in reference objects objects_meshes objects_offscreen objects_wide objects_hd \
     groupings physics particles shadow_map_size; do
-    # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default here (a worker
-    # thread per core) makes the same configuration differ by 8% at the median between runs
-    # (p95 28%), against 1-2% (p95 11-15%) in one thread (scripts/measure_repeatability.sh).
+    # --lp-threads 0: llvmpipe rasterizes in the calling thread. Its default (a worker
+    # thread per core) makes the same configuration differ between runs several times as
+    # much as in one thread (scripts/measure_repeatability.sh;
+    # data/perf/84017e46351272e3/README.md, "Why one rasterizing thread").
     # --pin-fastest (frames only: the simulations' threaded levels need every core): before
     # each configuration the drawing thread is pinned to the CPU whose host probe is fastest
-    # (measure/host_probe.h: on the project's EPYC one CPU drew 1.4x slower than the other
-    # for minutes at a time, and an unpinned thread lands on either).
+    # (measure/host_probe.h: on a shared virtual machine one CPU can draw markedly slower
+    # than the other for minutes at a time, and an unpinned thread lands on either).
     pin=()
     case "$sweep" in
       reference | objects | objects_meshes | objects_offscreen | objects_wide | objects_hd | \

@@ -2,13 +2,13 @@
 # How well this machine repeats a frame measurement in three set-ups: llvmpipe's default
 # worker threads (LP_NUM_THREADS unset: one per core) with glibc's default heap trimming;
 # rasterizing in the calling thread (LP_NUM_THREADS=0) with the heap trimmed (`bench --heap
-# trim`, the set-up of the datasets measured before 2026-12-20); and LP_NUM_THREADS=0 with
+# trim`, the set-up of the datasets measured before the heap was kept); and LP_NUM_THREADS=0 with
 # the heap kept resident (bench's default since, measure/heap.h). 48 frame.base
 # configurations (2, 4, 8 lights x static/dynamic x 4 meshes x 2 resolutions), each set-up
 # measured 4 times, the set-ups alternating; prints, per set-up, how the same
 # configuration differs between runs (every pair of runs) and between its twins (static
 # and dynamic lights, the same work for the base frame, seconds apart in one run).
-# About three minutes; run it on a quiet machine.
+# A few minutes; run it on a quiet machine.
 #   scripts/measure_repeatability.sh [build-dir]     (default build/release)
 set -euo pipefail
 cd "$(dirname "$0")/.."
