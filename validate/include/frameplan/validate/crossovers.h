@@ -1,4 +1,4 @@
-// Re-derivation (issue 9): where, on this machine, one variant overtakes another as the
+// Re-derivation: where, on this machine, one variant overtakes another as the
 // light count grows, from the fitted models, beside the thesis's thresholds (8, 9 and 14
 // lights for shadows, T4.2; C3-C6).
 #pragma once

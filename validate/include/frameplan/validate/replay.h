@@ -1,4 +1,4 @@
-// Replaying the thesis's transition scenarios through the selector (issue 9).
+// Replaying the thesis's transition scenarios through the selector.
 //
 // Every step is judged three ways:
 // - thesis: the step's own load facts (what the thesis implies) with the scene's facts;

@@ -1,4 +1,4 @@
-// Rule-base analysis over a dense grid of each knowledge base's input space (issue 9):
+// Rule-base analysis over a dense grid of each knowledge base's input space:
 // - gaps: points where no rule fires (the output has no value, so nothing is selected);
 // - conflicts: points where two rules with different conclusions both fire strongly
 //   (each at least `conflict_floor`) within `conflict_margin` of each other;

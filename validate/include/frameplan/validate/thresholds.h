@@ -1,4 +1,4 @@
-// Re-derivation of the thesis's count thresholds (issue 9) from the measurements: for each
+// Re-derivation of the thesis's count thresholds from the measurements: for each
 // quality level the thesis says is "used up to" some count (C7-C12, T4.4-T4.13: 14 and
 // fewer than 8 lights for shading high and very high, 50 for illumination high, 7 for
 // reflection high, 15 for post high, 125 objects for physics high, 7500 particles for
