@@ -3,9 +3,8 @@
 //
 // Decision: measured in the report's own run unless cached files are given. At the
 // report's small settings (shadows at 160x90 with 2 lights, the ray cast per pixel on the
-// CPU; physics and particles with sim/accuracy.h's default runs) all three take seconds,
-// a small part of the report's own run, so `frameplan report` and `validate --report`
-// measure them by default. `--accuracy FILE` (repeatable) reads the JSON documents `frameplan
+// CPU; physics and particles with sim/accuracy.h's default runs) all three are short, so
+// `frameplan report` and `validate --report` measure them by default. `--accuracy FILE` (repeatable) reads the JSON documents `frameplan
 // accuracy --json` prints instead (cached, or measured at another resolution), and
 // `--no-accuracy` leaves the section out (the tests do, to stay off the GL path).
 //
