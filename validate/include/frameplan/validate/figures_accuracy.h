@@ -4,9 +4,10 @@
 // Decision: measured in the report's own run unless cached files are given. At the
 // report's small settings (shadows at 160x90 with 2 lights, the ray cast per pixel on the
 // CPU; physics and particles with sim/accuracy.h's default runs) all three are short, so
-// `frameplan report` and `validate --report` measure them by default. `--accuracy FILE` (repeatable) reads the JSON documents `frameplan
-// accuracy --json` prints instead (cached, or measured at another resolution), and
-// `--no-accuracy` leaves the section out (the tests do, to stay off the GL path).
+// `frameplan report` and `validate --report` measure them by default. `--accuracy FILE`
+// (repeatable) reads the JSON documents `frameplan accuracy --json` prints instead
+// (cached, or measured at another resolution), and `--no-accuracy` leaves the section out
+// (the tests do, to stay off the GL path).
 //
 // Shadows: error = 1 - IoU of the drawn shadow against the ray-cast shadow, every light's
 // counted pixels pooled (render/shadows/accuracy.h; a lost shadow cannot hide in it the
