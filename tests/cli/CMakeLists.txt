@@ -10,7 +10,7 @@ add_dependencies(frameplan_cli_tests frameplan)
 target_include_directories(frameplan_cli_tests PRIVATE ${CMAKE_SOURCE_DIR}/measure/include)
 gtest_discover_tests(frameplan_cli_tests DISCOVERY_TIMEOUT 60)
 
-# A killed sweep resumes with nothing lost or twice (issue 7).
+# A killed sweep resumes with nothing lost or twice.
 add_executable(frameplan_bench_tests bench_resume_test.cpp)
 target_link_libraries(frameplan_bench_tests PRIVATE GTest::gtest_main frameplan_options)
 target_compile_definitions(frameplan_bench_tests PRIVATE FRAMEPLAN_BIN="$<TARGET_FILE:frameplan>")

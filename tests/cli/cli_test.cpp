@@ -637,7 +637,7 @@ TEST(AccuracyCli, ShadowsAgainstTheRayCastReference) {
   ASSERT_TRUE(doc.contains("algorithms")) << r.out;
   ASSERT_EQ(doc["algorithms"].size(), 2u) << r.out;
   for (const auto& v : doc["algorithms"]) {
-    // Issue 4: depth_fail within 0.5% of pixels; shadow_map pinned at 2% (render tests).
+    // The shadow algorithms' bounds: depth_fail within 0.5% of pixels; shadow_map pinned at 2% (render tests).
     EXPECT_LT(v["mismatch_share"].get<double>(), 0.02) << v.dump();
     EXPECT_GT(v["frame_ms"].get<double>(), 0) << v.dump();
   }
@@ -1055,7 +1055,7 @@ TEST_F(DbCli, BenchMeasuresSimulationVariantsByStepping) {
   EXPECT_EQ(nlohmann::json::parse(pa.out)["measured"].get<int>(), 2) << pa.out;
 }
 
-// Quality groupings (issue 6): what accuracy costs in time, PSNR/SSIM against the highest
+// Quality groupings: what accuracy costs in time, PSNR/SSIM against the highest
 // grouping of the subsystem; the reference itself is exact (null PSNR in JSON, SSIM 1).
 TEST(AccuracyCli, GroupingsAgainstTheHighestOfTheirSubsystem) {
   const Result r = run("accuracy --json --subsystem post --scene " + kData +

@@ -11,5 +11,5 @@ target_link_libraries(frameplan_measure_tests PRIVATE
 gtest_discover_tests(frameplan_measure_tests DISCOVERY_TIMEOUT 60)
 target_compile_definitions(frameplan_measure_tests PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# Timelines in the real renderer (issue 7): frameplan_timeline_tests.
+# Timelines in the real renderer: frameplan_timeline_tests.
 include("${CMAKE_CURRENT_SOURCE_DIR}/timeline_tests.cmake")

@@ -238,7 +238,7 @@ TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
   EXPECT_GE(at65, at8);
 }
 
-// Where the reference dataset meets issue 8's accuracy targets (held out, median <= 5%,
+// Where the reference dataset meets the models' accuracy targets (held out, median <= 5%,
 // p95 <= 15%; composed full frames <= 8% median), pinned so a change to the models that
 // loses them shows. The base frame (p95 16-18%), the shadow algorithms held out by mesh
 // (p95 17%) and particles (p95 21%) do not meet them yet on these rows, which lack the

@@ -29,5 +29,5 @@ target_compile_definitions(frameplan_render_tests PRIVATE
 gtest_discover_tests(frameplan_render_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 
-# GPU particles and physics against the CPU paths (issue 5): frameplan_gpu_sim_tests.
+# GPU particles and physics against the CPU paths: frameplan_gpu_sim_tests.
 include("${CMAKE_CURRENT_SOURCE_DIR}/gpu_sim_tests.cmake")

@@ -1,4 +1,4 @@
-// What accuracy costs on the GPU paths (issue 5): the physics rows of render/gpu_accuracy.h on
+// What accuracy costs on the GPU paths: the physics rows of render/gpu_accuracy.h on
 // both scenes, small (16 bodies instead of 125, in the default 100 m room for the default 1 s,
 // so mostly falling: short of chaotic divergence, accuracy.h) so they are quick on llvmpipe.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// GPU physics with oriented boxes (issue 5): resting, falling against the CPU World, sphere
+// GPU physics with oriented boxes: resting, falling against the CPU World, sphere
 // against box, the separating-axis manifolds, the 1:10000 mass-ratio stack with and without
 // shock propagation, determinism and bad input. Small scenes, OSMesa llvmpipe.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 # frameplan_gpu_sim_tests: GPU particles, the particle renderer and GPU physics against the
-# CPU paths of frameplan_sim, on OSMesa llvmpipe (issue 5). Included from
+# CPU paths of frameplan_sim, on OSMesa llvmpipe. Included from
 # tests/render/CMakeLists.txt.
 add_executable(frameplan_gpu_sim_tests
   gpu_particles_test.cpp

@@ -1,4 +1,4 @@
-// What accuracy costs in time (issue 6): measure_grouping_accuracy compares each
+// What accuracy costs in time: measure_grouping_accuracy compares each
 // grouping with its subsystem's highest (PSNR, SSIM) beside the frame time.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Quality groupings (issue 6): a subsystem the spec does not name builds nothing, each
+// Quality groupings: a subsystem the spec does not name builds nothing, each
 // named one builds what its level needs, counted in FrameStats::groupings; the light
 // selection of illumination low; settings and variant validation.
 #include <gtest/gtest.h>

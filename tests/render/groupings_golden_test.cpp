@@ -1,4 +1,4 @@
-// Golden images of every quality grouping (issue 6): data/golden/groupings/<name>.scene.json
+// Golden images of every quality grouping: data/golden/groupings/<name>.scene.json
 // rendered (frame 2, OSMesa, default RendererOptions, as `frameplan run` renders it)
 // against <name>.png within <name>.tolerance.json. The test only compares; on purpose,
 // scripts/regenerate_goldens.sh rewrites the images.

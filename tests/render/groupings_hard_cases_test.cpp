@@ -1,4 +1,4 @@
-// Quality groupings' hard cases (issue 6): HDR values up to 1e5 through the tone map,
+// Quality groupings' hard cases: HDR values up to 1e5 through the tone map,
 // 0 and 65 lights, parallax at grazing angles, depth of field focused at the near
 // plane, a reflective object touching the camera.
 #include <gtest/gtest.h>

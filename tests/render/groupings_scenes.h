@@ -1,4 +1,4 @@
-// Scene specs of the quality grouping tests (issue 6): 160x90, the car mesh, a few
+// Scene specs of the quality grouping tests: 160x90, the car mesh, a few
 // objects and lights, one subsystem named.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Every quality grouping (issue 6) together with a shadow technique (issue 4): the
+// Every quality grouping together with a shadow technique: the
 // grouping's lit passes honour the technique's stencil marks (depth_fail) and its cube
 // distance maps (shadow_map, the SHADOW_DISTANCE path), so each grouping's image darkens where
 // the grouping-free renderer's does, and nowhere gets brighter; light-mapped static lights

@@ -1,4 +1,4 @@
-// PSNR and SSIM (issue 6's accuracy tables): identical images, analytic values for
+// PSNR and SSIM (the quality groupings' accuracy tables): identical images, analytic values for
 // constant offsets, symmetry, and clear errors for mismatched sizes.
 #include <gtest/gtest.h>
 

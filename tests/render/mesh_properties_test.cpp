@@ -1,5 +1,5 @@
 // The per-mesh properties the cost models use (scene/mesh_properties.h) are the real
-// meshes' (issue 8): the table in model/scene is recomputed from make_builtin_mesh, its
+// meshes': the table in model/scene is recomputed from make_builtin_mesh, its
 // counts against the renderer's edge adjacency, its expectations against the renderer's
 // own silhouette extraction and shadow-volume builder over many light directions, and,
 // as a check of what the models assume, against the lights of the benchmark scenes.

@@ -1,4 +1,4 @@
-// What accuracy costs (issue 5): the rows `frameplan accuracy` prints.
+// What accuracy costs: the rows `frameplan accuracy` prints.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Narrow phase and broad phase (issue 5): manifolds, normals, depths; grid against brute force.
+// Narrow phase and broad phase: manifolds, normals, depths; grid against brute force.
 #include <gtest/gtest.h>
 
 #include <algorithm>

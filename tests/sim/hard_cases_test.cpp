@@ -1,4 +1,4 @@
-// Hard cases that must stay numerically stable (issue 5), each with its stated bound.
+// Hard cases that must stay numerically stable, each with its stated bound.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Particle system (issue 5; thesis PA, C11, T4.11): levels, closed form, kernels, edge cases.
+// Particle system (thesis PA, C11, T4.11): levels, closed form, kernels, edge cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -198,7 +198,7 @@ TEST(ParticleSystem, RoomCollisionKeepsParticlesInside) {
   }
 }
 
-// Scale: one million particles must run (issue 5).
+// Scale: one million particles must run.
 TEST(ParticleSystem, OneMillionParticlesRun) {
   EmitterSettings e = fountain();
   e.rate_per_s = 0;

@@ -1,4 +1,4 @@
-// Ours against the peer (Bullet) on the benchmark scene (issue 5): the same accuracy measure,
+// Ours against the peer (Bullet) on the benchmark scene: the same accuracy measure,
 // RMS position error after 1 s against our very_high at dt/16.
 #include <gtest/gtest.h>
 

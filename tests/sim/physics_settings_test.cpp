@@ -1,4 +1,4 @@
-// Physics levels, settings validation and bad input (issue 5; thesis PH, T4.9).
+// Physics levels, settings validation and bad input (thesis PH, T4.9).
 #include <gtest/gtest.h>
 
 #include <cmath>

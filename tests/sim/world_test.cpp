@@ -1,4 +1,4 @@
-// Rigid-body world (issue 5; thesis PH): Newtonian quantities, levels, determinism, work.
+// Rigid-body world (thesis PH): Newtonian quantities, levels, determinism, work.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -4,7 +4,7 @@ target_link_libraries(frameplan_validate_tests PRIVATE
 target_compile_definitions(frameplan_validate_tests PRIVATE FRAMEPLAN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(frameplan_validate_tests DISCOVERY_TIMEOUT 60)
 
-# The report (issue 9): claims, tables, figures and the report folder.
+# The report: claims, tables, figures and the report folder.
 add_executable(frameplan_report_tests
   claims_verdicts_test.cpp
   thresholds_test.cpp
