@@ -41,7 +41,7 @@ const std::vector<measure::FlatSummary>& reference_rows() {
 
 double median_of(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
-// The fit of the committed rows, once (about 7 s): it keeps every held-out error, which
+// The fit of the committed rows, once (a full fit is slow): it keeps every held-out error, which
 // the file keeps only summarised.
 const ModelsFile& refitted() {
   static const ModelsFile m = fit_models(reference_rows(), "reference.csv");
@@ -114,9 +114,9 @@ TEST(ReferenceDataset, FramesAreTheSumOfTheirParts) {
 
 // A frame's interval combines its parts' half-widths. A tiny frame has parts whose
 // intervals reach below 0 ms and are clipped there; the frame's interval must still be at
-// least as wide above its centre as each part's (measured before the fix: base up to
-// 0.088 ms, frame up to 0.074 ms for a 16x16 frame with post low; the case is now shadow
-// maps at no lights, whose part reaches below 0 ms with the shipped models).
+// least as wide above its centre as each part's (before the fix a 16x16 frame with post
+// low came out narrower than its base; the case is now shadow maps at no lights, whose
+// part reaches below 0 ms with the shipped models).
 TEST(ReferenceDataset, FrameIntervalIsAsWideAsItsWidestPartWhenClippedAtZero) {
   const ModelsFile models = read_models_file(kModels);
   const scene::SceneSpec spec = scene::parse_scene(
@@ -213,10 +213,10 @@ TEST(ReferenceDataset, HeldOutIntervalsAreCalibrated) {
 // Illumination low shades at most 8 lights (work_features.h): its held-out frames at 12
 // to 65 lights are predicted from the base at the shaded count, not the base at every
 // light plus a non-negative increment (which missed by several hundred percent). Its
-// Lambert-only light passes cost less per lit pixel than the base's (3.7 ms against the
-// base's 5.1 ms at 8 lights, 320x180): its increment is over the base without the base's
-// per-light shading (VariantModel::replaces_base); over the whole base it missed every
-// held-out frame by 44-46%.
+// Lambert-only light passes cost less per lit pixel than the base's
+// (data/perf/84017e46351272e3/README.md): its increment is over the base without the
+// base's per-light shading (VariantModel::replaces_base); over the whole base it missed
+// every held-out frame by far.
 TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
   const ModelsFile m = read_models_file(kModels);
   const VariantModel& low = m.variants.at("illumination.low");
@@ -240,20 +240,20 @@ TEST(ReferenceDataset, IlluminationLowFollowsTheShadedLights) {
 
 // Where the reference dataset meets the models' accuracy targets (held out, median <= 5%,
 // p95 <= 15%; composed full frames <= 8% median), pinned so a change to the models that
-// loses them shows. The base frame (p95 16-18%), the shadow algorithms held out by mesh
-// (p95 17%) and particles (p95 21%) do not meet them yet on these rows, which lack the
-// EPYC's camera sweeps: data/perf/84017e46351272e3/README.md.
+// loses them shows. The base frame's p95, the shadow algorithms' p95 held out by mesh and
+// the particles' p95 do not meet them yet on these rows, which lack the camera sweeps
+// measured since (objects_wide, objects_offscreen): data/perf/84017e46351272e3/README.md.
 TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   const ModelsFile& m = refitted();
   EXPECT_LE(m.subsystems.at("frame").lights.median_abs_rel_error, 0.05);
   EXPECT_LE(m.subsystems.at("frame").meshes.median_abs_rel_error, 0.05);
   // Every object's faces cost in every pass, culled or in view or not, and the fragment
   // work objects add is the blocks along their triangles' edges (basis.h kEdgePixels):
-  // held out by light count the base frame's p95 is 16.1%, 19.0% with the form that
-  // counted the fill their silhouettes cover and the triangles past culling (by mesh
-  // 18.1%, from 17.5%). On the EPYC, whose rows include cameras that see every object
-  // small or none (data/sweeps/objects_wide.json, objects_offscreen.json), 12.3% and 14.0%,
-  // from 19.0% and 22.0%.
+  // held out by light count the base frame's p95 is lower than with the form that counted
+  // the fill their silhouettes cover and the triangles past culling (by mesh about the
+  // same). On rows that include cameras that see every object small or none
+  // (data/sweeps/objects_wide.json, objects_offscreen.json) both are lower by far
+  // (data/perf/6aec72d885c7b916/README.md).
   EXPECT_NE(m.variants.at("frame.base").form.find("edges"), std::string::npos);
   EXPECT_LE(m.subsystems.at("frame").meshes.p95_abs_rel_error, 0.185);
   EXPECT_LE(m.subsystems.at("frame").lights.p95_abs_rel_error, 0.165);
@@ -275,19 +275,18 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   EXPECT_LE(median_of(composed), 0.08);
 
   // Shadow volumes of casters out of view are mostly clipped: with its in-view volume
-  // triangles chan_durand held out by light count was 3.5% / 14.2%, without them 4.6% /
-  // 18.1%; with the casters' fill and edges and its volumes' fill too, 2.7% / 12.2%.
+  // triangles chan_durand held out by light count misses less than without them, and less
+  // again with the casters' fill and edges and its volumes' fill too.
   EXPECT_NE(m.variants.at("shadows.chan_durand").form.find("in view"), std::string::npos);
   EXPECT_LE(m.variants.at("shadows.chan_durand").cv_lights.p95_abs_rel_error, 0.16);
 
   // Where each light sits sets what its shadow volumes cost: at 125 objects one light's
-  // volumes take 21 ms, another's 65 ms (scene/layout.h). depth_fail and octree_sse take a
-  // form with the extrusions' screen span, and holding out a light count no longer misses
-  // the many-object rows by 40-80%: without it, depth_fail 9.8% / 40.9% and octree_sse
-  // 8.6% / 32.6% (median / p95), the shadows subsystem 5.0% / 31.2%. (In this test, not
-  // one of its own: each test refits in its own process, 25 s, 80 s under ASan.)
-  // With the side quads' terms below, depth_fail is 3.9% / 13.9% and octree_sse 2.4% /
-  // 13.3%.
+  // volumes can cost several times another's (scene/layout.h). depth_fail and octree_sse
+  // take a form with the extrusions' screen span, and holding out a light count no longer
+  // misses the many-object rows by far; without it neither meets the p95 target, nor does
+  // the shadows subsystem. (In this test, not one of its own: each test refits in its own
+  // process, and a refit is slow, slower still under ASan.) With the side quads' terms
+  // below, both meet the bounds pinned here.
   for (const char* name : {"shadows.depth_fail", "shadows.octree_sse"}) {
     const VariantModel& v = m.variants.at(name);
     EXPECT_NE(v.form.find("spanned"), std::string::npos) << name << ": " << v.form;
@@ -299,9 +298,8 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
   // terms (the mesh's expected silhouette edges and their length, basis.h kSilhouetteEdges,
   // kVolumeSideSpan), the cube maps' fragments counted along the casters' triangles' edges
   // (kCubeEdgeTexels) and thakur's ridge loops per silhouette edge, the shadows subsystem
-  // is 2.5% / 12.2% held out by light count and 3.1% / 17.2% by mesh (from 4.1% / 18.3%
-  // and 6.6% / 25.4%); on the EPYC, 3.3% / 11.4% and 3.9% / 14.4% (from 4.5% / 15.9% and
-  // 8.0% / 26.2%).
+  // misses less held out by light count and by mesh, on these rows and on the rows with
+  // every mesh at many objects (data/perf/*/README.md).
   EXPECT_LE(m.subsystems.at("shadows").lights.p95_abs_rel_error, 0.135);
   EXPECT_LE(m.subsystems.at("shadows").meshes.median_abs_rel_error, 0.05);
   EXPECT_LE(m.subsystems.at("shadows").meshes.p95_abs_rel_error, 0.185);
@@ -313,8 +311,7 @@ TEST(ReferenceDataset, HeldOutErrorsMeetTheTargetsWhereTheyAreMet) {
 
   // The GPU physics step costs what its hashed grid scans (work_features.h
   // gpu_grid_buckets): with the table's buckets and their load in the form, holding out
-  // an object count no longer misses 2000 bodies by 20-35% (without them: gpu.low 8.9% /
-  // 28.3%, the physics subsystem 4.5% / 19.7%).
+  // an object count no longer misses 2000 bodies by far (data/perf/84017e46351272e3/README.md).
   for (const char* name : {"physics.gpu.off", "physics.gpu.low", "physics.gpu.high",
                            "physics.gpu.very_high"}) {
     const VariantModel& v = m.variants.at(name);
