@@ -26,7 +26,7 @@ namespace frameplan::fuzzy {
 namespace {
 
 #if defined(__SANITIZE_ADDRESS__)
-constexpr int kCases = 40;  // sanitizers run ~10x slower; keep the suite fast
+constexpr int kCases = 40;  // sanitizers run far slower; keep the suite fast
 #else
 constexpr int kCases = 400;
 #endif

@@ -41,7 +41,7 @@ struct Direction {
 };
 const Direction kDirections[] = {{kXeon, kEpyc}, {kEpyc, kXeon}};
 
-// The figure: 40 calibration rows bring the other machine's models to a median
+// The calibration's target: 40 calibration rows bring the other machine's models to a median
 // error of 6% and a p95 of 20% on every other drawn frame of the target, in both
 // directions, and beat every baseline there.
 TEST(Transfer, FortyRowsMeetTheTargetsInBothDirections) {
