@@ -226,7 +226,7 @@ TEST(Models, RecordTheRowsCpuAndSayWhenThisMachineDiffers) {
 }
 
 // A grouping drawing the lights with cheaper light passes of its own (illumination low's
-// Lambert-only passes on the reference machine): the fit finds that it replaces the base's
+// Lambert-only passes in the reference dataset): the fit finds that it replaces the base's
 // per-light shading, and a frame with it, alone or beside a shadow algorithm, composes
 // from the base without that work.
 TEST(Models, AVariantWithCheaperLightPassesReplacesTheBasesLightShading) {
