@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(frameplan VERSION 0.1.0 LANGUAGES CXX)
 
 # frameplan: rendering algorithms, their benchmarks, fitted cost models, the thesis's
-# fuzzy selector and a validator. See ../shared/DESIGN.md (the module table below follows it).
+# fuzzy selector and a validator. See docs/design.md (the module table below follows it).
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

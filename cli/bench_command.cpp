@@ -55,7 +55,7 @@ cpu_set_t parse_cpu_list(const std::string& text) {
   return set;
 }
 
-// DESIGN.md decision 2: split the cores between the "GPU" (llvmpipe's rasterizer threads)
+// docs/design.md decision 2: split the cores between the "GPU" (llvmpipe's rasterizer threads)
 // and the rest, before the first GL context exists; the machine row records both.
 void apply_core_split(const BenchCliOptions& o) {
   apply_heap_option(o.heap);

@@ -4,7 +4,7 @@
 // `add_<name>_command(CLI::App&, Action&)` that registers its CLI11 subcommand and, when
 // the user picks it, stores the work to run in `action`. main() parses, then runs it.
 //
-// Exit status (DESIGN.md, the CLI contract): 0 ok, 1 the work failed, 2 bad input or
+// Exit status (docs/design.md, the CLI contract): 0 ok, 1 the work failed, 2 bad input or
 // usage. A module reports bad input by throwing an exception derived from
 // std::invalid_argument whose what() names the file, the line or JSON path and what was
 // expected; main() prints it and exits 2. Any other std::exception exits 1.

@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "command.h"
+#include "frameplan/measure/counters_json.h"
 #include "frameplan/measure/heap.h"
 #include "llvmpipe_env.h"
 #include "frameplan/render/image.h"
@@ -57,14 +58,9 @@ nlohmann::json statistic_json(const render::Statistic& s) {
 }
 
 nlohmann::json counters_json(const render::FrameCounters& c) {
-  return {{"draw_calls", c.draw_calls},
-          {"triangles", c.triangles},
-          {"fragments", c.fragments},
-          {"fragments_ambient", c.fragments_ambient},
-          {"fragments_lighting", c.fragments_lighting},
-          {"silhouette_edges", c.silhouette_edges},
-          {"shadow_volume_triangles", c.shadow_volume_triangles},
-          {"shadow_draw_calls", c.shadow_draw_calls}};
+  nlohmann::json j = measure::counters_json(c);
+  j["shadow_draw_calls"] = c.shadow_draw_calls;
+  return j;
 }
 
 nlohmann::json groupings_json(const render::GroupingCounters& g) {

@@ -1,4 +1,4 @@
-# frameplan_fuzzy: the thesis's Mamdani selection engine (DESIGN.md decision 7).
+# frameplan_fuzzy: the thesis's Mamdani selection engine (docs/design.md decision 7).
 # Terms, operators, rules, FCL reader/writer, compiled engine, explanation, hysteresis.
 # Uses nothing else of ours; nlohmann-json only inside src/ (explanations as JSON).
 add_library(frameplan_fuzzy

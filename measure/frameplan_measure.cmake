@@ -28,7 +28,8 @@ add_library(frameplan_harness
   ${CMAKE_CURRENT_LIST_DIR}/src/bench.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/timeline_runner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sim_harness.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/ruler.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/src/ruler.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/counters_json.cpp)
 target_include_directories(frameplan_harness PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(frameplan_harness
   PUBLIC frameplan_measure frameplan_render

@@ -1,5 +1,5 @@
 # frameplan_model: cost-model forms, fitting (Ceres), cross-validation, prediction with
-# intervals, capacity planning. Ceres stays inside src/ (DESIGN.md, module table).
+# intervals, capacity planning. Ceres stays inside src/ (docs/design.md, module table).
 find_package(Ceres QUIET)
 if(NOT Ceres_FOUND)
   frameplan_missing("Ceres Solver" "libceres-dev")

@@ -1,5 +1,5 @@
 # frameplan_render: headless OpenGL 4.5 (OSMesa or EGL), meshes, the thesis scene and its
-# forward passes (DESIGN.md decisions 1, 3, 4). GL stays inside src/: public headers carry
+# forward passes (docs/design.md decisions 1, 3, 4). GL stays inside src/: public headers carry
 # no GL types, so modules that use the renderer do not see GL.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)

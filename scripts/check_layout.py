@@ -89,7 +89,10 @@ def main():
             if u not in names and u not in libraries:
                 errors.append(f"{design}:{r['line']}: room {r['room']} may use '{u}': neither a room nor a library")
 
-    tracked = subprocess.run(["git", "-C", repo, "ls-files"], capture_output=True, text=True, check=True).stdout.split()
+    # The files git tracks and those it would (untracked, not ignored), as they are now.
+    listed = subprocess.run(["git", "-C", repo, "ls-files", "--cached", "--others", "--exclude-standard"],
+                            capture_output=True, text=True, check=True).stdout.split()
+    tracked = sorted({f for f in listed if os.path.isfile(os.path.join(repo, f))})
     sources = [f for f in tracked if f.endswith(SOURCE_EXT) and not f.startswith(("tests/", "data/"))]
     tracked_set = set(tracked)
 

@@ -1,6 +1,6 @@
 # frameplan_sim: rigid-body physics and particles, CPU paths (thesis 4.3.5-4.3.6,
-# claims PH, PA, C10, C11). DESIGN.md places these under render/physics and render/particles;
-# they live here as their own target, free of GL, until the lead folds them in.
+# claims PH, PA, C10, C11): the sim room of docs/design.md, free of GL; the GPU paths
+# (frameplan_gpu_sim, under render/) build on it.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_library(frameplan_sim

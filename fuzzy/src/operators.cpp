@@ -4,18 +4,10 @@
 #include <cctype>
 #include <cmath>
 
+#include "text.h"
+
 namespace frameplan::fuzzy {
 namespace {
-
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
 
 struct Names {
   std::string_view fcl;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "text.h"
+
 namespace frameplan::fuzzy {
 namespace {
 
@@ -36,16 +38,6 @@ constexpr std::array<ShapeInfo, kTermShapeCount> kShapes = {{
     {TermShape::kDiscrete, "Discrete", -1, true},
     {TermShape::kSingleton, "Singleton", 1, false},
 }};
-
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  }
-  return true;
-}
 
 double sshape(double start, double end, double x) {
   if (x <= start) return 0.0;

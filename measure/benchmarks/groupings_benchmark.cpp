@@ -3,7 +3,7 @@
 // resolutions, beside the same frame with no grouping named. The CPU cube map renderer
 // of reflection.medium alone, on 1 and 2 threads, is cpu_cube_benchmark.cpp.
 //
-// Frames are timed by the renderer (wall clock, glFinish at both edges; DESIGN.md 3)
+// Frames are timed by the renderer (wall clock, glFinish at both edges; docs/design.md 3)
 // and reported as manual time, with FPS as a counter. The scene: the car mesh (1628
 // faces) x 4 objects, all lights dynamic, caster distance 20. Names are filter friendly:
 //   grouping_frame/<subsystem>.<variant>/lights:L/res:R     R: 0 320x180, 1 640x360

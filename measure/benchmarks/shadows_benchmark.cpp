@@ -3,7 +3,7 @@
 // kernels alone (silhouettes scalar vs SSE2, octree build and query, McCool edge detection,
 // Thakur's angular-table build).
 //
-// Frames are timed by the renderer (wall clock, glFinish at both edges; DESIGN.md 3) and
+// Frames are timed by the renderer (wall clock, glFinish at both edges; docs/design.md 3) and
 // reported as manual time, with FPS as a counter. Names are filter friendly:
 //   shadow_frame/<variant>/lights:L/mesh:M/res:R/dynamic:D   (variants: factory.h)
 //   silhouette/{scalar,sse2}/mesh:M, octree/{build,query}/mesh:M, mccool/edges/size:S,

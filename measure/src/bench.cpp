@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "frameplan/measure/counters_json.h"
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/measure/sim_harness.h"
 #include "frameplan/render/platform.h"
@@ -80,16 +81,9 @@ void frame_row(const SweepConfig& c, const ConfigMeasurement& m, const HarnessOp
                             {"post_ms", s.post_ms},
                             {"host_probe_ms", s.host_probe_ms}}
                            .dump(),
-                       Json{{"draw_calls", k.draw_calls},
-                            {"triangles", k.triangles},
-                            {"fragments", k.fragments},
-                            {"fragments_ambient", k.fragments_ambient},
-                            {"fragments_lighting", k.fragments_lighting},
-                            {"silhouette_edges", k.silhouette_edges},
-                            {"shadow_volume_triangles", k.shadow_volume_triangles},
-                            {"cpu_utilisation", s.cpu_utilisation},
-                            {"instance", s.instance},
-                            {"frame_index", s.frame_index}}
+                       counters_json(k, Json{{"cpu_utilisation", s.cpu_utilisation},
+                                               {"instance", s.instance},
+                                               {"frame_index", s.frame_index}})
                            .dump()});
     ambient.push_back(s.ambient_ms);
     shadow.push_back(s.shadow_ms);

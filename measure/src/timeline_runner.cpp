@@ -15,6 +15,7 @@
 #include <glm/trigonometric.hpp>
 
 #include "frameplan/measure/frame_harness.h"
+#include "frameplan/measure/counters_json.h"
 #include "frameplan/measure/perf_db.h"
 #include "frameplan/render/mesh.h"
 #include "frameplan/render/renderer.h"
@@ -291,14 +292,7 @@ TimelineBenchReport run_timeline_bench(const Timeline& timeline, const TimelineB
                               {"gpu_threads_cpu_ms", f.gpu_threads_cpu_ms},
                               {"submit_cpu_ms", f.submit_cpu_ms}}
                              .dump(),
-                         Json{{"draw_calls", c.draw_calls},
-                              {"triangles", c.triangles},
-                              {"fragments", c.fragments},
-                              {"fragments_ambient", c.fragments_ambient},
-                              {"fragments_lighting", c.fragments_lighting},
-                              {"silhouette_edges", c.silhouette_edges},
-                              {"shadow_volume_triangles", c.shadow_volume_triangles},
-                              {"lights", f.lights},
+                         counters_json(c, Json{{"lights", f.lights},
                               {"dynamic_lights", f.dynamic_lights},
                               {"objects", f.objects},
                               {"step", f.step},
@@ -308,7 +302,7 @@ TimelineBenchReport run_timeline_bench(const Timeline& timeline, const TimelineB
                                 {"max", f.cpu_window.cpu_percent_max},
                                 {"avg", f.cpu_window.cpu_percent_avg},
                                 {"frames", f.cpu_window.intervals}}},
-                              {"involuntary_switches", f.involuntary_switches}}
+                              {"involuntary_switches", f.involuntary_switches}})
                              .dump()});
       frame_ms.push_back(f.frame_ms);
       cpu.push_back(f.cpu_percent);

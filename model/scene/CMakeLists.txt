@@ -1,5 +1,5 @@
 # frameplan_scene: SceneSpec, the variant catalog, JSON read/write, features, the scene
-# layout. No GL, no Ceres (DESIGN.md, module table); GLM for the layout's vectors.
+# layout. No GL, no Ceres (docs/design.md, module table); GLM for the layout's vectors.
 add_library(frameplan_scene
   src/catalog.cpp
   src/layout.cpp

@@ -1,5 +1,5 @@
 // The GL function table (private to render/): every GL entry point frameplan uses,
-// loaded once per platform through its GetProcAddress (DESIGN.md decision 1). Call as
+// loaded once per platform through its GetProcAddress (docs/design.md decision 1). Call as
 // `gl.DrawElements(...)`. Add an entry to FRAMEPLAN_GL_FUNCTIONS to use a new function.
 #pragma once
 

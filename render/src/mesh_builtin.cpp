@@ -1,4 +1,4 @@
-// The procedural stand-ins for the thesis's meshes (DESIGN.md decision 4). Each is built
+// The procedural stand-ins for the thesis's meshes (docs/design.md decision 4). Each is built
 // from primitives whose triangle counts are exact by construction:
 //   closed lathe (two poles, `rings` - 1 rings of `segments` vertices): 2 x segments x (rings - 1)
 //   torus (u x v grid, wrapped both ways):                            2 x u x v

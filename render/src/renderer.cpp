@@ -782,23 +782,23 @@ struct Renderer::Impl {
     }
     check("ambient");
     Clock::time_point mark = frame_start;
-    if (options.time_passes) {
+    // With pass timing, the GL work since the last mark finished and timed: its
+    // milliseconds, and the mark moved on; 0 without.
+    const auto lap = [&]() {
+      if (!options.time_passes) return 0.0;
       gl.Finish();
       const Clock::time_point now = Clock::now();
-      stats.ambient_ms = ms_between(mark, now);
+      const double ms = ms_between(mark, now);
       mark = now;
-    }
+      return ms;
+    };
+    stats.ambient_ms = lap();
 
     const ShadowFrame shadow_frame{frame, &camera, std::span<const PointLight>(lights)};
     if (technique != nullptr) {
       technique->prepare_frame(shadow_frame);
       check("shadow prepare");
-      if (options.time_passes) {
-        gl.Finish();
-        const Clock::time_point now = Clock::now();
-        stats.prepare_ms = ms_between(mark, now);
-        mark = now;
-      }
+      stats.prepare_ms = lap();
     }
 
     // The additive passes, one per light, each after its shadow step.
@@ -823,13 +823,8 @@ struct Renderer::Impl {
         gl.CullFace(GL_BACK);
         const ShadowMark shadow_mark = technique->mark_shadow(static_cast<int>(i), shadow_frame);
         check("shadow");
-        if (options.time_passes) {
-          gl.Finish();
-          const Clock::time_point now = Clock::now();
-          stats.light_shadow_ms[i] = ms_between(mark, now);
-          stats.shadow_ms += stats.light_shadow_ms[i];
-          mark = now;
-        }
+        stats.light_shadow_ms[i] = lap();
+        stats.shadow_ms += stats.light_shadow_ms[i];
         set_lit_state(shadow_mark);
       }
       const PointLight& light = lights[i];
@@ -843,13 +838,8 @@ struct Renderer::Impl {
       stats.counters.draw_calls += pass_draws;
       stats.counters.triangles += pass_triangles;
       check("light");
-      if (options.time_passes) {
-        gl.Finish();
-        const Clock::time_point now = Clock::now();
-        stats.light_lit_ms[i] = ms_between(mark, now);
-        stats.lighting_ms += stats.light_lit_ms[i];
-        mark = now;
-      }
+      stats.light_lit_ms[i] = lap();
+      stats.lighting_ms += stats.light_lit_ms[i];
     }
     stats.groupings.passes += plan.any() ? static_cast<int>(shaded) : 0;
 
@@ -867,12 +857,7 @@ struct Renderer::Impl {
       reflection->draw_sphere(frame_ubo);
       stats.groupings.passes += faces + 1;
       check("reflection");
-      if (options.time_passes) {
-        gl.Finish();
-        const Clock::time_point now = Clock::now();
-        stats.reflection_ms = ms_between(mark, now);
-        mark = now;
-      }
+      stats.reflection_ms = lap();
     }
     if (extra_draw) {
       gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -880,12 +865,7 @@ struct Renderer::Impl {
       gl.Disable(GL_STENCIL_TEST);
       extra_draw(Renderer::ExtraDrawContext{fbo, view_proj, camera.position, width, height, &stats.counters});
       check("extra draw");
-      if (options.time_passes) {
-        gl.Finish();
-        const Clock::time_point now = Clock::now();
-        stats.extras_ms = ms_between(mark, now);
-        mark = now;
-      }
+      stats.extras_ms = lap();
     }
     if (post) {
       PostFrame pf;
@@ -901,12 +881,7 @@ struct Renderer::Impl {
       gl.Disable(GL_BLEND);
       stats.groupings.passes += post->run(pf);
       check("post");
-      if (options.time_passes) {
-        gl.Finish();
-        const Clock::time_point now = Clock::now();
-        stats.post_ms = ms_between(mark, now);
-        mark = now;
-      }
+      stats.post_ms = lap();
     }
     gl.Finish();
     stats.frame_ms = ms_between(frame_start, Clock::now());

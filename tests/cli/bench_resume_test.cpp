@@ -1,5 +1,5 @@
 // A sweep killed with SIGKILL at random moments resumes with no configuration lost and
-// none recorded twice (DESIGN.md decision 5: one transaction per configuration).
+// none recorded twice (docs/design.md decision 5: one transaction per configuration).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>

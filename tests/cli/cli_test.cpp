@@ -499,7 +499,7 @@ TEST(SelectCli, EverySubsystemWithLoadFacts) {
   EXPECT_EQ(doc["selections"][4]["variant"], "cpu.very_high");
 }
 
-// frameplan fuzzy eval / export: the FLD table layout of DESIGN.md.
+// frameplan fuzzy eval / export: the FLD table layout of docs/design.md.
 class FuzzyCli : public ::testing::Test {
  protected:
   void SetUp() override {

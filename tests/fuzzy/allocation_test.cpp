@@ -1,4 +1,4 @@
-// Evaluation allocates nothing (DESIGN.md decision 7): counted by replacing the global
+// Evaluation allocates nothing (docs/design.md decision 7): counted by replacing the global
 // operator new for this test binary (under ASan, through its allocator hooks); the count
 // is taken only inside the measured calls.
 #include <cstdlib>

@@ -51,7 +51,7 @@ constexpr double kReplayTolerance = 1e-12;
 
 const std::string kKnowledgeDir = FRAMEPLAN_SOURCE_DIR "/data/knowledge";
 
-// The contract the rest of frameplan depends on (DESIGN.md, the knowledge-base README).
+// The contract the rest of frameplan depends on (docs/design.md, the knowledge-base README).
 struct Subsystem {
   std::string name;                  // file stem and output variable
   std::vector<std::string> axis;     // output terms, in order along the axis (0, 1, ...)

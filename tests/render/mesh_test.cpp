@@ -1,4 +1,4 @@
-// Built-in meshes have the thesis's face counts exactly (DESIGN.md decision 4), closed or
+// Built-in meshes have the thesis's face counts exactly (docs/design.md decision 4), closed or
 // open as stated; OBJ loading triangulates and reports bad input with file and line.
 #include <gtest/gtest.h>
 

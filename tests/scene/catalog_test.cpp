@@ -16,7 +16,7 @@ TEST(Catalog, SubsystemNamesRoundTrip) {
 }
 
 TEST(Catalog, DesignVariantIdsAreKnown) {
-  // DESIGN.md, "The vocabulary".
+  // docs/design.md, "The vocabulary".
   for (const char* id :
        {"depth_fail", "shadow_map", "mccool", "chan_durand", "thakur", "octree_sse", "none"}) {
     EXPECT_TRUE(is_variant(Subsystem::kShadows, id)) << id;

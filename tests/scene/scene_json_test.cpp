@@ -37,7 +37,7 @@ TEST(SceneJson, EmptyObjectGivesDefaults) {
 }
 
 TEST(SceneJson, DesignExampleReads) {
-  // The example in DESIGN.md, verbatim.
+  // The example in docs/design.md, verbatim.
   const SceneSpec spec = parse_scene(R"({
     "resolution": [1920, 1080], "seed": 1, "mesh": "battleship", "objects": 25,
     "lights": { "static": 0, "dynamic": 8 }, "caster_distance": 20, "particles": 1500,
@@ -205,7 +205,7 @@ TEST(SceneJsonRejects, RoomSizeZero) {
 }
 
 TEST(SceneJson, LargerRoomAllowsFartherCasters) {
-  // DESIGN.md: caster distance in [0, 90] unless the room is larger.
+  // docs/design.md: caster distance in [0, 90] unless the room is larger.
   const SceneSpec spec = parse_scene(R"({"room_size": 400, "caster_distance": 300})", "s.json");
   EXPECT_EQ(spec.caster_distance, 300);
   EXPECT_DOUBLE_EQ(spec.max_caster_distance(), 360);

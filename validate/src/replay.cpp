@@ -171,7 +171,7 @@ MeasuredFrame measure_frame(const scene::SceneSpec& spec, render::PlatformKind p
                             const measure::RepetitionPolicy& repetition) {
   // Physics and particles are stepped, not drawn: the frame is the drawn frame plus one
   // step of each (a serial sum: on llvmpipe the "GPU" shares the cores with the CPU work;
-  // the models file pins the same composition, DESIGN.md decision 6).
+  // the models file pins the same composition, docs/design.md decision 6).
   MeasuredFrame out;
   scene::SceneSpec drawn = spec;
   for (const scene::Subsystem s : {scene::Subsystem::kPhysics, scene::Subsystem::kParticles}) {

@@ -10,20 +10,12 @@
 #endif
 
 #include "frameplan/sim/particles/update_kernels.h"
+#include "../threads.h"
 
 namespace frameplan::sim::particles {
 namespace {
 
 constexpr std::size_t kBlock = 4096;
-
-int thread_count(int threads) {
-#ifdef _OPENMP
-  return threads > 0 ? threads : omp_get_max_threads();
-#else
-  (void)threads;
-  return 1;
-#endif
-}
 
 }  // namespace
 

@@ -7,6 +7,8 @@
 #include <omp.h>
 #endif
 
+#include "../threads.h"
+
 namespace frameplan::sim::physics {
 namespace {
 
@@ -36,15 +38,6 @@ std::int64_t floor_to_int(double x) {
 bool overlap(const AabbSoa& b, std::uint32_t i, std::uint32_t j) {
   return b.min_x[i] <= b.max_x[j] && b.min_x[j] <= b.max_x[i] && b.min_y[i] <= b.max_y[j] &&
          b.min_y[j] <= b.max_y[i] && b.min_z[i] <= b.max_z[j] && b.min_z[j] <= b.max_z[i];
-}
-
-int thread_count(int threads) {
-#ifdef _OPENMP
-  return threads > 0 ? threads : omp_get_max_threads();
-#else
-  (void)threads;
-  return 1;
-#endif
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 
 #include "frameplan/sim/physics/broad_phase.h"
 #include "frameplan/sim/physics/collision.h"
+#include "../threads.h"
 
 namespace frameplan::sim::physics {
 namespace {
@@ -74,15 +75,6 @@ struct SolverContact {
   double ln = 0, lt1 = 0, lt2 = 0, lp = 0;  // accumulated impulses: both bodies
   double sn = 0, st1 = 0, st2 = 0;          // accumulated shock-sweep impulses: upper body only
 };
-
-int thread_count(int threads) {
-#ifdef _OPENMP
-  return threads > 0 ? threads : omp_get_max_threads();
-#else
-  (void)threads;
-  return 1;
-#endif
-}
 
 // Threads for `work` items when each thread should get at least `per_thread` of them.
 int threads_for(int max_threads, std::size_t work, std::size_t per_thread) {

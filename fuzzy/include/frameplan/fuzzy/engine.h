@@ -1,5 +1,5 @@
 // The compiled Mamdani engine: a knowledge base flattened into arrays, evaluated with no
-// allocation and no virtual call per term or per sample (DESIGN.md decision 7).
+// allocation and no virtual call per term or per sample (docs/design.md decision 7).
 //
 //   KnowledgeBase kb = read_fcl_file("data/knowledge/shadows.fcl");
 //   Engine engine = Engine::compile(kb);

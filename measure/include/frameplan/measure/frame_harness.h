@@ -1,5 +1,5 @@
 // The frame harness: renders one configuration in the real renderer and measures it per
-// frame, repeating until the median is stable (thesis 4.1; DESIGN.md decisions 2, 3).
+// frame, repeating until the median is stable (thesis 4.1; docs/design.md decisions 2, 3).
 //
 // Per frame it records the frame time and per-pass times (wall clock with glFinish at the
 // edges), the work counters, and the process's CPU utilisation over the frame (user +

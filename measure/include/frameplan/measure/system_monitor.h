@@ -1,5 +1,5 @@
 // SystemMonitor: how busy this process keeps the machine, per frame and over a window
-// (thesis 4.1 and F8: CPU utilisation beside frame times; DESIGN.md decision 2).
+// (thesis 4.1 and F8: CPU utilisation beside frame times; docs/design.md decision 2).
 //
 // Sources: getrusage(RUSAGE_SELF) for the process's CPU time (user + system, all threads,
 // microsecond resolution), clock_gettime(CLOCK_THREAD_CPUTIME_ID) and
@@ -12,7 +12,7 @@
 // `frameplan bench --pin` sets). It is not clamped: a value outside that range would be
 // a measurement fault, and the tests check for it.
 //
-// On llvmpipe the "GPU" is the rasterizer threads of this same process (DESIGN.md 2), so
+// On llvmpipe the "GPU" is the rasterizer threads of this same process (docs/design.md 2), so
 // an interval splits into
 //   thread_cpu_ms       the submitting thread's own CPU time (GL calls, driver, vertex work),
 //   other_threads_cpu_ms  CPU time of every other thread of the process (the llvmpipe

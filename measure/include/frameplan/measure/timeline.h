@@ -6,7 +6,7 @@
 //   {
 //     "name": "lights_in_and_out",
 //     "about": "free text",
-//     "base": { scene-spec keys (DESIGN.md), as in data/scenarios },
+//     "base": { scene-spec keys (docs/design.md), as in data/scenarios },
 //     "warmup_frames": 2,     // untimed frames after each (re)build, default 2
 //     "window_frames": 30,    // CPU utilisation window (system_monitor.h), default 30
 //     "steps": [

@@ -9,11 +9,11 @@
 //
 // Per timed frame (TimelineFrame), all around one Renderer::render_frame call:
 // - frame_ms and the per-pass times: the renderer's (wall clock, glFinish at the frame's
-//   edges, and at every pass's with time_passes; DESIGN.md decision 3);
+//   edges, and at every pass's with time_passes; docs/design.md decision 3);
 // - the counters, and the light and object counts the renderer drew;
 // - CPU utilisation of the process in percent of one core, [0, cores * 100], for the frame
 //   and min / max / average over the last window_frames frames (system_monitor.h);
-// - gpu_busy_ms, the "GPU" busy time as DESIGN.md decision 2 defines the GPU on llvmpipe
+// - gpu_busy_ms, the "GPU" busy time as docs/design.md decision 2 defines the GPU on llvmpipe
 //   (rasterizer threads of this process): the wall time of the frame during which the
 //   submitting thread was not running, i.e. waiting in glFinish (and implicit flushes)
 //   for the rasterizer threads to finish the GL work = frame wall time - the submitting

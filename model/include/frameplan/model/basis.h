@@ -1,7 +1,7 @@
 // The inputs of a cost model and the basis terms its frame time is built from.
 //
 // A cost model predicts a variant's frame-time cost in milliseconds as a non-negative
-// combination of basis terms, sum_j theta_j * b_j(x), theta_j >= 0 (DESIGN.md decision
+// combination of basis terms, sum_j theta_j * b_j(x), theta_j >= 0 (docs/design.md decision
 // 6). Each basis term is a product of powers of scene features ("lights*pixels",
 // "objects^2", "1"), chosen from first principles per algorithm (model_forms.h says which
 // and why). Because every feature is non-negative and every theta is, a prediction can

@@ -1,4 +1,4 @@
-// Which basis terms each variant's cost is built from, and why (DESIGN.md decision 6).
+// Which basis terms each variant's cost is built from, and why (docs/design.md decision 6).
 //
 // A variant's model predicts its *increment* over the base frame: the frame time with
 // the variant minus the frame time of the same scene with no subsystem (the variant

@@ -1,4 +1,4 @@
-// FrameStats: what one frame cost and how much work it did (DESIGN.md decision 3).
+// FrameStats: what one frame cost and how much work it did (docs/design.md decision 3).
 //
 // Times are wall clock (std::chrono::steady_clock) around the work with glFinish at
 // both edges, since llvmpipe's timer queries do not see its CPU-side work. With pass
@@ -29,7 +29,7 @@ struct FrameCounters {
 
 // What the quality groupings (shading, illumination, reflection, post; renderer.h)
 // built and did. Resources are counted at setup and are the same every frame; a
-// subsystem the spec does not name builds nothing, so they stay 0 (DESIGN.md: simulate
+// subsystem the spec does not name builds nothing, so they stay 0 (docs/design.md: simulate
 // only the effects a scene calls for).
 struct GroupingCounters {
   int programs = 0;                   // GL programs the groupings built

@@ -1,6 +1,6 @@
 // Platform: a headless OpenGL 4.5 core context and the GL function table loaded from it.
 //
-// Two backends (DESIGN.md decision 1): OSMesa (the default; Mesa 22.3's llvmpipe on
+// Two backends (docs/design.md decision 1): OSMesa (the default; Mesa 22.3's llvmpipe on
 // Debian 12) and EGL without a window system (EGL_MESA_platform_surfaceless, falling back
 // to the first EGL_EXT_platform_device device, so an NVIDIA GPU works where there is
 // one). Each gives a GL 4.5 core context; rendering goes to framebuffer objects with

@@ -33,7 +33,7 @@
 // - counters() returns the work done since the last prepare_frame (reset there).
 // - The technique's GL objects belong to the platform's context: destroy the technique
 //   before the Platform, with the context current (Platform::make_current).
-// - No exceptions from prepare_frame or mark_shadow (DESIGN.md decision 9); setup may
+// - No exceptions from prepare_frame or mark_shadow (docs/design.md decision 9); setup may
 //   throw std::runtime_error.
 #pragma once
 

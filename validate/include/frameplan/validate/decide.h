@@ -6,7 +6,7 @@
 //   2. the scene: its spec's features (lights, caster_distance, objects, particle_count, ...);
 //   3. a measured run (`--measure`), or else the models file: the load facts of the frame
 //      as it would run with the current selection in place (replay.h's definitions,
-//      DESIGN.md decision 8):
+//      docs/design.md decision 8):
 //        gpu_load     the predicted frame time over the budget (1 / budget_fps)
 //        cpu_load     its CPU-side parts (physics.cpu.*, particles.cpu.*,
 //                     reflection.medium) over the budget

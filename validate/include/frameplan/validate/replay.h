@@ -10,7 +10,7 @@
 // the selection beside the predicted and measured frame time of every alternative and
 // which alternative is the best quality that meets the frame budget.
 //
-// Load facts from a frame time (DESIGN.md decision 8): gpu_load = frame / budget;
+// Load facts from a frame time (docs/design.md decision 8): gpu_load = frame / budget;
 // cpu_load = CPU-side parts / budget; cpu_can_help = cpu_load < 0.8; others_need_resources
 // = gpu_load > 1; higher_overburdens = the subsystem's top variant would exceed the budget;
 // smoothness_drop = it would fall below 30 FPS (C13: below 30 FPS slowdowns are noticed).

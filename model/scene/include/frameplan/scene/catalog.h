@@ -1,7 +1,7 @@
 // The variant catalog: every subsystem frameplan knows and the variants of each.
 //
 // A variant is one algorithm or quality grouping of one subsystem, written
-// `subsystem.variant` (DESIGN.md, "The vocabulary"). Variant ids here are the ids used
+// `subsystem.variant` (docs/design.md, "The vocabulary"). Variant ids here are the ids used
 // everywhere else: scene specs, FCL knowledge bases, the performance database, reports.
 // Physics and particles run on either device, so their variant ids carry it:
 // `physics.cpu.high`, `particles.gpu.low`.
@@ -30,7 +30,7 @@ inline constexpr std::array<Subsystem, 7> kAllSubsystems = {
     Subsystem::kShadows, Subsystem::kShading,   Subsystem::kIllumination, Subsystem::kReflection,
     Subsystem::kPhysics, Subsystem::kParticles, Subsystem::kPost};
 
-// "shadows", "shading", ... as in DESIGN.md.
+// "shadows", "shading", ... as in docs/design.md.
 std::string_view subsystem_name(Subsystem subsystem);
 std::optional<Subsystem> parse_subsystem(std::string_view name);
 

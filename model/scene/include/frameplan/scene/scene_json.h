@@ -1,4 +1,4 @@
-// Reading and writing scene specs as JSON (the keys of DESIGN.md).
+// Reading and writing scene specs as JSON (the keys of docs/design.md).
 //
 // Reading checks everything a later stage would trip over and throws SpecError, whose
 // message names the source (file name), the JSON path (e.g. `lights.dynamic`) and what

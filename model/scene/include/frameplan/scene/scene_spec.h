@@ -4,8 +4,8 @@
 // dynamic), where the shadow casters are relative to the viewer, the particles, the
 // frame budget, and for each subsystem either a variant, `auto` (the selector picks) or
 // nothing. A subsystem the spec does not name is not built, rendered, simulated,
-// modelled or put to the selector (DESIGN.md: simulate only the effects a scene calls
-// for). Specs are read from and written to JSON with the keys DESIGN.md fixes; see
+// modelled or put to the selector (docs/design.md: simulate only the effects a scene calls
+// for). Specs are read from and written to JSON with the keys docs/design.md fixes; see
 // scene_json.h.
 #pragma once
 

@@ -6,7 +6,7 @@
 // Per grouping: a renderer on the spec with effects[subsystem] = that grouping (the
 // other effects of the spec as they are), frame `frame` read back for the comparison,
 // then `timed_frames` frames from frame + 1 timed with pass timing off (wall clock,
-// glFinish at both edges, DESIGN.md 3); the median and MAD are over those.
+// glFinish at both edges, docs/design.md 3); the median and MAD are over those.
 #pragma once
 
 #include <string>
