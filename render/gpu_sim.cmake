@@ -11,9 +11,22 @@ add_library(frameplan_gpu_sim
   src/particles/particle_renderer.cpp
   src/physics/gpu_world.cpp
   src/scene_simulation.cpp)
+# The GPU physics kernels' GLSL, one file per kernel, embedded as string constants.
+set(_physics_glsl common forces scan scatter sort_buckets contacts prepare solve integrate off_move off_rules
+    off_commit)
+list(TRANSFORM _physics_glsl PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/src/physics/glsl/")
+list(TRANSFORM _physics_glsl APPEND ".comp")
+set(_physics_glsl_header "${CMAKE_CURRENT_BINARY_DIR}/generated/physics_glsl.h")
+add_custom_command(OUTPUT "${_physics_glsl_header}"
+  COMMAND "${CMAKE_COMMAND}" -DOUT=${_physics_glsl_header} -DNAMESPACE=frameplan::render::physics::glsl
+          "-DFILES=${_physics_glsl}" -P "${CMAKE_SOURCE_DIR}/cmake/EmbedGlsl.cmake"
+  DEPENDS ${_physics_glsl} "${CMAKE_SOURCE_DIR}/cmake/EmbedGlsl.cmake"
+  COMMENT "Embedding the GPU physics kernels' GLSL"
+  VERBATIM)
+target_sources(frameplan_gpu_sim PRIVATE "${_physics_glsl_header}")
 target_include_directories(frameplan_gpu_sim
   PUBLIC include
-  PRIVATE src)
+  PRIVATE src "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(frameplan_gpu_sim
   PUBLIC frameplan_render frameplan_sim glm::glm
   PRIVATE frameplan_options)

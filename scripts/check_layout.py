@@ -120,6 +120,10 @@ def main():
                 return found[0]
         return None
 
+    cmake_text = ""
+    for p in tracked:
+        if p.endswith(("CMakeLists.txt", ".cmake")):
+            cmake_text += open(os.path.join(repo, p), encoding="utf-8", errors="replace").read()
     used = {r["room"]: 0 for r in rooms}
     for f in sources:
         mine = room_of(f)
@@ -144,7 +148,8 @@ def main():
                     if lib not in mine["may_use"]:
                         errors.append(f"{f}:{n}: includes <{name}> ({lib}); room {mine['room']} may not use {lib}")
                 elif quoted or name.startswith("frameplan/"):
-                    if not name.endswith(("version.h",)):  # generated at build time
+                    # A header the build generates is named in a CMake file.
+                    if os.path.basename(name) not in cmake_text:
                         errors.append(f"{f}:{n}: #include \"{name}\" is no file of the repository")
                 continue
             owner = room_of(target)
@@ -160,10 +165,7 @@ def main():
     for r in rooms:
         if used[r["room"]] == 0:
             errors.append(f"{design}:{r['line']}: room {r['room']}'s files match no source file")
-    cmake = ""
-    for p in tracked:
-        if p.endswith(("CMakeLists.txt", ".cmake")):
-            cmake += open(os.path.join(repo, p), encoding="utf-8", errors="replace").read()
+    cmake = cmake_text
     for r in rooms:
         for t in r["targets"]:
             if not re.search(r"add_(library|executable)\(\s*" + re.escape(t) + r"\b", cmake):
