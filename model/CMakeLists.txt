@@ -15,6 +15,8 @@ add_library(frameplan_model
   src/model_forms.cpp
   src/composition.cpp
   src/models_file.cpp
+  src/fit_models.cpp
+  src/fit_helpers.cpp
   src/student_t.cpp
   src/work_features.cpp
   src/calibrate.cpp)
