@@ -9,6 +9,7 @@ add_library(frameplan_measure
   ${CMAKE_CURRENT_LIST_DIR}/src/stats.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/heap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/perf_db.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/machine_info.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/perf_csv.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/benchmark_import.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/sweep.cpp
