@@ -7,6 +7,7 @@ add_library(frameplan_validate
   src/best_fit.cpp
   src/tune.cpp
   src/report.cpp
+  src/report_html.cpp
   src/rule_analysis.cpp
   src/crossovers.cpp
   src/tables_data.cpp
