@@ -11,6 +11,9 @@ add_library(frameplan_fuzzy
   src/fll.cpp
   src/fis.cpp
   src/engine.cpp
+  src/engine_compile.cpp
+  src/engine_evaluate.cpp
+  src/engine_explain.cpp
   src/defuzzify.cpp
   src/explanation.cpp
   src/hysteresis.cpp
