@@ -6,7 +6,10 @@ add_library(frameplan_fuzzy
   src/terms.cpp
   src/operators.cpp
   src/knowledge_base.cpp
+  src/fcl_lexer.cpp
   src/fcl_reader.cpp
+  src/fcl_variables.cpp
+  src/fcl_rules.cpp
   src/fcl_writer.cpp
   src/fll.cpp
   src/fis.cpp
