@@ -18,6 +18,8 @@ add_library(frameplan_fuzzy
   src/engine_evaluate.cpp
   src/engine_explain.cpp
   src/defuzzify.cpp
+  src/defuzzify_exact.cpp
+  src/defuzzify_table.cpp
   src/explanation.cpp
   src/hysteresis.cpp
   src/selector.cpp)

@@ -14,259 +14,25 @@
 //
 // Sampled: fuzzylite 6's IntegralDefuzzifier convention, `resolution` samples at
 // minimum + (i + 0.5) dx, with its 1e-6 comparison slack, so results compare one to one.
+//
+// This file: the dispatcher, the adaptive and sampled methods, singletons, and the
+// aggregated membership they sample (the exact methods are in defuzzify_exact.cpp, the
+// engine's tabulated centroid in defuzzify_table.cpp).
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <utility>
 
 #include "compiled.h"
+#include "defuzzify_methods.h"
 
 namespace frameplan::fuzzy::internal {
 namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kFuzzyliteEpsilon = 1e-6;  // fl::fuzzylite::macheps()
-
-bool sum_like(SNorm s) {
-  return s == SNorm::kUnboundedSum || s == SNorm::kBoundedSum || s == SNorm::kNormalizedSum;
-}
-
-double implicate(TNorm implication, double mu, double degree) {
-  return compute(implication, mu, degree);
-}
-
-// Calls visit(a, b, ya, yb) for each linear piece of the aggregated shape, in x order,
-// covering [minimum, maximum]; stops early when visit returns false.
-template <typename Visit>
-void sweep_linear(const OutputShape& s, Scratch& w, Visit&& visit) {
-  // Clip crossings (MIN), sorted; then merged with the output's static vertices.
-  double* cross = w.candidates_x.data();
-  std::size_t nc = 0;
-  for (std::size_t k = 0; k < s.count; ++k) {
-    const ActiveTerm& at = s.active[k];
-    w.cursors[k] = 0;
-    if (at.implication != TNorm::kMinimum) continue;
-    const CompiledTerm& t = s.terms[at.term];
-    const double* px = s.poly_x + t.poly_begin;
-    const double* py = s.poly_y + t.poly_begin;
-    const double d = at.degree;
-    for (std::uint32_t j = 0; j + 1 < t.poly_count; ++j) {
-      if (px[j + 1] > px[j] && (py[j] - d) * (py[j + 1] - d) < 0.0) {
-        const double xc = px[j] + (d - py[j]) * (px[j + 1] - px[j]) / (py[j + 1] - py[j]);
-        if (xc > s.minimum && xc < s.maximum) cross[nc++] = xc;
-      }
-    }
-  }
-  for (std::size_t i = 1; i < nc; ++i) {  // insertion sort: a handful of values
-    const double v = cross[i];
-    std::size_t j = i;
-    while (j > 0 && cross[j - 1] > v) {
-      cross[j] = cross[j - 1];
-      --j;
-    }
-    cross[j] = v;
-  }
-  double* ev = w.events.data();
-  std::size_t ne = 0;
-  ev[ne++] = s.minimum;
-  {
-    std::size_t i = 0, j = 0;
-    while (i < s.vertex_count || j < nc) {
-      if (j == nc || (i < s.vertex_count && s.vertices[i] <= cross[j])) ev[ne++] = s.vertices[i++];
-      else ev[ne++] = cross[j++];
-    }
-  }
-  ev[ne++] = s.maximum;
-  double* ll = w.line_l.data();
-  double* lr = w.line_r.data();
-  for (std::size_t i = 0; i + 1 < ne; ++i) {
-    const double a = ev[i], b = ev[i + 1];
-    if (!(b > a)) continue;
-    // The lines of the active terms that are not zero on [a, b], compacted.
-    std::size_t live = 0;
-    for (std::size_t k = 0; k < s.count; ++k) {
-      const ActiveTerm& at = s.active[k];
-      const CompiledTerm& t = s.terms[at.term];
-      if (b <= t.support_lo || a >= t.support_hi) continue;  // zero here
-      const double* px = s.poly_x + t.poly_begin;
-      const double* py = s.poly_y + t.poly_begin;
-      const std::uint32_t n = t.poly_count;
-      std::uint32_t c = w.cursors[k];
-      while (c < n && px[c] <= a) ++c;
-      w.cursors[k] = c;
-      double l, r;
-      if (c == 0) {
-        l = r = py[0];
-      } else if (c == n) {
-        l = r = py[n - 1];
-      } else {
-        const double x0 = px[c - 1], slope = s.poly_slope[t.poly_begin + c - 1];
-        l = py[c - 1] + slope * (a - x0);
-        r = py[c - 1] + slope * (b - x0);
-      }
-      if (at.implication == TNorm::kMinimum) {
-        l = std::min(l, at.degree);
-        r = std::min(r, at.degree);
-      } else {
-        l *= at.degree;
-        r *= at.degree;
-      }
-      if (l <= 0.0 && r <= 0.0) continue;
-      ll[live] = std::max(l, 0.0);
-      lr[live] = std::max(r, 0.0);
-      ++live;
-    }
-    if (sum_like(s.aggregation)) {
-      double L = 0.0, R = 0.0;
-      for (std::size_t k = 0; k < live; ++k) {
-        L += ll[k];
-        R += lr[k];
-      }
-      if (s.aggregation == SNorm::kUnboundedSum) {
-        if (!visit(a, b, L, R)) return;
-      } else if ((L - 1.0) * (R - 1.0) < 0.0) {
-        const double xm = std::clamp(a + (1.0 - L) * (b - a) / (R - L), a, b);
-        if (!visit(a, xm, std::min(L, 1.0), 1.0)) return;
-        if (!visit(xm, b, 1.0, std::min(R, 1.0))) return;
-      } else {
-        if (!visit(a, b, std::min(L, 1.0), std::min(R, 1.0))) return;
-      }
-      continue;
-    }
-    // MAX: the upper envelope of the lines, in t = x - a. Lines that are zero on the whole
-    // interval cannot be on it; usually one or two remain. Each step moves to a line of
-    // strictly greater slope, so there are at most count steps.
-    const double width = b - a;
-    double* sl = w.line_s.data();
-    const std::size_t n = live;
-    if (n <= 1) {
-      if (!visit(a, b, n == 1 ? ll[0] : 0.0, n == 1 ? lr[0] : 0.0)) return;
-      continue;
-    }
-    for (std::size_t k = 0; k < n; ++k) sl[k] = (lr[k] - ll[k]) / width;
-    double t0 = 0.0;
-    std::size_t cur = 0;
-    for (std::size_t k = 1; k < n; ++k) {
-      if (ll[k] > ll[cur] || (ll[k] == ll[cur] && sl[k] > sl[cur])) cur = k;
-    }
-    for (;;) {
-      const double sc = sl[cur];
-      const double vc0 = ll[cur] + sc * t0;
-      double t_next = width;
-      std::size_t next = cur;
-      for (std::size_t k = 0; k < n; ++k) {
-        if (!(sl[k] > sc)) continue;
-        const double tc = (ll[cur] - ll[k]) / (sl[k] - sc);
-        if (tc > t0 && tc < t_next) {
-          t_next = tc;
-          next = k;
-        }
-      }
-      const double x_start = a + t0;
-      const double x_end = next == cur ? b : a + t_next;
-      const double v_end = next == cur ? lr[cur] : ll[cur] + sc * t_next;
-      if (x_end > x_start) {
-        if (!visit(x_start, x_end, std::max(vc0, 0.0), std::max(v_end, 0.0))) return;
-      }
-      if (next == cur) break;
-      t0 = t_next;
-      cur = next;
-    }
-  }
-}
-
-struct Moments {
-  double area = 0.0;
-  double moment = 0.0;  // about the range's minimum
-};
-
-Moments linear_moments(const OutputShape& s, Scratch& w) {
-  Moments m;
-  const double lo = s.minimum;
-  sweep_linear(s, w, [&](double a, double b, double ya, double yb) {
-    const double h = b - a, ua = a - lo, ub = b - lo;
-    m.area += 0.5 * (ya + yb) * h;
-    m.moment += h / 6.0 * (ya * (2.0 * ua + ub) + yb * (ua + 2.0 * ub));
-    return true;
-  });
-  return m;
-}
-
-// The offset t in [0, h] where the area under the line from ya to yb reaches r.
-double linear_area_inverse(double ya, double yb, double h, double r) {
-  if (r <= 0.0) return 0.0;
-  const double k = (yb - ya) / h;
-  const double disc = std::max(0.0, ya * ya + 2.0 * k * r);
-  const double den = ya + std::sqrt(disc);
-  if (!(den > 0.0)) return h;
-  return std::clamp(2.0 * r / den, 0.0, h);
-}
-
-// Spikes of zero width: centre of gravity of their positions (nan if none).
-double spikes_centroid(const OutputShape& s) {
-  double num = 0.0, den = 0.0;
-  for (std::size_t k = 0; k < s.count; ++k) {
-    const CompiledTerm& t = s.terms[s.active[k].term];
-    if (std::isnan(t.spike_at) || t.spike_at < s.minimum || t.spike_at > s.maximum) continue;
-    const double y = implicate(s.active[k].implication, t.height, s.active[k].degree);
-    num += y * t.spike_at;
-    den += y;
-  }
-  return den > 0.0 ? num / den : kNan;
-}
-
-enum class Maximum { kMean, kSmallest, kLargest };
-
-double linear_maximum(const OutputShape& s, Scratch& w, Maximum which) {
-  double ymax = 0.0;
-  sweep_linear(s, w, [&](double, double, double ya, double yb) {
-    ymax = std::max(ymax, std::max(ya, yb));
-    return true;
-  });
-  if (!(ymax > 0.0)) return spikes_centroid(s);
-  const double thr = ymax * (1.0 - 1e-12);
-  double start = kNan, end = kNan, last = kNan;
-  int state = 0;  // 0: before the first plateau, 1: in it, 2: after it
-  sweep_linear(s, w, [&](double a, double b, double ya, double yb) {
-    const bool ha = ya >= thr, hb = yb >= thr;
-    if (hb) last = b; else if (ha) last = a;
-    if (state == 0) {
-      if (ha) {
-        start = a;
-        end = hb ? b : a;
-        state = hb ? 1 : 2;
-      } else if (hb) {
-        start = end = b;
-        state = 1;
-      }
-    } else if (state == 1) {
-      if (ha && hb) end = b; else state = 2;
-    }
-    return which == Maximum::kLargest || state != 2;
-  });
-  switch (which) {
-    case Maximum::kSmallest: return start;
-    case Maximum::kLargest: return last;
-    case Maximum::kMean: return 0.5 * (start + end);
-  }
-  return kNan;
-}
-
-double linear_bisector(const OutputShape& s, Scratch& w) {
-  const Moments m = linear_moments(s, w);
-  if (!(m.area > 0.0)) return spikes_centroid(s);
-  const double target = 0.5 * m.area;
-  double cum = 0.0, result = kNan;
-  sweep_linear(s, w, [&](double a, double b, double ya, double yb) {
-    const double piece = 0.5 * (ya + yb) * (b - a);
-    if (cum + piece >= target) {
-      result = a + linear_area_inverse(ya, yb, b - a, target - cum);
-      return false;
-    }
-    cum += piece;
-    return true;
-  });
-  return std::isnan(result) ? s.maximum : result;
-}
 
 // ---- Adaptive ----------------------------------------------------------------------
 
@@ -534,183 +300,19 @@ double sampled(const OutputShape& s, Defuzzifier method, int resolution) {
   }
 }
 
-// ---- Tabulated centroid (MAX of MIN-clipped lines) ------------------------------------
-
-struct Accumulator {
-  double lo;
-  double area2 = 0.0;    // twice the area
-  double moment6 = 0.0;  // six times the moment about lo
-
-  [[gnu::always_inline]] void piece(double a, double b, double ya, double yb) {
-    const double h = b - a, ua = a - lo, ub = b - lo;
-    area2 += (ya + yb) * h;
-    moment6 += h * (ya * (2.0 * ua + ub) + yb * (ua + 2.0 * ub));
-  }
-};
-
-// One line from l (at a) to r (at b), clipped at d.
-[[gnu::always_inline]] inline void clipped_line(Accumulator& acc, double a, double b, double l, double r, double d) {
-  if (l <= d && r <= d) {
-    acc.piece(a, b, l, r);
-  } else if (l >= d && r >= d) {
-    acc.piece(a, b, d, d);
-  } else {
-    const double xm = std::clamp(a + (d - l) / (r - l) * (b - a), a, b);
-    acc.piece(a, xm, std::min(l, d), d);
-    acc.piece(xm, b, d, std::min(r, d));
-  }
-}
-
-// The upper envelope of n >= 1 lines from gl[k] (at a) to gr[k] (at b). With more than two
-// lines, the envelope's kinks are among the pairwise crossings (at most n (n - 1) / 2).
-[[gnu::always_inline]] inline void two_line_max(Accumulator& acc, double a, double b, double l0, double r0, double l1,
-                                                double r1) {
-  const double dl = l0 - l1, dr = r0 - r1;
-  if (dl * dr < 0.0) {
-    const double s = dl / (dl - dr);
-    const double xm = std::clamp(a + s * (b - a), a, b);
-    const double ym = std::max(l0 + (r0 - l0) * s, l1 + (r1 - l1) * s);
-    acc.piece(a, xm, std::max(l0, l1), ym);
-    acc.piece(xm, b, ym, std::max(r0, r1));
-  } else {
-    acc.piece(a, b, std::max(l0, l1), std::max(r0, r1));
-  }
-}
-
-void envelope(Accumulator& acc, double a, double b, const double* gl, const double* gr, std::size_t n,
-              double* points) {
-  if (n == 1) {
-    acc.piece(a, b, gl[0], gr[0]);
-    return;
-  }
-  if (n == 2) {
-    two_line_max(acc, a, b, gl[0], gr[0], gl[1], gr[1]);
-    return;
-  }
-  std::size_t np = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double dl = gl[i] - gl[j], dr = gr[i] - gr[j];
-      if (dl * dr < 0.0) points[np++] = dl / (dl - dr);
-    }
-  }
-  std::sort(points, points + np);
-  const auto at = [&](double s) {
-    double y = 0.0;
-    for (std::size_t k = 0; k < n; ++k) y = std::max(y, gl[k] + (gr[k] - gl[k]) * s);
-    return y;
-  };
-  double x0 = a, y0 = 0.0;
-  for (std::size_t k = 0; k < n; ++k) y0 = std::max(y0, gl[k]);
-  for (std::size_t p = 0; p < np; ++p) {
-    const double x1 = std::clamp(a + points[p] * (b - a), a, b), y1 = at(points[p]);
-    acc.piece(x0, x1, y0, y1);
-    x0 = x1;
-    y0 = y1;
-  }
-  double yb = 0.0;
-  for (std::size_t k = 0; k < n; ++k) yb = std::max(yb, gr[k]);
-  acc.piece(x0, b, y0, yb);
-}
-
-// Two lines from l0, l1 (at a) to r0, r1 (at b), clipped at d0, d1: the maximum of the two.
-[[gnu::always_inline]] inline void two_clipped_lines(Accumulator& acc, double a, double b, double l0, double r0,
-                                                     double d0, double l1, double r1, double d1) {
-  double u[4] = {0.0, 0.0, 0.0, 1.0};
-  std::size_t nu = 1;
-  if ((l0 - d0) * (r0 - d0) < 0.0) u[nu++] = (d0 - l0) / (r0 - l0);
-  if ((l1 - d1) * (r1 - d1) < 0.0) u[nu++] = (d1 - l1) / (r1 - l1);
-  if (nu == 3 && u[2] < u[1]) std::swap(u[1], u[2]);
-  u[nu++] = 1.0;
-  const double w = b - a;
-  double x0 = a;
-  for (std::size_t p = 0; p + 1 < nu; ++p) {
-    const double u0 = u[p], u1 = u[p + 1];
-    const double x1 = p + 2 == nu ? b : std::clamp(a + u1 * w, a, b);
-    if (u1 > u0) {
-      two_line_max(acc, x0, x1, std::min(l0 + (r0 - l0) * u0, d0), std::min(l0 + (r0 - l0) * u1, d0),
-                   std::min(l1 + (r1 - l1) * u0, d1), std::min(l1 + (r1 - l1) * u1, d1));
-    }
-    x0 = x1;
-  }
-}
-
-
 }  // namespace
 
-double poly_value_right(const double* px, const double* py, std::uint32_t n, double x) {
-  std::uint32_t j = 0;
-  while (j + 1 < n && px[j + 1] <= x) ++j;  // the last vertex at or before x
-  if (j + 1 == n || px[j] == x) return py[j];
-  return py[j] + (py[j + 1] - py[j]) * (x - px[j]) / (px[j + 1] - px[j]);
-}
-
-double poly_value_left(const double* px, const double* py, std::uint32_t n, double x) {
-  std::uint32_t j = 0;
-  while (j < n && px[j] < x) ++j;  // the first vertex at or after x
-  if (j == n) return py[n - 1];
-  if (j == 0 || px[j] == x) return py[j];
-  return py[j - 1] + (py[j] - py[j - 1]) * (x - px[j - 1]) / (px[j] - px[j - 1]);
-}
-
-double table_centroid(const CentroidTable& t, const double* degree, Scratch& w) {
-  const double* bp = t.breakpoints;
-  Accumulator acc{bp[0]};
-  double* L = w.tab_l.data();
-  double* R = w.tab_r.data();
-  double* D = w.tab_d.data();
-  double* U = w.tab_u.data();
-  double* gl = w.tab_gl.data();
-  double* gr = w.tab_gr.data();
-  double* points = w.tab_p.data();
-  for (std::size_t j = 0; j < t.count; ++j) {
-    std::size_t n = 0;
-    for (std::uint32_t e = t.entry_begin[j]; e < t.entry_begin[j + 1]; ++e) {
-      const CentroidEntry& ce = t.entries[e];
-      const double d = degree[ce.term];
-      L[n] = ce.yl;
-      R[n] = ce.yr;
-      D[n] = d;
-      n += d > 0.0 ? 1 : 0;
-    }
-    if (n == 0) continue;
-    const double a = bp[j], b = bp[j + 1];
-    if (n == 1) {
-      clipped_line(acc, a, b, L[0], R[0], D[0]);
-      continue;
-    }
-    if (n == 2) {
-      two_clipped_lines(acc, a, b, L[0], R[0], D[0], L[1], R[1], D[1]);
-      continue;
-    }
-    // Split where a line crosses its clip level: on each part every clipped line is a line.
-    std::size_t nu = 0;
-    U[nu++] = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      if ((L[k] - D[k]) * (R[k] - D[k]) < 0.0) {
-        const double u = (D[k] - L[k]) / (R[k] - L[k]);
-        std::size_t i = nu++;
-        while (i > 1 && U[i - 1] > u) {
-          U[i] = U[i - 1];
-          --i;
-        }
-        U[i] = u;
-      }
-    }
-    U[nu++] = 1.0;
-    for (std::size_t p = 0; p + 1 < nu; ++p) {
-      const double u0 = U[p], u1 = U[p + 1];
-      if (!(u1 > u0)) continue;
-      for (std::size_t k = 0; k < n; ++k) {
-        gl[k] = std::min(L[k] + (R[k] - L[k]) * u0, D[k]);
-        gr[k] = std::min(L[k] + (R[k] - L[k]) * u1, D[k]);
-      }
-      const double x0 = p == 0 ? a : std::clamp(a + u0 * (b - a), a, b);
-      const double x1 = p + 2 == nu ? b : std::clamp(a + u1 * (b - a), a, b);
-      envelope(acc, x0, x1, gl, gr, n, points);
-    }
+// Spikes of zero width: centre of gravity of their positions (nan if none).
+double spikes_centroid(const OutputShape& s) {
+  double num = 0.0, den = 0.0;
+  for (std::size_t k = 0; k < s.count; ++k) {
+    const CompiledTerm& t = s.terms[s.active[k].term];
+    if (std::isnan(t.spike_at) || t.spike_at < s.minimum || t.spike_at > s.maximum) continue;
+    const double y = implicate(s.active[k].implication, t.height, s.active[k].degree);
+    num += y * t.spike_at;
+    den += y;
   }
-  return acc.area2 > 0.0 ? bp[0] + acc.moment6 / (3.0 * acc.area2) : kNan;
+  return den > 0.0 ? num / den : kNan;
 }
 
 bool exact_applies(const OutputShape& s) {
@@ -789,25 +391,6 @@ double defuzzify_singletons(const CompiledTerm* terms, const double* degree, std
     default:  // COGS, and COG on singletons
       return num / den;
   }
-}
-
-std::vector<std::pair<double, double>> trace_shape(const OutputShape& s, int samples, Scratch& w) {
-  std::vector<std::pair<double, double>> points;
-  if (exact_applies(s)) {
-    sweep_linear(s, w, [&](double a, double b, double ya, double yb) {
-      if (points.empty() || points.back().first != a || points.back().second != ya)
-        points.emplace_back(a, ya);
-      points.emplace_back(b, yb);
-      return true;
-    });
-    return points;
-  }
-  const int n = std::max(samples, 2);
-  for (int i = 0; i < n; ++i) {
-    const double x = s.minimum + (s.maximum - s.minimum) * i / (n - 1);
-    points.emplace_back(x, aggregated(s, x));
-  }
-  return points;
 }
 
 }  // namespace frameplan::fuzzy::internal
