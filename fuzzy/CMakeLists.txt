@@ -6,12 +6,20 @@ add_library(frameplan_fuzzy
   src/terms.cpp
   src/operators.cpp
   src/knowledge_base.cpp
+  src/fcl_lexer.cpp
   src/fcl_reader.cpp
+  src/fcl_variables.cpp
+  src/fcl_rules.cpp
   src/fcl_writer.cpp
   src/fll.cpp
   src/fis.cpp
   src/engine.cpp
+  src/engine_compile.cpp
+  src/engine_evaluate.cpp
+  src/engine_explain.cpp
   src/defuzzify.cpp
+  src/defuzzify_exact.cpp
+  src/defuzzify_table.cpp
   src/explanation.cpp
   src/hysteresis.cpp
   src/selector.cpp)
