@@ -108,6 +108,18 @@ std::string thesis_replay_figures(const std::string& id) {
   return "Figs 5.4-5.16";
 }
 
+// A figure of scenario `id`'s run: its file (`prefix` + the id, '-' as '_') and the
+// thesis's figures of that scenario.
+FigureSpec scenario_figure(const std::string& prefix, const std::string& id) {
+  FigureSpec f;
+  f.file = prefix + id;
+  for (char& c : f.file) {
+    if (c == '-') c = '_';
+  }
+  f.thesis = thesis_replay_figures(id);
+  return f;
+}
+
 const std::vector<std::string> kShadowVariants = {
     "shadows.depth_fail", "shadows.shadow_map", "shadows.mccool",
     "shadows.thakur",     "shadows.chan_durand", "shadows.octree_sse"};
@@ -255,12 +267,7 @@ FigureSet thesis_figures(const Measurements& m) {
 FigureSet replay_figures(const ReplayReport& report) {
   FigureSet out;
   for (const ScenarioResult& s : report.scenarios) {
-    FigureSpec f;
-    f.file = "fig5_replay_" + s.id;
-    for (char& c : f.file) {
-      if (c == '-') c = '_';
-    }
-    f.thesis = thesis_replay_figures(s.id);
+    FigureSpec f = scenario_figure("fig5_replay_", s.id);
     f.title = s.id + " (" + s.subsystem + "): FPS of the selected variant over the scenario";
     f.caption = "Each step of the scenario forward, then in reverse, frame by frame: the FPS "
                 "of the variant in place at each evaluation of the closed loop (hysteresis on; "
@@ -317,12 +324,7 @@ FigureSet replay_figures(const ReplayReport& report) {
 FigureSet live_figures(const std::vector<LiveScenarioRun>& runs) {
   FigureSet out;
   for (const LiveScenarioRun& s : runs) {
-    FigureSpec f;
-    f.file = "fig5_live_" + s.id;
-    for (char& c : f.file) {
-      if (c == '-') c = '_';
-    }
-    f.thesis = thesis_replay_figures(s.id);
+    FigureSpec f = scenario_figure("fig5_live_", s.id);
     f.title = s.id + " (" + s.subsystem + "): the live engine's FPS, frame by frame";
     f.caption = "Each step of the scenario forward, then in reverse, in one live engine that runs on over "
                 "the steps: the FPS of every frame drawn (the simulations' steps and a switch's stall "
