@@ -18,6 +18,8 @@ add_library(frameplan_render
   src/platform_osmesa.cpp
   src/reflection/cpu_cube_renderer.cpp
   src/renderer.cpp
+  src/renderer_setup.cpp
+  src/renderer_frame.cpp
   src/run.cpp
   src/scene_script.cpp
   # Shadow algorithms (CLAIMS.md SH): one file per catalog variant id.
