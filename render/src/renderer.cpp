@@ -13,8 +13,10 @@ void Renderer::set_frame_overrides(const FrameOverrides* overrides) {
     const std::size_t n = impl_->lights.size();
     const std::size_t pinned = overrides->light_pinned.size();
     if ((pinned != 0 && pinned != n) || overrides->light_positions.size() != pinned) {
-      throw std::invalid_argument("Renderer::set_frame_overrides: light_pinned and light_positions must be "
-                                  "empty or hold one entry per light (" + std::to_string(n) + ")");
+      throw std::invalid_argument(
+          "Renderer::set_frame_overrides: light_pinned and light_positions must be "
+          "empty or hold one entry per light (" +
+          std::to_string(n) + ")");
     }
   }
   impl_->overrides = overrides;

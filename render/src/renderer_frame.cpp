@@ -29,7 +29,8 @@ void Renderer::Impl::move_objects(std::span<const glm::mat4> world_from_object) 
   const std::vector<InstanceData> instances = object_instances();
   if (!instances.empty()) {
     gl.BindBuffer(GL_ARRAY_BUFFER, mesh_instances);
-    gl.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(instances.size() * sizeof(InstanceData)),
+    gl.BufferSubData(GL_ARRAY_BUFFER, 0,
+                     static_cast<GLsizeiptr>(instances.size() * sizeof(InstanceData)),
                      instances.data());
     gl.BindBuffer(GL_ARRAY_BUFFER, 0);
   }
@@ -39,8 +40,8 @@ void Renderer::Impl::move_objects(std::span<const glm::mat4> world_from_object) 
   }
   if (occluder_ssbo != 0 && occluder_count > 0) {
     gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, occluder_ssbo);
-    gl.BufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(occluder_count * sizeof(glm::vec4)),
-                     occluders.data());
+    gl.BufferSubData(GL_SHADER_STORAGE_BUFFER, 0,
+                     static_cast<GLsizeiptr>(occluder_count * sizeof(glm::vec4)), occluders.data());
     gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
   }
 }
@@ -293,18 +294,19 @@ void Renderer::Impl::reflection_pass(FrameStats& stats, PassClock& clock) {
   stats.reflection_ms = clock.lap();
 }
 
-void Renderer::Impl::extra_pass(const glm::mat4& view_proj, const CameraState& camera, FrameStats& stats,
-                                PassClock& clock) {
+void Renderer::Impl::extra_pass(const glm::mat4& view_proj, const CameraState& camera,
+                                FrameStats& stats, PassClock& clock) {
   gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
   gl.Viewport(0, 0, width, height);
   gl.Disable(GL_STENCIL_TEST);
-  extra_draw(Renderer::ExtraDrawContext{fbo, view_proj, camera.position, width, height, &stats.counters});
+  extra_draw(
+      Renderer::ExtraDrawContext{fbo, view_proj, camera.position, width, height, &stats.counters});
   check("extra draw");
   stats.extras_ms = clock.lap();
 }
 
-void Renderer::Impl::post_pass(std::int64_t frame, const CameraState& camera, const glm::mat4& view_proj,
-                               FrameStats& stats, PassClock& clock) {
+void Renderer::Impl::post_pass(std::int64_t frame, const CameraState& camera,
+                               const glm::mat4& view_proj, FrameStats& stats, PassClock& clock) {
   const std::size_t n = lights.size();
   PostFrame pf;
   pf.view_proj = view_proj;

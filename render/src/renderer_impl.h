@@ -4,20 +4,19 @@
 // render/src.
 #pragma once
 
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <glm/gtc/type_ptr.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <glm/gtc/type_ptr.hpp>
-
-#include "frameplan/render/edge_adjacency.h"
 #include "distance_lookup.h"
+#include "frameplan/render/edge_adjacency.h"
+#include "frameplan/render/renderer.h"
 #include "gl_functions.h"
 #include "gl_program.h"
 #include "post/post_chain.h"
@@ -30,11 +29,8 @@
 #include "shading/shading_stage.h"
 #include "shadows/gl_util.h"
 
-#include "frameplan/render/renderer.h"
-
 namespace frameplan::render {
 namespace renderer_detail {
-
 
 using Clock = std::chrono::steady_clock;
 
@@ -87,7 +83,8 @@ inline Mesh make_room(float room_size) {
   room.name = "room";
   const float h = 0.5f * room_size;
   // Each wall: its inward normal and two in-plane axes.
-  const glm::vec3 normals[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const glm::vec3 normals[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   for (const glm::vec3& n : normals) {
     const glm::vec3 a = std::fabs(n.y) > 0.5f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     const glm::vec3 b = glm::cross(n, a);
@@ -111,7 +108,6 @@ inline Mesh make_room(float room_size) {
   }
   return room;
 }
-
 
 // With pass timing, the GL work since the last mark finished and timed: its milliseconds,
 // and the mark moved on; 0 without.
@@ -157,7 +153,7 @@ struct Renderer::Impl {
   struct LitProgram {
     GLuint program = 0;
     GLint light_position = -1, light_color = -1, light_range = -1, shadow_bias = -1;
-    GLint light_baked = -1;  // groupings with a light map
+    GLint light_baked = -1;           // groupings with a light map
     DistanceLookupUniforms distance;  // lit_distance only
   };
   GLuint ambient_program = 0;
@@ -178,10 +174,10 @@ struct Renderer::Impl {
   GLuint occluder_ssbo = 0, lights_ssbo = 0, multiply_program = 0;
   int occluder_count = 0;
   GLint u_dir_direction = -1, u_dir_color = -1;
-  std::vector<glm::vec4> occluders;     // object spheres (light map, local occlusion)
+  std::vector<glm::vec4> occluders;  // object spheres (light map, local occlusion)
   std::function<void(const Renderer::ExtraDrawContext&)> extra_draw;
-  std::vector<int> selected;            // illumination low: the lights shaded this frame
-  std::vector<float> light_data;        // lights storage buffer staging, 8 floats a light
+  std::vector<int> selected;      // illumination low: the lights shaded this frame
+  std::vector<float> light_data;  // lights storage buffer staging, 8 floats a light
   std::unique_ptr<ShadingStage> shading;
   std::unique_ptr<SsaoPass> ssao;
   std::unique_ptr<ReflectionStage> reflection;
@@ -217,8 +213,8 @@ struct Renderer::Impl {
   // The lights of this frame into the lights storage buffer (no allocation).
   void upload_lights();
 
-  void upload(const Mesh& m, const std::vector<InstanceData>& instances, GLuint& vao,
-              GLuint& vbo, GLuint& ibo, GLuint& instance_buffer, GLsizei& index_count);
+  void upload(const Mesh& m, const std::vector<InstanceData>& instances, GLuint& vao, GLuint& vbo,
+              GLuint& ibo, GLuint& instance_buffer, GLsizei& index_count);
 
   // The objects' instance data as the mesh VAO reads it.
   std::vector<InstanceData> object_instances() const;
@@ -271,12 +267,13 @@ struct Renderer::Impl {
   void reset_stats(std::int64_t frame, FrameStats& stats);
   CameraState begin_frame(std::int64_t frame);
   void ambient_pass(const CameraState& camera, FrameStats& stats);
-  std::size_t light_passes(const ShadowFrame& shadow_frame, const CameraState& camera, FrameStats& stats,
-                           PassClock& clock);
+  std::size_t light_passes(const ShadowFrame& shadow_frame, const CameraState& camera,
+                           FrameStats& stats, PassClock& clock);
   void reflection_pass(FrameStats& stats, PassClock& clock);
-  void extra_pass(const glm::mat4& view_proj, const CameraState& camera, FrameStats& stats, PassClock& clock);
-  void post_pass(std::int64_t frame, const CameraState& camera, const glm::mat4& view_proj, FrameStats& stats,
-                 PassClock& clock);
+  void extra_pass(const glm::mat4& view_proj, const CameraState& camera, FrameStats& stats,
+                  PassClock& clock);
+  void post_pass(std::int64_t frame, const CameraState& camera, const glm::mat4& view_proj,
+                 FrameStats& stats, PassClock& clock);
   void read_counters(std::size_t shaded, FrameStats& stats);
 
   // RGBA floats of `target`, upright.

@@ -4,7 +4,8 @@
 
 namespace frameplan::render {
 
-Renderer::Impl::Impl(Platform& p, const scene::SceneSpec& spec, const Mesh& source, const RendererOptions& o)
+Renderer::Impl::Impl(Platform& p, const scene::SceneSpec& spec, const Mesh& source,
+                     const RendererOptions& o)
     : platform(p),
       gl(p.gl()),
       options(o),
@@ -84,10 +85,9 @@ void Renderer::Impl::create_target() {
   }
   const GLenum status = gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error("renderer: the " + std::to_string(width) + "x" +
-                             std::to_string(height) +
-                             " RGBA8 + DEPTH24_STENCIL8 framebuffer is incomplete (status 0x" +
-                             hex(status) + ")");
+    throw std::runtime_error(
+        "renderer: the " + std::to_string(width) + "x" + std::to_string(height) +
+        " RGBA8 + DEPTH24_STENCIL8 framebuffer is incomplete (status 0x" + hex(status) + ")");
   }
   GLint depth_bits = 0, stencil_bits = 0;
   gl.GetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
@@ -114,9 +114,9 @@ void Renderer::Impl::create_programs() {
   try {
     fragment[0] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kAmbientFragment, "ambient.frag");
     fragment[1] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit.frag",
-                          shaders::kLitPlainHeader);
-    fragment[2] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody, "lit_distance.frag",
-                          shaders::kLitDistanceHeader);
+                                 shaders::kLitPlainHeader);
+    fragment[2] = compile_shader(gl, GL_FRAGMENT_SHADER, shaders::kLitFragmentBody,
+                                 "lit_distance.frag", shaders::kLitDistanceHeader);
     ambient_program = link_program(gl, {vs, fragment[0]}, "ambient");
     lit_plain.program = link_program(gl, {vs, fragment[1]}, "lit");
     lit_distance.program = link_program(gl, {vs, fragment[2]}, "lit_distance");
@@ -146,8 +146,8 @@ void Renderer::Impl::create_grouped_programs() {
   auto build = [&](bool lit, bool cube, const char* name) {
     const std::string header = shading_header(plan, lit, cube);
     const std::string vertex = header + shaders::kGroupedVertex;
-    const std::string fragment = header + shaders::kSurfaceCommon +
-                                 (lit ? shaders::kLitFragment : shaders::kBaseFragment);
+    const std::string fragment =
+        header + shaders::kSurfaceCommon + (lit ? shaders::kLitFragment : shaders::kBaseFragment);
     return shadows::build_program(gl, vertex.c_str(), fragment.c_str(), name);
   };
   ambient_program = build(false, false, "grouped base");
@@ -160,7 +160,8 @@ void Renderer::Impl::create_grouped_programs() {
     gl.UseProgram(program);
     gl.Uniform1f(gl.GetUniformLocation(program, "u_room_half"), room_half);
     gl.Uniform1f(gl.GetUniformLocation(program, "u_fog_density"), options.shading.fog_density);
-    gl.Uniform1f(gl.GetUniformLocation(program, "u_parallax_scale"), options.shading.parallax_scale);
+    gl.Uniform1f(gl.GetUniformLocation(program, "u_parallax_scale"),
+                 options.shading.parallax_scale);
     gl.Uniform1i(gl.GetUniformLocation(program, "u_parallax_max_steps"),
                  options.shading.parallax_max_steps);
   }
@@ -192,8 +193,8 @@ void Renderer::Impl::create_groupings() {
     occluders.emplace_back(glm::vec3(o.world_from_object[3]), radius);
   }
   if (plan.illumination == 1) {
-    occluder_count = std::min<int>(static_cast<int>(occluders.size()),
-                                   options.illumination.max_occluders);
+    occluder_count =
+        std::min<int>(static_cast<int>(occluders.size()), options.illumination.max_occluders);
     gl.GenBuffers(1, &occluder_ssbo);
     gl.BindBuffer(GL_SHADER_STORAGE_BUFFER, occluder_ssbo);
     gl.BufferData(GL_SHADER_STORAGE_BUFFER,
@@ -277,7 +278,8 @@ void Renderer::Impl::create_groupings() {
 }
 
 void Renderer::Impl::upload(const Mesh& m, const std::vector<InstanceData>& instances, GLuint& vao,
-            GLuint& vbo, GLuint& ibo, GLuint& instance_buffer, GLsizei& index_count) {
+                            GLuint& vbo, GLuint& ibo, GLuint& instance_buffer,
+                            GLsizei& index_count) {
   std::vector<Vertex> vertices(m.positions.size());
   for (std::size_t i = 0; i < m.positions.size(); ++i) {
     std::memcpy(vertices[i].position, glm::value_ptr(m.positions[i]), sizeof(float) * 3);
@@ -303,10 +305,10 @@ void Renderer::Impl::upload(const Mesh& m, const std::vector<InstanceData>& inst
   index_count = static_cast<GLsizei>(m.triangles.size() * 3);
   gl.GenBuffers(1, &instance_buffer);
   gl.BindBuffer(GL_ARRAY_BUFFER, instance_buffer);
-  gl.BufferData(GL_ARRAY_BUFFER,
-                static_cast<GLsizeiptr>(std::max<std::size_t>(instances.size(), 1) *
-                                        sizeof(InstanceData)),
-                instances.empty() ? nullptr : instances.data(), GL_STATIC_DRAW);
+  gl.BufferData(
+      GL_ARRAY_BUFFER,
+      static_cast<GLsizeiptr>(std::max<std::size_t>(instances.size(), 1) * sizeof(InstanceData)),
+      instances.empty() ? nullptr : instances.data(), GL_STATIC_DRAW);
   for (GLuint column = 0; column < 4; ++column) {
     gl.EnableVertexAttribArray(2 + column);
     gl.VertexAttribPointer(2 + column, 4, GL_FLOAT, GL_FALSE, sizeof(InstanceData),
@@ -369,7 +371,7 @@ void Renderer::Impl::destroy() {
   if (!queries.empty() && queries[0] != 0) {
     gl.DeleteQueries(static_cast<GLsizei>(queries.size()), queries.data());
   }
-  const GLuint buffers[] = {mesh_vbo, mesh_ibo, mesh_instances, room_vbo,
+  const GLuint buffers[] = {mesh_vbo, mesh_ibo,      mesh_instances, room_vbo,
                             room_ibo, room_instance, frame_ubo};
   for (GLuint b : buffers) {
     if (b) gl.DeleteBuffers(1, &b);
