@@ -8,6 +8,8 @@ add_library(frameplan_sim
   src/physics/collision.cpp
   src/physics/broad_phase.cpp
   src/physics/world.cpp
+  src/physics/world_contacts.cpp
+  src/physics/world_solver.cpp
   src/physics/scenes.cpp
   src/particles/settings.cpp
   src/particles/particle_system.cpp
