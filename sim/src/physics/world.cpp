@@ -1,3 +1,5 @@
+// The physics world stepped (world.h): the bodies prepared, the substeps (contacts, islands,
+// integration), the thread tuner, the level "off" rules, and the public interface.
 #include "world_impl.h"
 
 namespace frameplan::sim::physics {
