@@ -165,10 +165,9 @@ def main():
     for r in rooms:
         if used[r["room"]] == 0:
             errors.append(f"{design}:{r['line']}: room {r['room']}'s files match no source file")
-    cmake = cmake_text
     for r in rooms:
         for t in r["targets"]:
-            if not re.search(r"add_(library|executable)\(\s*" + re.escape(t) + r"\b", cmake):
+            if not re.search(r"add_(library|executable)\(\s*" + re.escape(t) + r"\b", cmake_text):
                 errors.append(f"{design}:{r['line']}: target {t} of room {r['room']} is no CMake target")
     for e in errors:
         print(e, file=sys.stderr)

@@ -262,13 +262,12 @@ LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
         return t;
       };
       // A selection's frame by the pessimistic estimate the guard below uses.
-      const auto expected_upper_ms = [&](const State& sel, double drawn_ms,
-                                         std::optional<double> drawn_predicted) -> std::optional<double> {
+      const auto expected_upper_ms = [&](const State& sel) -> std::optional<double> {
         if (const auto m = measured_selection.find(sel); m != measured_selection.end()) return m->second.first;
-        if (o.models == nullptr || !drawn_predicted) return std::nullopt;
+        if (o.models == nullptr || !predicted_now) return std::nullopt;
         const model::FramePrediction p = model::predict_frame(*o.models, spec, sel);
         if (!p.unmodelled.empty() || p.high_ms <= 0) return std::nullopt;
-        return p.high_ms * drawn_ms / *drawn_predicted;
+        return p.high_ms * now_ms / *predicted_now;
       };
       run.last_decision = decide(spec, d);
       State next = state;
@@ -307,7 +306,7 @@ LiveRun LiveEngine::Impl::run(const scene::SceneSpec& spec) {
         State trial = next;
         trial[sub] = pick;
         if (pick != state.at(sub) && now_ms <= run.budget_ms) {
-          const std::optional<double> expected = expected_upper_ms(trial, now_ms, predicted_now);
+          const std::optional<double> expected = expected_upper_ms(trial);
           if (expected && *expected > run.budget_ms) {
             ++run.held_fitting;
             continue;
